@@ -52,6 +52,10 @@ class PlausibilityParams:
     rmse_floor_m : float
         A fit RMS below this is never a warning (m; 2 mm, issue 9's profile accuracy: a
         misfit below it cannot matter to the foot, however small the noise).
+    end_sd_max_m : float
+        A heel or toe end whose bootstrap SD exceeds this is stated as uncertain (m; 4 mm,
+        issue 9's accuracy for the ends). A statement about the data, not the foot: it does
+        not make the foot implausible.
     """
 
     reference_leg_length_m: float = 0.98
@@ -64,6 +68,7 @@ class PlausibilityParams:
     side_agreement_z: float = 3.0
     rmse_noise_ratio: float = 2.0
     rmse_floor_m: float = 0.002
+    end_sd_max_m: float = 0.004
 
     def __post_init__(self) -> None:
         """Check that the ranges are positive and ordered."""
@@ -72,9 +77,10 @@ class PlausibilityParams:
                  (self.rollover_radius_min_l, self.rollover_radius_max_l)]
         if self.reference_leg_length_m <= 0.0 or any(not 0.0 <= a < b for a, b in pairs):
             raise ValueError("PlausibilityParams: need L > 0 and 0 ≤ min < max for each range")
-        if min(self.side_agreement_z, self.rmse_noise_ratio) <= 0.0 or self.rmse_floor_m < 0.0:
-            raise ValueError("PlausibilityParams: side_agreement_z, rmse_noise_ratio must be > 0"
-                             " and rmse_floor_m ≥ 0")
+        if (min(self.side_agreement_z, self.rmse_noise_ratio, self.end_sd_max_m) <= 0.0
+                or self.rmse_floor_m < 0.0):
+            raise ValueError("PlausibilityParams: side_agreement_z, rmse_noise_ratio and "
+                             "end_sd_max_m must be > 0, rmse_floor_m ≥ 0")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -88,9 +94,10 @@ class Plausibility:
     heel_xy_m, toe_xy_m : (float, float)
         Heel and toe points in CS-2 (m).
     plausible : bool
-        No warning.
+        No check of the foot failed (the ends' uncertainty does not count).
     warnings : tuple of str
-        One line per failed check.
+        One line per failed check, then one per end the data cannot place
+        (:func:`end_warnings`).
     """
 
     foot_length_m: float
@@ -131,12 +138,16 @@ class FitEvidence:
         Fit RMS, and the noise one free smooth path through the stances leaves (m; NaN: unknown).
     side_gap_z : float
         Largest |h_L − h_R| over the combined SD (NaN: not compared).
+    heel_sd_m, toe_sd_m : float
+        Bootstrap SDs of the heel and toe points (m; NaN: no bootstrap).
     """
 
     gamma_rad: FloatArray
     rmse_m: float
     free_noise_m: float
     side_gap_z: float = math.nan
+    heel_sd_m: float = math.nan
+    toe_sd_m: float = math.nan
 
 
 def rollover_radius_m(profile: FootProfile, gamma_rad: FloatArray) -> float:
@@ -190,7 +201,26 @@ def assess(profile: FootProfile, evidence: FitEvidence,
     return Plausibility(foot_length_m=length, ankle_height_m=height, rollover_radius_m=radius,
                         heel_xy_m=(float(xy[0, 0]), float(xy[0, 1])),
                         toe_xy_m=(float(xy[-1, 0]), float(xy[-1, 1])),
-                        plausible=not lines, warnings=tuple(lines))
+                        plausible=not lines,
+                        warnings=tuple(lines) + end_warnings(evidence, p.end_sd_max_m))
+
+
+def end_warnings(evidence: FitEvidence, max_sd_m: float) -> tuple[str, ...]:
+    """One line per end (heel, toe) whose bootstrap SD exceeds ``max_sd_m`` (issue 9, item 5).
+
+    Near heel strike and toe-off a rocker and a pivot move the ankle by ≈ ρ Δγ²/2, under the
+    keypoints' noise, while their contact points differ by ρ Δγ: there the data may not place
+    the foot's end, and the stance bootstrap (its edges chosen again in each replicate,
+    :func:`footdesign.fit.joint.rechoose_edges`) measures by how much. Saying so is the
+    issue's "clear statement that the data cannot give one"; the foot is not implausible.
+    """
+    lines = []
+    for name, sd in (("heel", evidence.heel_sd_m), ("toe", evidence.toe_sd_m)):
+        if math.isfinite(sd) and sd > max_sd_m:
+            lines.append(f"{name} end uncertain: ±{sd * 1e3:.0f} mm (1 SD over the stance "
+                         f"bootstrap, more than {max_sd_m * 1e3:g} mm): the keypoints cannot "
+                         "place it")
+    return tuple(lines)
 
 
 def free_path_noise_m(gamma_rad: FloatArray, x_m: FloatArray, y_m: FloatArray,

@@ -1,12 +1,20 @@
 """The foot's uncertainty: a bootstrap over stances (issue 9, item 6).
 
 Stances, not samples, are the independent units: a stance's samples share its events, its
-scale and its low-pass filter's error. Each replicate draws S stances with replacement, refits
-(:func:`footdesign.fit.joint.refit`: warm-started from the full fit, with its knots, λ and
-robust weights, so the spread is that of the foot given the smoothing, Efron and Tibshirani
-1993, ch. 6), and records the support function h(γ) over the measured foot angles (the sole's
-distance below the ankle in each direction, the quantity the data constrain) and the heel and
-toe points. The SDs across replicates are ``fit.json``'s ``uncertainty`` and Fig. 5's band.
+scale and its low-pass filter's error. Each replicate draws S stances with replacement and
+refits them twice from the full fit (:func:`footdesign.fit.joint.refit`, warm-started with its
+λ and robust weights):
+
+* with the full fit's knots, for the support function h(γ) over the measured foot angles (the
+  sole's distance below the ankle in each direction, the quantity the data constrain): the
+  spread of the foot given its edges (Efron and Tibshirani 1993, ch. 6), Fig. 5's band and
+  the L/R agreement check's SD;
+* with the heel and toe edges chosen again (:func:`footdesign.fit.joint.rechoose_edges`), for
+  the heel and toe points. Where the sole ends is the least certain part of the foot, and the
+  choice is part of the estimate: with the edges held, the round trips' heel SD was 1.7–3.4 mm
+  for errors of 4.4–8.9 mm; chosen again, 8–12 mm (``tests/footdesign/test_fit_targets.py``).
+
+The SDs across replicates are ``fit.json``'s ``uncertainty``.
 """
 
 from __future__ import annotations
@@ -18,7 +26,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from footdesign.fit.joint import JointState, StanceData, refit
+from footdesign.fit.joint import Designs, JointState, StanceData, refit, support_range
 from footdesign.fit.params import FitParams
 from footdesign.support_table import SupportTable
 
@@ -113,11 +121,15 @@ def stance_bootstrap(data: StanceData, full: JointState, params: FitParams) -> F
     rng = np.random.default_rng(params.bootstrap_seed)
     grid = np.linspace(float(full.gamma_rad.min()), float(full.gamma_rad.max()), BAND_POINTS)
     heights, ends = [], []
+    designs = Designs(full.gamma_rad, support_range(full.gamma_rad, data.stance, data.count,
+                                                    params.support_stances, full.weights))
     for _ in range(params.bootstrap_replicates):
         pick = [int(k) for k in rng.integers(0, data.count, data.count)]
-        state = refit(data, full, pick, params)
+        given = refit(data, full, pick, params)  # the profile's band: given the edges
+        assert given.table is not None
+        heights.append(given.table.support(grid)[0])
+        state = refit(data, full, pick, params, designs=designs)  # the ends: edges chosen again
         assert state.table is not None
-        heights.append(state.table.support(grid)[0])
         ends.append(ends_of(state.table))
     h_sd = np.std(np.array(heights), axis=0, ddof=1)
     end_sd = np.sqrt(np.sum(np.var(np.array(ends), axis=0, ddof=1), axis=1))

@@ -18,12 +18,13 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.linalg import solve_triangular
+from scipy.linalg import cho_factor, cho_solve, solve_triangular
 
 from footdesign.fit import smoothing
 from footdesign.fit.stacked import Problem
 
 FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
 
 #: More stances than this are cross-validated in this many folds of stances (a long walk).
 MAX_FOLDS = 10
@@ -66,11 +67,7 @@ def fold_error(problem: Problem, pen: FloatArray, free: NDArray[np.bool_], fold:
     # the held stances' rows are profiled (:class:`stacked.Problem`): their own offsets are
     # refitted in the residual already
     resid = b[held][:, None] - problem.a[held][:, cols] @ theta
-    n = tangent.shape[0]
-    rows = np.flatnonzero(held)  # x rows (< n), then y rows
-    x_rows, y_rows = rows < n, rows >= n
-    t = tangent[rows[x_rows]]
-    normal = resid[x_rows] * t[:, 1:] - resid[y_rows] * t[:, :1]
+    normal = _normal(resid, np.flatnonzero(held), tangent)
     return np.asarray(np.sum(normal**2, axis=0))
 
 
@@ -100,17 +97,60 @@ def one_standard_error(folds: FloatArray) -> int:
     return int(ok.max())
 
 
-def score(problem: Problem, pen: FloatArray, tangent: FloatArray) -> float:
-    """Return the smallest leave-one-stance-out score over the λ grid (m²): a model's merit."""
+def score(problem: Problem, pen: FloatArray, tangent: FloatArray, *,
+          folds: list[list[int]] | None = None, weight: float | None = None) -> float:
+    """Return a model's leave-one-stance-out score (m²): its merit.
+
+    Parameters
+    ----------
+    problem, pen, tangent
+        As in :func:`fold_error`.
+    folds : list of list of int, optional
+        The stances left out together (default :func:`folds_of`; a bootstrap replicate leaves
+        out all copies of one original stance together, or a copy would predict itself).
+    weight : float, optional
+        λ held fixed (one solve per fold); default: the smallest score over the λ grid.
+    """
+    groups = folds if folds is not None else folds_of(problem.layout.stances)
+    if weight is not None:
+        return _fixed_score(problem, pen, groups, weight, tangent)
     free = np.ones(problem.a.shape[1], dtype=bool)
     weights = smoothing.weight_grid(problem.a, pen)
-    folds = np.array([fold_error(problem, pen, free, f, weights=weights, tangent=tangent)
-                      for f in folds_of(problem.layout.stances)])
-    return float(folds.sum(axis=0).min())
+    errors = np.array([fold_error(problem, pen, free, f, weights=weights, tangent=tangent)
+                       for f in groups])
+    return float(errors.sum(axis=0).min())
+
+
+def _fixed_score(problem: Problem, pen: FloatArray, folds: list[list[int]], weight: float,
+                 tangent: FloatArray) -> float:
+    """Return the squared prediction error normal to the path summed over ``folds``, one λ (m²).
+
+    Each fold's normal equations are the full problem's less its held rows'.
+    """
+    a, b = problem.a, problem.b
+    normal, rhs = a.T @ a + weight * (pen.T @ pen), a.T @ b
+    total = 0.0
+    for fold in folds:
+        held = np.sort(np.concatenate([problem.rows_of[s] for s in fold]))
+        a_h, b_h = a[held], b[held]
+        m = normal - a_h.T @ a_h
+        m[np.diag_indices_from(m)] += smoothing.RIDGE * np.trace(m) / m.shape[0]
+        theta = cho_solve(cho_factor(m), rhs - a_h.T @ b_h)
+        resid = b_h - a_h @ theta
+        total += float(np.sum(_normal(resid[:, None], held, tangent) ** 2))
+    return total
+
+
+def _normal(resid: FloatArray, rows: IntArray, tangent: FloatArray) -> FloatArray:
+    """Residual components (k, G) normal to the path, from rows x (< n) then y (m)."""
+    n = tangent.shape[0]
+    x_rows, y_rows = rows < n, rows >= n
+    t = tangent[rows[x_rows]]
+    return np.asarray(resid[x_rows] * t[:, 1:] - resid[y_rows] * t[:, :1])
 
 
 def choose(problem: Problem, pen: FloatArray, free: NDArray[np.bool_],
-           tangent: FloatArray) -> smoothing.Choice:
+           tangent: FloatArray, folds: list[list[int]] | None = None) -> smoothing.Choice:
     """λ minimising the leave-one-stance-out score (needs S ≥ 2 stances).
 
     Parameters
@@ -123,6 +163,8 @@ def choose(problem: Problem, pen: FloatArray, free: NDArray[np.bool_],
         Columns not held at a bound.
     tangent : (n, 2) array
         Unit tangents of the model path at the samples (:func:`fold_error`).
+    folds : list of list of int, optional
+        The stances left out together (default :func:`folds_of`).
 
     Returns
     -------
@@ -132,9 +174,10 @@ def choose(problem: Problem, pen: FloatArray, free: NDArray[np.bool_],
     """
     a, p = problem.a[:, free], pen[:, free]
     weights = smoothing.weight_grid(a, p)
-    folds = np.array([fold_error(problem, pen, free, f, weights=weights, tangent=tangent)
-                      for f in folds_of(problem.layout.stances)])
-    k = one_standard_error(folds)
+    groups = folds if folds is not None else folds_of(problem.layout.stances)
+    errors = np.array([fold_error(problem, pen, free, f, weights=weights, tangent=tangent)
+                       for f in groups])
+    k = one_standard_error(errors)
     mu, z, bb = smoothing.spectrum(a, problem.b, p)
     f = 1.0 / (1.0 + weights[k] * mu)
     rss = max(bb - float(np.sum(z**2 * (2.0 * f - f**2))), 0.0)

@@ -62,13 +62,22 @@ def choose_edges(span_rad: FloatArray, score_of: Callable[[basis.Knots], float],
 
 
 def scorer(gamma_rad: FloatArray, xy_m: tuple[FloatArray, FloatArray], stance: IntArray, *,
-           weights: FloatArray, ridge: float,
-           tangent: FloatArray) -> Callable[[basis.Knots], float]:
-    """Return the score function of :func:`choose_edges` for fixed samples, weights and tangents."""
+           weights: FloatArray, ridge: float, tangent: FloatArray,
+           folds: list[list[int]] | None = None, weight: float | None = None,
+           design_of: Callable[[basis.Knots], tuple[FloatArray, FloatArray]] | None = None,
+           ) -> Callable[[basis.Knots], float]:
+    """Return the score function of :func:`choose_edges` for fixed samples, weights and tangents.
+
+    ``folds`` and ``weight`` are :func:`crossval.score`'s (a bootstrap replicate's: its
+    original stances as folds, the full fit's λ); ``design_of`` gives :func:`basis.design` of
+    the samples for some knots (a cache shared by the replicates).
+    """
 
     def score_of(knots: basis.Knots) -> float:
-        problem = stacked.build(knots, gamma_rad, xy_m, stance, weights=weights, ridge=ridge)
+        design = design_of(knots) if design_of is not None else None
+        problem = stacked.build(knots, gamma_rad, xy_m, stance, weights=weights, ridge=ridge,
+                                design=design)
         pen = stacked.roughness_rows(knots, problem.layout, None, 2)
-        return crossval.score(problem, pen, tangent)
+        return crossval.score(problem, pen, tangent, folds=folds, weight=weight)
 
     return score_of

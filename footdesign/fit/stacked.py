@@ -111,7 +111,8 @@ class Problem:
 
 
 def build(knots: basis.Knots, gamma_rad: FloatArray, xy_m: tuple[FloatArray, FloatArray],
-          stance: IntArray, *, weights: FloatArray, ridge: float) -> Problem:
+          stance: IntArray, *, weights: FloatArray, ridge: float,
+          design: tuple[FloatArray, FloatArray] | None = None) -> Problem:
     """Assemble the weighted joint problem, each stance's offsets profiled out.
 
     Parameters
@@ -128,6 +129,8 @@ def build(knots: basis.Knots, gamma_rad: FloatArray, xy_m: tuple[FloatArray, Flo
         Robust weights w_i in (0, 1].
     ridge : float
         ρ = σ / σ_e, the height-offset prior's weight.
+    design : ((n, m + 3), (n, m + 3)) arrays, optional
+        :func:`basis.design` of ``knots`` at ``gamma_rad``, when already computed.
 
     Returns
     -------
@@ -135,7 +138,7 @@ def build(knots: basis.Knots, gamma_rad: FloatArray, xy_m: tuple[FloatArray, Flo
     """
     n_st = int(stance.max()) + 1
     layout = Layout(knots.index.size, n_st, n_st >= 2)
-    ax, ay = basis.design(knots, gamma_rad)
+    ax, ay = design if design is not None else basis.design(knots, gamma_rad)
     root = np.sqrt(weights)
     a_raw = np.vstack([ax[:, :layout.foot], ay[:, :layout.foot]]) * np.concatenate(
         [root, root])[:, None]

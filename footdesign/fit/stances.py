@@ -68,7 +68,8 @@ def fit_foot_stances(stances: Sequence[Any], params: FitParams | None = None, *,
     Warns
     -----
     FitWarning
-        Stances left out; foot angles that did not settle in ``max_iterations``.
+        Stances left out; foot angles that did not settle in ``max_iterations``; a heel or toe
+        end the data cannot place (bootstrap SD above ``PlausibilityParams.end_sd_max_m``).
     """
     params = replace(params or FitParams(), **overrides)
     data, left_out = joint.read_stances(stances, params)
@@ -85,8 +86,19 @@ def fit_foot_stances(stances: Sequence[Any], params: FitParams | None = None, *,
     fit = _result(data, state, params, tuple(left_out), uncertainty)
     assert fit.report is not None and fit.gamma_rad is not None
     evidence = FitEvidence(gamma_rad=fit.gamma_rad, rmse_m=fit.report.rmse_m,
-                           free_noise_m=fit.report.free_noise_m or math.nan, side_gap_z=gap)
-    return replace(fit, plausibility=assess(fit.profile, evidence, plausibility))
+                           free_noise_m=fit.report.free_noise_m or math.nan, side_gap_z=gap,
+                           heel_sd_m=_or_nan(uncertainty.heel_sd_m),
+                           toe_sd_m=_or_nan(uncertainty.toe_sd_m))
+    verdict = assess(fit.profile, evidence, plausibility)
+    for line in verdict.warnings:
+        if " end uncertain: " in line:  # said now: a plausible foot's summary shows no warnings
+            warnings.warn(f"foot fit: {line}", FitWarning, stacklevel=2)
+    return replace(fit, plausibility=verdict)
+
+
+def _or_nan(value: float | None) -> float:
+    """NaN for a missing SD."""
+    return math.nan if value is None else float(value)
 
 
 def _result(data: joint.StanceData, state: joint.JointState, params: FitParams,

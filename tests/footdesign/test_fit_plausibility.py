@@ -111,3 +111,22 @@ def test_a_fit_much_worse_than_its_noise_is_flagged():
     assert not verdict.plausible
     assert "5.0 times the noise" in verdict.warnings[0]
     assert math.isnan(FitEvidence(gamma_rad=STANCE, rmse_m=0.0, free_noise_m=0.0).side_gap_z)
+
+
+def test_an_end_the_data_cannot_place_is_stated_but_not_implausible():
+    # Issue 9: "a clear statement that the data cannot give one". The threshold is the
+    # issue's 4 mm for the ends (PlausibilityParams.end_sd_max_m): an SD above it names the end.
+    loose = FitEvidence(gamma_rad=STANCE, rmse_m=1e-3, free_noise_m=1e-3, heel_sd_m=0.0035,
+                        toe_sd_m=0.021)
+    verdict = assess(TRUTH, loose)
+    assert verdict.plausible  # a statement about the data, not the foot
+    assert verdict.warnings == ("toe end uncertain: ±21 mm (1 SD over the stance bootstrap, "
+                                "more than 4 mm): the keypoints cannot place it",)
+    both = assess(TRUTH, replace(loose, heel_sd_m=0.0041), PlausibilityParams())
+    assert [w.split(" end uncertain")[0] for w in both.warnings] == ["heel", "toe"]
+    tight = assess(TRUTH, loose, PlausibilityParams(end_sd_max_m=0.03))
+    assert tight.warnings == ()  # and no bootstrap (NaN SDs) says nothing either
+    assert assess(TRUTH, FitEvidence(gamma_rad=STANCE, rmse_m=1e-3,
+                                     free_noise_m=1e-3)).warnings == ()
+    with pytest.raises(ValueError, match="end_sd_max_m"):
+        PlausibilityParams(end_sd_max_m=0.0)

@@ -12,16 +12,19 @@ ends (a family of circular arcs with free breaks was tried on these round trips 
 generator's cases, and was worse: ARCHITECTURE §footdesign.fit). At 1.5 mm noise the ends are
 what the data barely hold: a 5 cm toe rocker and a pivot differ by ≈ ρ Δγ²/2 in the ankle's
 path, well under the noise, while their contact points differ by ρ Δγ, centimetres. The
-issue's 4 mm and 2° are then not met (strict xfails with the measured numbers).
+issue's 4 mm and 2° are then not met (strict xfails with the measured numbers), and the fit
+says so: the stance bootstrap, its heel and toe edges chosen again in each replicate, gives
+the ends' SDs, and an end whose SD exceeds 4 mm is named in the plausibility warnings.
 """
 
 import math
+import warnings
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
-from footdesign import fit_foot_stances
+from footdesign import FitWarning, fit_foot_stances
 from footdesign.fit.synthetic import rocker_foot, stance_set
 from keypoints.synthetic.compare import compare_foot
 
@@ -73,3 +76,55 @@ def test_ends_within_4_mm_at_1_5_mm_noise(noisy, seed):
 def test_roll_range_within_2_deg_at_1_5_mm_noise(noisy, seed):
     c = noisy[seed]
     assert max(abs(c.roll_start_error_rad), abs(c.roll_end_error_rad)) < math.radians(2.0)
+
+
+def uncertain_ends(fit):
+    return {w.split(" end uncertain")[0] for w in fit.plausibility.warnings
+            if " end uncertain: " in w}
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_clean_round_trips_state_no_uncertain_end(seed):
+    # Noise-free: the bootstrap's end SDs measured 0.0-0.1 mm; the warning stays quiet.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", FitWarning)
+        fit = fit_foot_stances(stance_set(TRUTH, noise_m=0.0, seed=seed, leg_noise_deg=0.0,
+                                          leg_offset_deg=0.0))
+    assert fit.uncertainty.heel_sd_m < 0.5e-3 and fit.uncertainty.toe_sd_m < 0.5e-3
+    assert uncertain_ends(fit) == set()
+
+
+@pytest.fixture(scope="module")
+def noisy_bootstrapped():
+    """The noisy round trips with their 30-replicate bootstrap, and their comparison."""
+    out = {}
+    for seed in range(3):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", FitWarning)
+            fit = fit_foot_stances(stance_set(TRUTH, noise_m=0.0015, seed=seed))
+        truth = SimpleNamespace(foot=TRUTH, theta_range_rad=tuple(np.radians((-20.0, 30.0))))
+        out[seed] = fit, compare_foot(fit.profile, truth)
+    return out
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_heel_end_off_by_more_than_4_mm_is_stated(noisy_bootstrapped, seed):
+    # Measured: heel 4.4, 8.9, 9.0 mm off; its bootstrap SD 8.0, 11.5, 17.2 mm (1.3-1.9 times
+    # the error; with the edges held it was 1.7, 3.4, 9.6 mm). Asserted: the heel is named,
+    # and its SD is not below half its error (one SD covers a normal error 68 % of the time;
+    # half an SD of margin for 30 replicates and 3 seeds).
+    fit, c = noisy_bootstrapped[seed]
+    assert c.heel_error_m > 4e-3 and "heel" in uncertain_ends(fit)
+    assert fit.uncertainty.heel_sd_m > 0.5 * c.heel_error_m
+
+
+TOE_UNSTATED = pytest.mark.xfail(strict=True, reason="the toe's SD misses the fit's bias to a "
+                                 "toe pivot: toe 6.1, 4.3 mm off with SD 1.7, 2.3 mm (seeds 0, 1)")
+
+
+@pytest.mark.parametrize("seed", [pytest.param(0, marks=TOE_UNSTATED),
+                                  pytest.param(1, marks=TOE_UNSTATED), 2])
+def test_a_toe_end_off_by_more_than_4_mm_is_stated(noisy_bootstrapped, seed):
+    # seed 2: toe 7.1 mm off, SD 20.6 mm, named
+    fit, c = noisy_bootstrapped[seed]
+    assert c.toe_error_m <= 4e-3 or "toe" in uncertain_ends(fit)

@@ -131,3 +131,20 @@ ROLL_MISSED = {"human_foot": "start +2.0°, end -5.4°", "noise_2": "start +5.0�
 def test_issue_target_roll_range_within_2_deg(runs, name):
     c = runs[name][2]
     assert max(abs(c.roll_start_error_rad), abs(c.roll_end_error_rad)) < np.radians(2.0)
+
+
+# Where the ends are missed, the fit says so (issue 9: "or a clear statement that the data
+# cannot give one"): an end whose stance-bootstrap SD (edges chosen again in each replicate)
+# exceeds 4 mm is named in fit.json's warnings, and stances whose left and right feet disagree
+# are named by the L/R check. Measured (seed 0), error / SD: heel 15.9 / 4.4, 0.5 / 4.3,
+# 15.4 / 13.9 mm; toe 2.8 / 2.2, 21.0 / 6.6, 15.3 / 21.3 mm (human_foot / noise_2 /
+# everything); human_foot's L/R feet differ by 3.6 SD. Asserted: every end more than 10 mm off
+# is named, or the L/R check flags the input (an upstream bias the bootstrap cannot see).
+@pytest.mark.parametrize("name", HUMAN_CASES)
+def test_an_end_far_off_is_stated(runs, name):
+    fit, _, c = runs[name]
+    lines = fit.fit_json()["warnings"]
+    named = {w.split(" end uncertain")[0] for w in lines if " end uncertain: " in w}
+    sides = any(w.startswith("left and right feet differ") for w in lines)
+    for end, error in (("heel", c.heel_error_m), ("toe", c.toe_error_m)):
+        assert error <= 0.010 or end in named or sides, (end, error, lines)
