@@ -8,9 +8,10 @@ foot angles the stances touched (truth.json ``theta_range_rad``).
 Measured (seed 0): profile shape (RMS of the height error less its mean) 0.3-1.3 mm, the mean
 1-3 mm (the trajectory stage's stance heights sit that far off the truth: upstream of the fit;
 on human_foot its left stances are 6 mm low, its right ones 1 mm, which the L/R check flags);
-heel and toe points 10-38 mm off (issue 9's 4 mm is NOT met; the bootstrap's heel SD, 10-30 mm,
-says so: noise-free the same fit follows the jump from the 3 cm heel arc to the 0.6 m sole
-exactly, tests/footdesign/test_fit_targets.py, so it is the noise, not the smooth ρ).
+heel and toe points 0.5-21 mm off (issue 9's 4 mm is NOT met; noise-free the same fit follows
+the jump from the 3 cm heel arc to the 0.6 m sole exactly, tests/footdesign/test_fit_targets.py;
+fitted to the true ankle paths human_foot's ends are 1.4 / 3.0 mm off, so most of it is the
+trajectory stage's stance heights). The fit names the ends it cannot place (the last test).
 The tolerances below are those measurements with a margin for the noise of one seed (a
 profile SD of 1-2 mm per the bootstrap); what is asserted is what the fit achieves today.
 """
