@@ -125,17 +125,19 @@ def _fixed_score(problem: Problem, pen: FloatArray, folds: list[list[int]], weig
                  tangent: FloatArray) -> float:
     """Return the squared prediction error normal to the path summed over ``folds``, one λ (m²).
 
-    Each fold's normal equations are the full problem's less its held rows'.
+    Each fold's normal equations are the full problem's less its held rows', with the ridge of
+    :func:`smoothing.factor` (on the data part: a stance left out may leave a direction that
+    only the ridge fixes, as in :func:`fold_error`).
     """
     a, b = problem.a, problem.b
-    normal, rhs = a.T @ a + weight * (pen.T @ pen), a.T @ b
+    gram, rough, rhs = a.T @ a, weight * (pen.T @ pen), a.T @ b
     total = 0.0
     for fold in folds:
         held = np.sort(np.concatenate([problem.rows_of[s] for s in fold]))
         a_h, b_h = a[held], b[held]
-        m = normal - a_h.T @ a_h
+        m = gram - a_h.T @ a_h
         m[np.diag_indices_from(m)] += smoothing.RIDGE * np.trace(m) / m.shape[0]
-        theta = cho_solve(cho_factor(m), rhs - a_h.T @ b_h)
+        theta = cho_solve(cho_factor(m + rough), rhs - a_h.T @ b_h)
         resid = b_h - a_h @ theta
         total += float(np.sum(_normal(resid[:, None], held, tangent) ** 2))
     return total

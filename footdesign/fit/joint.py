@@ -377,9 +377,12 @@ def rechoose_edges(state: JointState, data: StanceData, params: FitParams,
     Where the sole ends is the least certain part of the foot (:mod:`footdesign.fit.pivots`):
     a bootstrap that keeps the full fit's edges reports the spread of the foot given them,
     a fraction of the ends' error. The edges are scored by cross-validation over the original
-    stances (every copy of one stance left out together: a copy left in would predict its
-    twin, and no pivot would ever be chosen) at the full fit's λ, then λ by the same folds
-    (:func:`crossval.choose`). The candidates span ``span_rad`` (default: the resample's own
+    stances (every copy of one stance left out together: a copy left in would help predict
+    its twin) at the full fit's λ, then λ by the same folds (:func:`crossval.choose`). At one
+    λ the score is one Cholesky solve per fold; scoring each candidate at its best λ, as the
+    full fit does, named every end off by more than 4 mm on the round trips (toe SD 7.0 /
+    4.8 / 16.0 mm for errors 6.1 / 4.3 / 7.1 mm) but took 2.2 times as long (2.7 s for five
+    stances), past issue 9's 2 s. The candidates span ``span_rad`` (default: the resample's own
     supported range). Nothing changes with fewer than two distinct stances.
     """
     groups = [[k for k, s in enumerate(pick) if s == orig] for orig in sorted(set(pick))]
