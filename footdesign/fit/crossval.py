@@ -61,9 +61,9 @@ def fold_error(problem: Problem, pen: FloatArray, free: NDArray[np.bool_], fold:
     b = problem.b
     a_t, b_t = problem.a[~held][:, cols], b[~held]
     r, mu, v = smoothing.factor(a_t, pen[:, cols])
-    z = v.T @ solve_triangular(r, a_t.T @ b_t, trans="T")
+    z = v.T @ solve_triangular(r, a_t.T @ b_t, trans="T", check_finite=False)
     shrink = 1.0 / (1.0 + weights[None, :] * mu[:, None])
-    theta = solve_triangular(r, v @ (z[:, None] * shrink))
+    theta = solve_triangular(r, v @ (z[:, None] * shrink), check_finite=False)
     # the held stances' rows are profiled (:class:`stacked.Problem`): their own offsets are
     # refitted in the residual already
     resid = b[held][:, None] - problem.a[held][:, cols] @ theta

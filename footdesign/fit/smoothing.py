@@ -68,9 +68,10 @@ def factor(a: FloatArray, pen: FloatArray) -> tuple[FloatArray, FloatArray, Floa
     m = a.T @ a
     m[np.diag_indices_from(m)] += RIDGE * np.trace(m) / m.shape[0]
     p = pen.T @ pen
-    r = np.triu(cho_factor(m, lower=False)[0])
-    w = solve_triangular(r, solve_triangular(r, p, trans="T").T, trans="T")
-    mu, v = eigh(0.5 * (w + w.T))
+    r = np.triu(cho_factor(m, lower=False, check_finite=False)[0])
+    w = solve_triangular(r, solve_triangular(r, p, trans="T", check_finite=False).T,
+                         trans="T", check_finite=False)
+    mu, v = eigh(0.5 * (w + w.T), check_finite=False)
     return r, np.maximum(mu, 0.0), v
 
 

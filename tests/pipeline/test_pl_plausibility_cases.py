@@ -139,7 +139,7 @@ def test_issue_target_roll_range_within_2_deg(runs, name):
 # exceeds 4 mm is named in fit.json's warnings, and stances whose left and right feet disagree
 # are named by the L/R check. Measured (seed 0), error / SD: heel 15.9 / 4.4, 0.5 / 4.3,
 # 15.4 / 13.9 mm; toe 2.8 / 2.2, 21.0 / 6.6, 15.3 / 21.3 mm (human_foot / noise_2 /
-# everything); human_foot's L/R feet differ by 3.6 SD. Asserted: every end more than 10 mm off
+# everything); human_foot's L/R feet differ by 7.2 SD. Asserted: every end more than 10 mm off
 # is named, or the L/R check flags the input (an upstream bias the bootstrap cannot see).
 @pytest.mark.parametrize("name", HUMAN_CASES)
 def test_an_end_far_off_is_stated(runs, name):
