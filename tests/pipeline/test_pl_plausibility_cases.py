@@ -8,9 +8,10 @@ foot angles the stances touched (truth.json ``theta_range_rad``).
 Measured (seed 0): profile shape (RMS of the height error less its mean) 0.3-1.3 mm, the mean
 1-3 mm (the trajectory stage's stance heights sit that far off the truth: upstream of the fit;
 on human_foot its left stances are 6 mm low, its right ones 1 mm, which the L/R check flags);
-heel and toe points 10-38 mm off (issue 9's 4 mm is NOT met; the bootstrap's heel SD, 10-30 mm,
-says so: noise-free the same fit follows the jump from the 3 cm heel arc to the 0.6 m sole
-exactly, tests/footdesign/test_fit_targets.py, so it is the noise, not the smooth ρ).
+heel and toe points 0.5-21 mm off (issue 9's 4 mm is NOT met; noise-free the same fit follows
+the jump from the 3 cm heel arc to the 0.6 m sole exactly, tests/footdesign/test_fit_targets.py;
+fitted to the true ankle paths human_foot's ends are 1.4 / 3.0 mm off, so most of it is the
+trajectory stage's stance heights). The fit names the ends it cannot place (the last test).
 The tolerances below are those measurements with a margin for the noise of one seed (a
 profile SD of 1-2 mm per the bootstrap); what is asserted is what the fit achieves today.
 """
@@ -131,3 +132,20 @@ ROLL_MISSED = {"human_foot": "start +2.0°, end -5.4°", "noise_2": "start +5.0�
 def test_issue_target_roll_range_within_2_deg(runs, name):
     c = runs[name][2]
     assert max(abs(c.roll_start_error_rad), abs(c.roll_end_error_rad)) < np.radians(2.0)
+
+
+# Where the ends are missed, the fit says so (issue 9: "or a clear statement that the data
+# cannot give one"): an end whose stance-bootstrap SD (edges chosen again in each replicate)
+# exceeds 4 mm is named in fit.json's warnings, and stances whose left and right feet disagree
+# are named by the L/R check. Measured (seed 0), error / SD: heel 15.9 / 4.4, 0.5 / 4.3,
+# 15.4 / 13.9 mm; toe 2.8 / 2.2, 21.0 / 6.6, 15.3 / 21.3 mm (human_foot / noise_2 /
+# everything); human_foot's L/R feet differ by 7.2 SD. Asserted: every end more than 10 mm off
+# is named, or the L/R check flags the input (an upstream bias the bootstrap cannot see).
+@pytest.mark.parametrize("name", HUMAN_CASES)
+def test_an_end_far_off_is_stated(runs, name):
+    fit, _, c = runs[name]
+    lines = fit.fit_json()["warnings"]
+    named = {w.split(" end uncertain")[0] for w in lines if " end uncertain: " in w}
+    sides = any(w.startswith("left and right feet differ") for w in lines)
+    for end, error in (("heel", c.heel_error_m), ("toe", c.toe_error_m)):
+        assert error <= 0.010 or end in named or sides, (end, error, lines)
