@@ -28,15 +28,41 @@ def median3(values: np.ndarray) -> np.ndarray:
     values : ndarray, shape (n, ...)
         NaN where unseen; each trailing column is treated apart.
     """
+    return running_median(values, 1)
+
+
+def running_median(values: np.ndarray, half: int) -> np.ndarray:
+    """Return a (2·half + 1)-sample running median along axis 0 within each fully seen segment.
+
+    Samples closer than ``half`` to a segment's end keep their values.
+
+    Parameters
+    ----------
+    values : ndarray, shape (n, ...)
+        NaN where unseen; each trailing column is treated apart.
+    half : int
+        Half-width in samples, ≥ 1.
+    """
+    width = 2 * half + 1
     flat = values.reshape(len(values), -1).astype(float)
     out = flat.copy()
     for j in range(flat.shape[1]):
         seen = np.isfinite(flat[:, j])
         edges = np.diff(np.concatenate([[0], seen.astype(np.int8), [0]]))
         for a, b in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1), strict=True):
-            if b - a >= 3:
-                out[a + 1:b - 1, j] = medfilt(flat[a:b, j], 3)[1:-1]
+            if b - a >= width:
+                out[a + half:b - half, j] = medfilt(flat[a:b, j], width)[half:-half]
     return out.reshape(values.shape)
+
+
+def median_half_width(rate_hz: float) -> int:
+    """Return the half-width (samples) of a running median over ±1/30 s: 1 at 30 fps, 2 at 60.
+
+    A fixed duration, not a fixed sample count: at 60 fps a 3-sample median spans half the
+    time, keeps twice the noisy samples around an event, and the first one that passes a
+    threshold comes earlier (heel strikes 3 frames early at 3 px noise).
+    """
+    return max(int(round(rate_hz / 30.0)), 1)
 
 
 def white_speed_noise_m_s(state: FootState) -> float:

@@ -25,7 +25,8 @@ from keypoints.reading.layouts import get_layout
 from keypoints.tracking.tracks import KeypointTracks
 from keypoints.trajectory.events import (
     ground_speed_noise_m_s,
-    median3,
+    median_half_width,
+    running_median,
     white_speed_noise_m_s,
 )
 from keypoints.trajectory.footfalls import (
@@ -146,8 +147,9 @@ def _state(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale, rate_hz
         s = scale.px_per_m_by_leg[leg]
         contacts.append(ground.to_ground(legs[leg].contacts, leg) / s)
         xs.append(ground.to_ground(legs[leg].ankle, leg)[:, 0] / s)
-    return FootState(contact_xy_m=median3(np.stack(contacts, axis=1)),
-                     ankle_x_m=median3(np.column_stack(xs)), rate_hz=rate_hz)
+    half = median_half_width(rate_hz)
+    return FootState(contact_xy_m=running_median(np.stack(contacts, axis=1), half),
+                     ankle_x_m=running_median(np.column_stack(xs), half), rate_hz=rate_hz)
 
 
 def _footfalls(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale, rate_hz: float,
