@@ -205,14 +205,6 @@ class TrajectoryParams(_FromDict):
         is dropped (`keypoints.trajectory.rigid_consistency`) ...
     nonrigid_floor_m : float
         ... and by more than this distance.
-    stance_ground : bool
-        Measure the stance heights from a ground line fitted through every sample of the
-        forward footfalls' heel and big toe (not the small toe: it lies lateral of the leg, so
-        a camera above the floor sees it off the leg's floor by perspective), moved to the
-        median lowest of them, instead of the footfalls' line (heel in the first and toes in
-        the last fifth). Off by default: better on average over seeds (issue 9: mean height
-        RMS 3.54 → 3.05 mm over 8 cases × 4 seeds) but worse on some single sequences
-        (``everything`` seed 0: 2.44 → 3.33 mm).
     """
 
     robot_leg_length_m: float = 0.98
@@ -232,7 +224,6 @@ class TrajectoryParams(_FromDict):
     footfall_ground_sigmas: float = 3.0
     nonrigid_sigmas: float = 4.0
     nonrigid_floor_m: float = 0.01
-    stance_ground: bool = False
 
     def __post_init__(self) -> None:
         _positive(self, "robot_leg_length_m", "subject_leg_length_m", "px_per_m",

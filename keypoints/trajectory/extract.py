@@ -95,50 +95,6 @@ def _bearing_points(legs: dict[str, LegPoints], falls: list[Footfall]) -> dict[s
     return {leg: np.concatenate(c) if c else np.zeros((0, 2)) for leg, c in chunks.items()}
 
 
-def _in_plane(legs: dict[str, LegPoints]) -> list[int]:
-    """Return the contact columns on the leg's sagittal plane (heel, big toe; or the ankle).
-
-    The small toe lies ~4 cm lateral of the heel–big-toe line: seen from a camera above the
-    floor it sits higher (far foot) or lower (near foot) in the image than the floor under the
-    leg, by about its lateral offset × the camera height / the distance (6 mm at 0.9 m, 6 m).
-    """
-    names = legs["L"].contact_names
-    return [j for j, part in enumerate(names) if part != "SmallToe"] or [0]
-
-
-def _lowest(raw: np.ndarray) -> np.ndarray:
-    """Return, per sample, the lowest (image-up Y) of the given points (m, P, 2) → (m, 2)."""
-    with np.errstate(invalid="ignore"):
-        y = np.where(np.isfinite(raw[..., 1]), raw[..., 1], np.inf)
-    return np.asarray(raw[np.arange(len(raw)), np.argmin(y, axis=1)])
-
-
-def _stance_ground(legs: dict[str, LegPoints], falls: list[Footfall], per_leg: bool
-                   ) -> GroundLine:
-    """Fit the ground through every footfall's in-plane contact keypoints, every sample.
-
-    The two legs stand on one floor, seen at two depths: their lines differ by perspective
-    only, and each leg's offset is what every stance height is measured from. It is fitted
-    through all the heel and big-toe samples of the leg's footfalls (the same points at the
-    same phases on both feet, so the same height above the floor in the world: ~5× the
-    samples of the heel's first and the toes' last fifth, whose per-leg offsets scattered by
-    ±1–2 mm), then both offsets are moved by one amount to the median of the lowest in-plane
-    point per sample: the line lies on the contact keypoints, as before.
-    """
-    cols = _in_plane(legs)
-    every: dict[str, list[np.ndarray]] = {leg: [] for leg in SIDES}
-    low: dict[str, list[np.ndarray]] = {leg: [] for leg in SIDES}
-    for f in falls:
-        raw = _assigned(legs, f, "contacts_raw")[:, cols]
-        every[f.leg].append(raw.reshape(-1, 2))
-        low[f.leg].append(_lowest(raw))
-    ground = fit_ground({leg: np.concatenate(c) for leg, c in every.items() if c}, per_leg)
-    rel = np.concatenate([ground.to_ground(np.concatenate(c), leg)[:, 1]
-                          for leg, c in low.items() if c])
-    shift = float(nanmedian(rel)) / np.cos(ground.slope_rad)
-    return replace(ground, offset_px={k: v + shift for k, v in ground.offset_px.items()})
-
-
 def _state(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale, rate_hz: float
            ) -> FootState:
     """Both labelled feet's contact points and ankle x in metres (3-sample median)."""
@@ -262,8 +218,6 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
     walking = np.zeros(len(pelvis), dtype=bool)
     for f, _ in used:
         walking[f.start:f.stop] = True
-    if params.stance_ground:
-        ground = _stance_ground(legs, [f for f, _ in used], params.scale_per_leg)
     ground = with_vertical(ground, pelvis[walking])
     stances, events = build_stances(legs, used, pelvis=pelvis, ground=ground, tracks=tracks,
                                     params=params)

@@ -117,12 +117,14 @@ def mean_shape(points: np.ndarray, weights: np.ndarray, ankle_m: np.ndarray,
 
 
 def level_gauge(shape: np.ndarray, names: tuple[str, ...]) -> float | None:
-    """Angle δ that turns the shape's heel → toes line horizontal (None without both).
+    """Angle δ that turns the shape's heel → big toe line horizontal (None without both).
 
     With ``R(δ)`` applied to the shape and δ subtracted from γ, the foot angle is 0 when the
-    heel and toe keypoints are level.
+    heel and big-toe keypoints are level (the small toe when the big toe is missing). The
+    small toe lies ~4 cm lateral of the leg: a camera above the floor sees it raised on the far
+    foot and lowered on the near one, which would tilt the two feet's gauges apart.
     """
-    toes = [names.index(n) for n in TOES if n in names]
+    toes = [names.index(n) for n in TOES if n in names][:1]
     if HEEL not in names or not toes:
         return None
     vec = shape[toes].mean(axis=0) - shape[names.index(HEEL)]

@@ -20,6 +20,7 @@ from keypoints.tracking.tracks import KeypointTracks
 from keypoints.trajectory.events import median3, zeni_check
 from keypoints.trajectory.footfalls import SIDES, Footfall
 from keypoints.trajectory.ground import GroundLine
+from keypoints.trajectory.leg_floors import leg_floor_step_m
 from keypoints.trajectory.legs import PART_KEYS, LegPoints
 from keypoints.trajectory.local_ground import footfall_ground_m, lowered
 from keypoints.trajectory.reidentify import reidentify
@@ -179,6 +180,9 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
     brings the stance heights from 2.9 to 2.1 mm RMS on the base case, 4.5 to 2.4 on
     ``everything``), and a stance fused without rolling is lowered by it. A line above the
     keypoints' ground line is no sole (the keypoints cannot lie below it) and does not count.
+    When both legs roll, each leg's floor is that mean ± half the step between the legs'
+    floors that their fused ankles show at equal foot angles (`_leg_floors_m`;
+    ``leg_floor_m``): the legs' ground lines are not exactly one floor.
 
     Parameters
     ----------
@@ -201,23 +205,45 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
         fused.update(zip(group, _fuse([prepared[i] for i in group]), strict=True))
     stances: list[Stance] = []
     events: list[dict[str, Any]] = []
-    lines = {leg: _rolling_line_m([f for i, f in fused.items() if prepared[i].fall.leg == leg])
-             for leg in SIDES}
+    by_leg = {leg: [f for i, f in fused.items() if prepared[i].fall.leg == leg] for leg in SIDES}
+    lines = {leg: _rolling_line_m(v) for leg, v in by_leg.items()}
     sole = float(np.mean([v for v in lines.values() if v < 0] or [0.0]))  # NaN: never rolled
+    floors = _leg_floors_m(lines, by_leg)
     for i, p in enumerate(prepared):
         f = fused[i]
         if f is None:
             continue
         ankle = f.ankle_xy_m
+        floor = floors[p.fall.leg] if floors is not None else sole
         lift = params.ankle_height_m if not legs["L"].has_feet else \
-            (lines[p.fall.leg] - sole if f.method == _ROLLING else -sole)
+            (lines[p.fall.leg] - floor if f.method == _ROLLING else -sole)
         stances.append(Stance(index=len(stances), leg=p.fall.leg, t_s=p.stance.t_s,
                               x_m=ankle[:, 0] - ankle[0, 0], y_m=ankle[:, 1] + lift,
                               leg_angle_rad=f.leg_angle_rad))
         zeni = _zeni(legs, p.fall, pelvis, ground, px_per_m=p.px_per_m, direction=p.direction)
         row = _event_row(p, f, len(stances) - 1, zeni, tracks)
-        events.append({**row, "rolling_line_m": f.ground_m, "sole_offset_m": sole})
+        events.append({**row, "rolling_line_m": f.ground_m, "sole_offset_m": sole,
+                       "leg_floor_m": floor if f.method == _ROLLING else sole})
     return tuple(stances), events
+
+
+def _leg_floors_m(lines: dict[str, float], by_leg: dict[str, list[FusedStance | None]]
+                  ) -> dict[str, float] | None:
+    """Return each leg's floor (m, in its ground frame), or None to keep the shared sole.
+
+    Their mean is the legs' mean rolling line (the sole), their difference the step between
+    the legs' floors that their fused ankles show at equal foot angles
+    (`keypoints.trajectory.leg_floors`): each leg's ground line, through ~20 raw contact
+    keypoints, is off by ±1–2 mm, and its own rolling line by ±3 mm. None unless both legs
+    rolled on a line below their ground line (a line above it is no sole).
+    """
+    if not all(lines[leg] < 0 for leg in SIDES):
+        return None
+    step = leg_floor_step_m(by_leg["L"], by_leg["R"])
+    if step is None:
+        return None
+    mean = float(np.mean([lines[leg] for leg in SIDES]))
+    return {"L": mean + step / 2, "R": mean - step / 2}
 
 
 def _rolling_line_m(fused: list[FusedStance | None]) -> float:

@@ -1,0 +1,86 @@
+"""How far apart the two legs' floors lie in their ground frames, from their fused ankles.
+
+Both feet stand on one floor. Each leg's heights are measured from its own ground line (the
+legs are at two depths, so a camera above the floor sees their floors at two image heights),
+fitted through ~20 raw contact keypoints a leg: its offset is off by ±1–2 mm, and the small
+toe, ~4 cm lateral of the leg, is seen off the leg's floor by perspective (±6 mm for a camera
+0.9 m up and 6 m away: the near foot's below, the far foot's above). The legs' rolling lines
+(`keypoints.trajectory.rigid_foot`) find each floor, but from the ankle's advance per radian
+rolled, which scatters by ±3 mm a leg; their mean is kept as the sole.
+
+The fused ankle height is a function of the foot angle, h(γ) above the floor, the same for
+both feet (one foot shape, mirrored; the same assumption as one sole offset for both legs),
+and fused from every foot keypoint of every stance (~1 mm noise). At the same foot angle the
+two legs' fused ankles therefore differ by the step between their floors in their frames:
+its median over the foot angles both legs rolled through is that step.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from keypoints.trajectory.rigid_foot import FusedStance
+
+_BIN_RAD = 0.05  # foot-angle bins of the ankle-height curve: h changes < 5 mm across one
+_MIN_OVERLAP_RAD = 0.3  # the legs' common foot-angle range needed (a stance rolls ~1 rad)
+_MIN_PER_BIN = 3
+_ROLLING = "rigid_rolling"
+
+
+def ankle_curve(fused: Sequence[FusedStance | None]) -> tuple[np.ndarray, np.ndarray]:
+    """Return a leg's ankle height against foot angle: bin centroids (γ, y), sorted by γ.
+
+    Parameters
+    ----------
+    fused : sequence of FusedStance or None
+        One leg's fused stances; only ``rigid_rolling`` ones count. Heights in the given
+        ground frame (the rolling line's ``ground_m`` added back).
+
+    Returns
+    -------
+    gamma_rad, y_m : ndarray, shape (B,)
+        Mean foot angle and mean ankle height of each 0.05 rad bin with ≥ 3 samples.
+    """
+    rolled = [f for f in fused if f is not None and f.method == _ROLLING]
+    if not rolled:
+        return np.zeros(0), np.zeros(0)
+    gamma = np.concatenate([f.foot_angle_rad for f in rolled])
+    y = np.concatenate([f.ankle_xy_m[:, 1] + f.ground_m for f in rolled])
+    good = np.isfinite(gamma) & np.isfinite(y)
+    gamma, y = gamma[good], y[good]
+    index = np.floor(gamma / _BIN_RAD).astype(int)
+    bins = [b for b in np.unique(index) if np.count_nonzero(index == b) >= _MIN_PER_BIN]
+    g = np.array([gamma[index == b].mean() for b in bins])
+    h = np.array([y[index == b].mean() for b in bins])
+    return g, h
+
+
+def leg_floor_step_m(left: Sequence[FusedStance | None], right: Sequence[FusedStance | None]
+                     ) -> float | None:
+    """Return floor_L − floor_R (m), each in its leg's ground frame; None if not measurable.
+
+    The median, over the left leg's ankle-curve bins within the foot angles both legs rolled
+    through, of the left curve minus the right one interpolated there (`ankle_curve`).
+
+    Parameters
+    ----------
+    left, right : sequence of FusedStance or None
+        Each leg's fused stances.
+
+    Returns
+    -------
+    float or None
+        None when either leg has no rolling stance or their common range of foot angles is
+        under 0.3 rad.
+    """
+    gl, yl = ankle_curve(left)
+    gr, yr = ankle_curve(right)
+    if gl.size < 2 or gr.size < 2:
+        return None
+    lo, hi = max(gl[0], gr[0]), min(gl[-1], gr[-1])
+    inside = (gl >= lo) & (gl <= hi)
+    if hi - lo < _MIN_OVERLAP_RAD or not inside.any():
+        return None
+    return float(np.median(yl[inside] - np.interp(gl[inside], gr, yr)))
