@@ -63,6 +63,7 @@ _CHANGES: dict[str, dict[str, Any]] = {
     "fps_60": {"fps": 60.0},
     "right_to_left": {"direction": -1},
     "swaps": {"swap_rate": 0.3, "lower_swaps": 0.5, "swaps_at_crossing": True},
+    "sticky_feet": {"motion": Motion.human(), "stick_m": 0.2, **_mediapipe(1.5)},
     "dropouts": {"dropout": 0.03, "frame_dropout": 0.02},
     "bystander": {"bystander": True},
     "knee_flexion": {"motion": Motion.human()},

@@ -13,6 +13,7 @@ from keypoints.synthetic.camera import CameraSpec
 from keypoints.synthetic.corruption import Jitter, apply_swaps, corrupt, swap_mask
 from keypoints.synthetic.gait import Gait, GaitSpec, Motion
 from keypoints.synthetic.rolling import circle_profile
+from keypoints.synthetic.sticking import stick_to_swing
 from keypoints.synthetic.truth import StanceTruth, Truth
 from keypoints.synthetic.warp import Warp, turn_angle_rad
 
@@ -58,6 +59,10 @@ class SequenceSpec:
         Fraction of those runs that swap only the feet (ankle, heel, toes).
     swaps_at_crossing : bool
         Start swap runs only where the legs cross (mid-swing), as side views do.
+    stick_m : float
+        At each crossing of the ankles, the stance foot's labels (ankle, heel, toes) sit on the
+        passing swing foot while the ankles are this close along the walk, then glide back over
+        3 frames (`keypoints.synthetic.sticking`, as MediaPipe on the shared real clip); 0: never.
     bystander : bool
         Add a person standing near the path.
     clip_to_image : bool
@@ -91,6 +96,7 @@ class SequenceSpec:
     swap_rate: float = 0.03
     lower_swaps: float = 0.0
     swaps_at_crossing: bool = False
+    stick_m: float = 0.0
     bystander: bool = True
     clip_to_image: bool = False
     treadmill_m_s: float = 0.0
@@ -265,7 +271,8 @@ def _people(spec: SequenceSpec, world: dict[str, np.ndarray], t: np.ndarray,
     """Return the people per frame as a pose estimator gives them, the clean walker, swaps."""
     cam, names = spec.camera, get_layout(spec.layout).names
     clean = cam.project(np.stack([world[name] for name in names], axis=1))
-    walker, swapped = _swapped(spec, world, clean, names, rng)
+    stuck, _ = stick_to_swing(clean, names, world, spec.stick_m)
+    walker, swapped = _swapped(spec, world, stuck, names, rng)
     jitter = Jitter(sd_px=spec.noise_px, foot_factor=spec.foot_noise_factor,
                     tail_dof=spec.noise_tail_dof)
     walker = corrupt(walker, names, jitter, spec.dropout, rng)

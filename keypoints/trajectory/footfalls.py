@@ -23,6 +23,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 _CLOSE_S = 0.06
+_REAPPEAR_S = 0.25
 _SPEED_BASE_S = 0.05
 _LINK_M = 0.2
 _REFINE_S = 0.035
@@ -134,25 +135,31 @@ def _reference(members: list[tuple[int, int]], x_m: np.ndarray) -> float:
     return float(np.median([x_m[m] for m in members[-5:]]))
 
 
-def _link(planted: np.ndarray, near: np.ndarray, state: FootState, gap: int
-          ) -> list[list[tuple[int, int]]]:
+def _link(planted: np.ndarray, near: np.ndarray, state: FootState, gap: int,
+          reappear: int) -> list[list[tuple[int, int]]]:
     """Return footfalls as lists of (sample, side) linked by ankle x.
 
     Each open footfall takes, per sample, the lowest foot near the ground within ``_LINK_M``
     of its recent ankle x and ``_ANCHOR_M`` of its first (a stance ankle rolls forward by
     less; a foot sliding farther is a shuffle); a planted foot that none took starts a new one.
+    After a hole of more than ``gap`` samples (up to ``reappear``) only a planted foot within
+    ``_SAME_M`` of the recent ankle x continues it: a planted foot does not move while a pose
+    estimator puts both its labels on the passing swing foot (sports2d_demo4: ~5 frames), and
+    no foot lifts off and lands again on the same spot that fast while walking.
     """
     x_m, height = state.ankle_x_m, state.height_m
     done: list[list[tuple[int, int]]] = []
     open_: list[list[tuple[int, int]]] = []
     for t in range(len(x_m)):
-        done += [c for c in open_ if t - c[-1][0] > gap + 1]
-        open_ = [c for c in open_ if t - c[-1][0] <= gap + 1]
+        done += [c for c in open_ if t - c[-1][0] > reappear + 1]
+        open_ = [c for c in open_ if t - c[-1][0] <= reappear + 1]
         taken: set[int] = set()
         for c in sorted(open_, key=len, reverse=True):
             ref, anchor = _reference(c, x_m), float(np.median([x_m[m] for m in c[:3]]))
+            bridged = t - c[-1][0] > gap + 1
             free = [s for s in (0, 1) if s not in taken and near[t, s]
-                    and abs(x_m[t, s] - ref) < _LINK_M and abs(x_m[t, s] - anchor) < _ANCHOR_M]
+                    and abs(x_m[t, s] - ref) < _LINK_M and abs(x_m[t, s] - anchor) < _ANCHOR_M
+                    and (not bridged or (planted[t, s] and abs(x_m[t, s] - ref) < _SAME_M))]
             if free:
                 best = min(free, key=lambda s: height[t, s])
                 c.append((t, best))
@@ -236,12 +243,13 @@ def find_footfalls(state: FootState, *, contact_height_m: float, bridge_height_m
     """
     planted, near = _masks(state, contact_height_m, bridge_height_m, contact_speed_m_s)
     gap = max(int(round(_CLOSE_S * state.rate_hz)), 1)
+    reappear = max(int(round(_REAPPEAR_S * state.rate_hz)), gap)
     swing = max(int(np.ceil(min_swing_s * state.rate_hz)), 1)
     strict = planted if strict_speed_m_s is None else \
         _masks(state, contact_height_m, bridge_height_m, strict_speed_m_s)[0]
     window = max(int(round(_REFINE_S * state.rate_hz)), 1)
     out = []
-    for linked in _link(planted, near, state, gap):
+    for linked in _link(planted, near, state, gap, reappear):
         members = _trim(linked, planted)
         if members:
             span = (linked[0][0], linked[-1][0])

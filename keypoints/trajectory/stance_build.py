@@ -208,7 +208,7 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
     by_leg = {leg: [f for i, f in fused.items() if prepared[i].fall.leg == leg] for leg in SIDES}
     lines = {leg: _rolling_line_m(v) for leg, v in by_leg.items()}
     sole = float(np.mean([v for v in lines.values() if v < 0] or [0.0]))  # NaN: never rolled
-    floors = _leg_floors_m(lines, by_leg)
+    floors = _leg_floors_m(sole, by_leg)
     for i, p in enumerate(prepared):
         f = fused[i]
         if f is None:
@@ -227,23 +227,19 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
     return tuple(stances), events
 
 
-def _leg_floors_m(lines: dict[str, float], by_leg: dict[str, list[FusedStance | None]]
+def _leg_floors_m(sole: float, by_leg: dict[str, list[FusedStance | None]]
                   ) -> dict[str, float] | None:
     """Return each leg's floor (m, in its ground frame), or None to keep the shared sole.
 
-    Their mean is the legs' mean rolling line (the sole), their difference the step between
-    the legs' floors that their fused ankles show at equal foot angles
-    (`keypoints.trajectory.leg_floors`): each leg's ground line, through ~20 raw contact
-    keypoints, is off by ±1–2 mm, and its own rolling line by ±3 mm. None unless both legs
-    rolled on a line below their ground line (a line above it is no sole).
+    Their mean is the sole, their difference the step between the legs' floors that their
+    fused ankles show at equal foot angles (`keypoints.trajectory.leg_floors`): each leg's
+    ground line, through ~20 raw contact keypoints, is off by ±1–2 mm, and its own rolling
+    line by ±3 mm. None unless both legs rolled through a common range of foot angles.
     """
-    if not all(lines[leg] < 0 for leg in SIDES):
-        return None
     step = leg_floor_step_m(by_leg["L"], by_leg["R"])
-    if step is None:
+    if step is None or not np.isfinite(sole):
         return None
-    mean = float(np.mean([lines[leg] for leg in SIDES]))
-    return {"L": mean + step / 2, "R": mean - step / 2}
+    return {"L": sole + step / 2, "R": sole - step / 2}
 
 
 def _rolling_line_m(fused: list[FusedStance | None]) -> float:

@@ -1,0 +1,61 @@
+"""Stance-foot labels stuck on the passing swing foot (`keypoints.synthetic.sticking`).
+
+MediaPipe does this on the shared real clip (sports2d_demo4, frames 78–86): while the swing
+foot passes within ~0.2 m of the planted one, both labels sit on the swing foot, then glide
+back over ~3 frames. The case ``sticky_feet`` (a person, 1.5 px MediaPipe-like jitter) does
+it at every crossing: 3 stuck + 3 gliding frames in the middle of every stance.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import keypoints as kp
+from keypoints.reading.layouts import get_layout
+from keypoints.synthetic import case, generate, write_openpose
+from keypoints.synthetic.compare import compare
+from keypoints.synthetic.sticking import crossings, stick_to_swing
+
+
+def test_the_stance_labels_sit_on_the_swing_foot_around_each_crossing() -> None:
+    seq = generate(replace(case("sticky_feet"), noise_px=0.0, stick_m=0.0))
+    names = get_layout(seq.layout).names
+    world = seq.walker_m
+    stuck_px, stuck = stick_to_swing(seq.walker_px, names, world, 0.2)
+    cross = crossings(world["RAnkle"][:, 0], world["LAnkle"][:, 0])
+    assert len(cross) >= 6 and stuck[cross].all()
+    apart = np.abs(world["RAnkle"][:, 0] - world["LAnkle"][:, 0])
+    ra, la = names.index("RAnkle"), names.index("LAnkle")
+    same = np.linalg.norm(stuck_px[:, ra] - stuck_px[:, la], axis=1) < 1e-9
+    # both labels on one foot exactly where the ankles are within 0.2 m around a crossing
+    assert same[cross].all() and (apart[same] < 0.2).all()
+    # and nowhere outside the stuck or gliding frames is anything changed
+    assert np.array_equal(stuck_px[~stuck], seq.walker_px[~stuck])
+    assert stick_to_swing(seq.walker_px, names, world, 0.0)[1].sum() == 0
+
+
+def test_every_stance_is_found_whole(tmp_path: Path) -> None:
+    """The planted foot unseen for 3 frames mid-stance: the footfall goes on when a planted
+    foot reappears within 5 cm of where it was (at most 0.25 s later); before, each stance
+    split at the crossing: 7 found for 6, 2 matching a true one, leg angle 15.8° RMS."""
+    spec = case("sticky_feet")
+    seq = generate(spec)
+    write_openpose(seq, tmp_path)
+    tracks = kp.track_walker(kp.read_openpose(tmp_path, fps=spec.fps), kp.CleanParams())
+    c = compare(kp.extract_trajectories(tracks), seq.truth, tolerance_s=0.1)
+    assert c.n_true == 6 and c.n_found == c.n_matched == c.n_true
+    assert c.event_error_max_frames <= 1
+
+
+@pytest.mark.xfail(strict=True, reason="measured 36.6 mm RMS: the stuck and gliding samples "
+                   "stay in the stance (both labels 20–30 px from the planted ankle's path)")
+def test_stance_heights_with_sticky_feet(tmp_path: Path) -> None:
+    spec = case("sticky_feet")
+    seq = generate(spec)
+    write_openpose(seq, tmp_path)
+    tracks = kp.track_walker(kp.read_openpose(tmp_path, fps=spec.fps), kp.CleanParams())
+    assert compare(kp.extract_trajectories(tracks), seq.truth).height_rms_m <= 0.002
