@@ -128,6 +128,38 @@ def check_backward(x_m: FloatArray, sigma_m: float, params: FitParams) -> None:
         )
 
 
+def rollable_run(x_m: FloatArray, sigma_m: float, params: FitParams) -> slice:
+    """Return the longest run of samples that never falls behind its running maximum.
+
+    The part of a stance a rigid foot can roll (:func:`check_backward` passes on it): a
+    stance whose labels jump to the other foot for a few frames moves its ankle back far
+    beyond the noise there, and only the samples on one side of the jump are the stance
+    foot's. Ties go to the earliest run.
+
+    Parameters
+    ----------
+    x_m : (n,) array
+        The ankle's x (m), e.g. its running median.
+    sigma_m : float
+        The path's noise SD (m); the tolerance is ``backward_tolerance_sigma`` of it.
+    params : FitParams
+
+    Returns
+    -------
+    slice
+        ``x_m[run]`` is the longest consistent run (all of it when nothing falls back).
+    """
+    tol = params.backward_tolerance_sigma * sigma_m
+    best = (0, 0)
+    for i in range(x_m.size):
+        top, j = x_m[i], i
+        while j < x_m.size and top - x_m[j] <= tol:
+            top, j = max(top, x_m[j]), j + 1
+        if j - i > best[1] - best[0]:
+            best = (i, j)
+    return slice(*best)
+
+
 def relative_angles(x_m: FloatArray, y_m: FloatArray) -> FloatArray:
     """Foot angles from the exact inverse, γ_i − γ_0 = ∫ dx / y (rad), made non-decreasing.
 

@@ -20,13 +20,10 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.ndimage import median_filter
 
-from footdesign.errors import TrajectoryError
 from footdesign.fit import (
     basis,
     crossval,
@@ -40,6 +37,11 @@ from footdesign.fit import (
     stacked,
 )
 from footdesign.fit.params import FitParams, MeasuredPath
+from footdesign.fit.stance_data import (  # noqa: F401 (read_stances: joint's public name)
+    StanceData,
+    read_stances,
+    stance_angles,
+)
 from footdesign.support_table import DEFAULT_CELLS, SupportTable
 
 FloatArray = NDArray[np.float64]
@@ -48,92 +50,6 @@ IntArray = NDArray[np.intp]
 ORDER = 2
 #: Settled when no sample's model point moves by more than this fraction of the noise SD.
 SETTLE_FRACTION = 0.05
-#: Fewest samples of one stance.
-MIN_STANCE_SAMPLES = 4
-
-
-@dataclass(frozen=True, eq=False)
-class StanceData:
-    """The checked samples of every stance, concatenated in time order per stance.
-
-    Attributes
-    ----------
-    x_m, y_m, leg_angle_rad : (n,) arrays
-        Ankle x from each stance's first sample, height (m) and leg angle (rad).
-    stance : (n,) int array
-        Stance of each sample, 0..S−1 in input order.
-    legs : tuple of str
-        Each stance's leg (``"L"``, ``"R"`` or ``"?"``).
-    labels : tuple of int
-        Each stance's own index (``Stance.index``; else its position).
-    t_s : (n,) array
-        Sample times (s; the sample number when a stance has no ``t_s``).
-    """
-
-    x_m: FloatArray
-    y_m: FloatArray
-    leg_angle_rad: FloatArray
-    stance: IntArray
-    legs: tuple[str, ...]
-    labels: tuple[int, ...]
-    t_s: FloatArray
-
-    @property
-    def count(self) -> int:
-        """S, the number of stances."""
-        return len(self.legs)
-
-    def subset(self, pick: Sequence[int]) -> tuple[StanceData, IntArray]:
-        """Return the stances ``pick`` (repeats allowed, relabelled 0..) and their rows."""
-        rows = [np.flatnonzero(self.stance == s) for s in pick]
-        idx = np.concatenate(rows).astype(np.intp)
-        new = np.concatenate([np.full(r.size, k) for k, r in enumerate(rows)]).astype(np.intp)
-        data = StanceData(self.x_m[idx], self.y_m[idx], self.leg_angle_rad[idx], new,
-                          tuple(self.legs[s] for s in pick), tuple(self.labels[s] for s in pick),
-                          self.t_s[idx])
-        return data, idx
-
-
-def read_stances(stances: Sequence[Any], params: FitParams) -> tuple[StanceData, list[str]]:
-    """Check the stances (``x_m, y_m, leg_angle_rad``; optional ``leg``, ``index``).
-
-    A stance no rigid foot can roll (too few or non-finite samples, the ankle at the ground,
-    its running median over 5 samples moving backwards beyond the noise, or foot angles
-    beyond ±90°) is left out, and named in the returned messages.
-
-    Raises
-    ------
-    TrajectoryError
-        No stance left, or fewer than ``min_samples`` samples in all.
-    """
-    one = replace(params, min_samples=MIN_STANCE_SAMPLES)
-    parts, kept, excluded = [], [], []
-    for k, s in enumerate(stances):
-        try:
-            x, y, leg = inverse.path_arrays(s, one)
-            # a running median: an outlier sample is the robust loss's, not a backward step
-            inverse.check_backward(median_filter(x, size=5, mode="nearest"),
-                                   inverse.noise_sd_m(x, y), one)
-            inverse.checked_range(stance_angles(x, y, leg, params))
-        except TrajectoryError as error:
-            excluded.append(f"stance {getattr(s, 'index', k)} left out: {error}")
-            continue
-        t = np.asarray(getattr(s, "t_s", np.arange(x.size)), dtype=float).ravel()
-        parts.append((x, y, leg, t if t.shape == x.shape else np.arange(x.size, dtype=float)))
-        kept.append((k, s))
-    if not parts:
-        reason = f" ({excluded[0]})" if excluded else ""
-        raise TrajectoryError(f"foot fit: no usable stance{reason}")
-    if sum(p[0].size for p in parts) < params.min_samples:
-        raise TrajectoryError(f"foot fit: fewer than {params.min_samples} samples in all")
-    stance = np.concatenate([np.full(p[0].size, k) for k, p in enumerate(parts)])
-    x, y, leg, t = (np.concatenate([p[i] for p in parts]) for i in range(4))
-    data = StanceData(x, y, leg, stance.astype(np.intp),
-                      tuple(str(getattr(s, "leg", "?")) for _, s in kept),
-                      tuple(int(getattr(s, "index", k)) for k, s in kept), t)
-    return data, excluded
-
-
 @dataclass
 class JointState:
     """The alternation's current foot angles, weights and last solve."""
@@ -156,15 +72,6 @@ class JointState:
         """Per-stance ground and height offsets (m), shapes (S,)."""
         assert self.offsets_m is not None
         return self.offsets_m
-
-
-def stance_angles(x_m: FloatArray, y_m: FloatArray, leg_angle_rad: FloatArray,
-                  params: FitParams) -> FloatArray:
-    """Exact-inverse foot angles of one stance, rotated by the orientation rule's guess (rad)."""
-    g = inverse.relative_angles(x_m, y_m)
-    if params.orientation == "leg_angle":
-        return g + orientation.leg_angle_shift(g, leg_angle_rad)
-    return g + orientation.lowest_sample_shift(g, y_m)
 
 
 def initial_state(data: StanceData, params: FitParams) -> JointState:

@@ -109,6 +109,10 @@ class FitParams:
         Fewest samples accepted.
     backward_tolerance_sigma : float
         A backward ankle move larger than this many noise SDs is an error (no rigid foot does it).
+    partial_stance_fraction : float
+        Joint fit only: a stance whose ankle moves back beyond that tolerance keeps its longest
+        consistent run of samples (:func:`footdesign.fit.inverse.rollable_run`) when the run
+        holds at least this fraction of them; otherwise the stance is left out.
     loss : str
         Joint fit (:func:`~footdesign.fit_foot_stances`) only: ``"huber"`` (default; Huber's
         loss by reweighting, :mod:`footdesign.fit.robust`) or ``"linear"`` (least squares).
@@ -146,6 +150,7 @@ class FitParams:
     detect_pivots: bool = False
     min_samples: int = 10
     backward_tolerance_sigma: float = 6.0
+    partial_stance_fraction: float = 0.7
     loss: str = "huber"
     huber_k: float = 1.345
     height_offset_sd_m: float = 0.003
@@ -168,6 +173,8 @@ class FitParams:
             raise ValueError("FitParams: iteration counts ≥ 1 and min_samples ≥ 4 are required")
         if self.angle_tolerance_rad <= 0.0 or self.backward_tolerance_sigma <= 0.0:
             raise ValueError("FitParams tolerances must be positive")
+        if not 0.0 < self.partial_stance_fraction <= 1.0:
+            raise ValueError("FitParams.partial_stance_fraction must be in (0, 1]")
         if self.loss not in LOSSES:
             raise ValueError(f"FitParams.loss must be one of {LOSSES}")
         if not (self.huber_k > 0.0 and self.height_offset_sd_m > 0.0 and self.max_radius_m > 0.0):

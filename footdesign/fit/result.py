@@ -75,7 +75,8 @@ class FitReport:
         Noise SD per coordinate about one free smooth path through every stance (m), the
         plausibility check's yardstick for ``rmse_m``.
     stances_left_out : tuple of str
-        Stances no rigid foot can roll, with the reason (not fitted).
+        Stances no rigid foot can roll, with the reason (not fitted), and stances cut to the
+        part one can roll (the samples left out and why).
     """
 
     rmse_m: float

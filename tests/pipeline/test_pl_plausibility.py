@@ -115,8 +115,10 @@ def test_the_real_clip_gives_a_plausible_foot(real_run):
     assert info["plausible"] is True, info["warnings"]
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "issue 9 item 8, not met: one of the 5 forward stances is left out of the fit (its ankle "
-    "moves back 31 mm where MediaPipe puts both labels on the passing swing foot)"))
 def test_the_real_clip_fits_all_five_stances(real_run):
-    assert fit_json(real_run)["stance_count"] == 5
+    # the second stance's last 3 samples sit on the passing swing foot (MediaPipe puts both
+    # labels there: its ankle moves back 31 mm): they are cut, the rest of it is fitted
+    info = fit_json(real_run)
+    assert info["stance_count"] == 5
+    (note,) = info["stances_left_out"]
+    assert note.startswith("stance ") and " samples " in note and "left out" in note
