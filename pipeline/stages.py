@@ -75,7 +75,7 @@ period-2 search, when it runs, with the bar already full); the slope map is the 
 # design 2: the verdict (stable_means: margin, no slip, multipliers three ways; converged
 # starts break ties), rechecked, exact_max_abs_difference; design 3: the foot cut to its gait's
 # contact angles (pivots beyond), studied and written
-VERSIONS = {"keypoints": "3", "trajectory": "4", "foot": "3", "foot-given": "2", "gait": "6",
+VERSIONS = {"keypoints": "3", "trajectory": "5", "foot": "4", "foot-given": "2", "gait": "6",
             "design": "3"}
 
 
