@@ -96,13 +96,14 @@ def plausibility(section: Section, z: FloatArray, settings: SearchSettings
 
 
 def polish(section: Section, z: FloatArray, settings: SearchSettings, *,
-           tol: float | None = None, jacobian: FloatArray | None = None) -> FixedPointResult:
+           tol: float | None = None, jacobian: FloatArray | None = None,
+           max_failed: int | None = None) -> FixedPointResult:
     """Newton on the section's map from ``z`` (optionally a looser ``tol``, a starting DG).
 
     The section's failure counts are cleared first, so that afterwards they tell how Newton's
-    trial points failed.
+    trial points failed. ``max_failed``: give up after that many failed trial steps.
     """
-    opts = settings.newton()
+    opts = dataclasses.replace(settings.newton(), max_failed_calls=max_failed)
     if tol is not None:
         opts = dataclasses.replace(opts, tol=tol)
     section.failures.clear()
@@ -121,10 +122,14 @@ def floquet_at(section: Section, z: FloatArray, step: float) -> FloquetMultiplie
 
 def multipliers_at(section: Section, res: FixedPointResult, settings: SearchSettings
                    ) -> FloquetMultipliers | None:
-    """Multipliers at Newton's fixed point: its exact DG, or Richardson differences (``fd``)."""
+    """Multipliers at Newton's fixed point: its exact DG, else Richardson differences.
+
+    The exact DG with ``floquet = "exact"`` (the default) or an exact ``jacobian``; Richardson
+    with ``jacobian = "fd"`` and ``floquet = "richardson"``.
+    """
     if settings.every_step_dg and res.jacobian is not None:
         return floquet_multipliers(res.jacobian, n_structural=section.n_structural)
-    if settings.exact:
+    if settings.exact_floquet:
         out = section.with_jacobian(res.x)
         return None if out is None else floquet_multipliers(
             out[1], n_structural=section.n_structural)

@@ -37,17 +37,29 @@ class CountedMap:
 
     ``refresh_fn`` (optional) returns (P(z), DP(z)) from one evaluation: Newton then takes
     its Jacobians from it instead of forward differences (:func:`refreshed_jacobian`).
+    ``max_failed`` (optional) is a budget of failed evaluations: once ``failed`` reaches it,
+    every further call returns ``None`` without evaluating the map (:attr:`spent`).
     """
 
     map_fn: MapFunction
     calls: int = 0
     refresh_fn: JacobianFunction | None = None
+    failed: int = 0
+    max_failed: int | None = None
+
+    @property
+    def spent(self) -> bool:
+        """Whether the budget of failed evaluations is used up."""
+        return self.max_failed is not None and self.failed >= self.max_failed
 
     def __call__(self, z: FloatArray) -> FloatArray | None:
         """Evaluate the map at ``z`` (n,); ``None`` when it fails or is not finite."""
+        if self.spent:
+            return None
         self.calls += 1
         out = self.map_fn(np.asarray(z, dtype=float))
         if out is None or not np.all(np.isfinite(out)):
+            self.failed += 1
             return None
         return np.asarray(out, dtype=float)
 
@@ -76,10 +88,13 @@ class CountedJacobianMap(CountedMap):
     def __call__(self, z: FloatArray) -> FloatArray | None:
         """P(z) (n,) from ``jacobian_fn``, remembering DP(z); ``None`` when it fails."""
         assert self.jacobian_fn is not None
+        if self.spent:
+            return None
         self.calls += 1
         z = np.asarray(z, dtype=float)
         out = self.jacobian_fn(z)
         if out is None or not (np.all(np.isfinite(out[0])) and np.all(np.isfinite(out[1]))):
+            self.failed += 1
             return None
         self.last = (z.tobytes(), np.asarray(out[1], dtype=float))
         return np.asarray(out[0], dtype=float)

@@ -11,7 +11,7 @@ separately so that a real but small multiplier is never mistaken for one.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -30,10 +30,13 @@ class FloquetMultipliers:
         The multipliers that decide stability, by decreasing modulus.
     structural : ndarray of complex, shape (n - k,)
         The eigenvalues that vanish by construction (rank deficiency of DG), for the record.
+    matrix : ndarray, shape (n, n), or None
+        The DG they are the eigenvalues of (a continuation's next Newton starts from it).
     """
 
     nontrivial: ComplexArray
     structural: ComplexArray
+    matrix: FloatArray | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         if self.nontrivial.ndim != 1 or self.structural.ndim != 1:
@@ -89,4 +92,4 @@ def floquet_multipliers(jacobian: FloatArray, *, n_structural: int = 0) -> Floqu
     eig = np.linalg.eigvals(jac)
     eig = eig[np.argsort(-np.abs(eig), kind="stable")]
     k = jac.shape[0] - n_structural
-    return FloquetMultipliers(nontrivial=eig[:k], structural=eig[k:])
+    return FloquetMultipliers(nontrivial=eig[:k], structural=eig[k:], matrix=jac.copy())

@@ -131,6 +131,7 @@ def find_limit_cycle(
     guess: ArrayLike | None = None,
     *,
     settings: SearchSettings | None = None,
+    jacobian: ArrayLike | None = None,
 ) -> LimitCycle:
     """Find the period-1 gait of ``walker`` on ``foot`` and its Floquet multipliers.
 
@@ -146,6 +147,9 @@ def find_limit_cycle(
         Without a guess the strategy of :mod:`dynamics.analysis.search` is used.
     settings : SearchSettings, optional
         Tolerances and which fallbacks to try.
+    jacobian : array_like, shape (n_free, n_free), optional
+        A DG near the guess (e.g. ``multipliers.matrix`` of the neighbouring slope's cycle):
+        Newton from the guess starts from it, Broyden-updated, instead of computing one.
 
     Returns
     -------
@@ -159,7 +163,9 @@ def find_limit_cycle(
     section = log.section(walker, foot, opts.rtol)
     if guess is not None:
         z0 = section.restrict(as_state(guess, what="guess"))
-        found, outcome = candidate(section, polish(section, z0, opts), opts, log, "guess")
+        jac = None if jacobian is None else np.asarray(jacobian, dtype=float)
+        found, outcome = candidate(section, polish(section, z0, opts, jacobian=jac), opts, log,
+                                   "guess")
         if found is None:
             log.outcome(f"from the guess: Newton {outcome}")
     else:

@@ -106,6 +106,10 @@ class NewtonSettings:
         Measure the noise floor only once the residual is below this (a stall above it is not
         noise-limited); the raised tolerance never exceeds a tenth of it (a jump of the map,
         whose second differences are large, is not mistaken for noise).
+    max_failed_calls : int or None
+        Give up once this many map evaluations have failed (trial points in a flight or fall
+        region: the iterate is at the edge of where the map is defined, and a search has
+        better starts to try); None never gives up for that.
     """
 
     tol: float = 1e-8
@@ -115,6 +119,7 @@ class NewtonSettings:
     broyden: bool = True
     noise_factor: float = 4.0
     noise_probe_below: float = 1e-3
+    max_failed_calls: int | None = None
 
     def __post_init__(self) -> None:
         if self.tol <= 0 or self.fd_step <= 0 or self.max_step <= 0 or self.max_iterations < 1:
@@ -205,6 +210,7 @@ def solve_fixed_point(
     sc = coordinate_scale(x0, scale)
     counted = CountedMap(map_fn, refresh_fn=refresh_fn) if jacobian_fn is None else (
         CountedJacobianMap(map_fn, jacobian_fn=jacobian_fn))
+    counted.max_failed = opts.max_failed_calls
     px = counted(x0)
     if px is None:
         return FixedPointResult(x0, False, np.inf, 0, counted.calls, "map failed at the guess")
@@ -217,6 +223,8 @@ def solve_fixed_point(
         st.history.append(st.norm)
         if reason or st.norm > 0.5 * before or it == opts.max_iterations:
             _probe_noise(counted, st, sc, opts)
+        if counted.spent and not st.done:
+            reason = f"gave up after {counted.failed} failed trial steps"
         if reason:
             return _result(st, st.done, it, counted, st.verdict(opts.tol) if st.done else reason)
     return _result(st, st.done, opts.max_iterations, counted,

@@ -197,7 +197,7 @@ def period_two_newton(section: Section, start: FloatArray, opts: SearchSettings,
     checks = [plausibility(section, z, opts) for z in (z1, z2)]
     verdict = next((v for v, _ in checks if v), "")
     multipliers = None if verdict else period_two_multipliers(
-        section, z1, z2, opts.floquet_step(), exact=opts.exact)
+        section, z1, z2, opts.floquet_step(), exact=opts.exact_floquet)
     if multipliers is None:
         tried.append(f"rejected: {verdict or 'its Jacobian fails'}")
         return None

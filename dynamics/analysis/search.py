@@ -88,17 +88,18 @@ def _newton_over(section: Section, walks: list[Walk], settings: SearchSettings, 
     """Newton from up to ``newton_starts`` walks; the plausible gaits and each start's outcome."""
     found: list[Candidate] = []
     outcomes: list[str] = []
+    further = settings.search_further
     for walk in walks[:settings.newton_starts]:
         label = f"direct seed {walk.seed} ({walk.steps} warm-up steps){where}"
-        cand, outcome = candidate(section, polish(section, walk.z, settings), settings, log, label,
-                                  quick=True)
+        res = polish(section, walk.z, settings, max_failed=settings.start_failures)
+        cand, outcome = candidate(section, res, settings, log, label, quick=further)
         outcomes.append(f"seed {walk.seed}: {outcome}")
         if cand is not None and any(same_point(cand.z, c.z, section) for c in found):
             log.add(f"{label}: the same fixed point as an earlier start; search ends")
             break
         if cand is not None:
             found.append(dataclasses.replace(cand, strategy=f"direct search{where}"))
-        if cand is not None and cand.multipliers.stable:
+        if cand is not None and (cand.multipliers.stable or not further):
             break
     return found, outcomes
 

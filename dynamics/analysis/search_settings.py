@@ -16,6 +16,8 @@ from footdesign import FootProfile
 
 JACOBIANS = ("fd", "exact", "exact-broyden")
 """The ways to compute DG (:attr:`SearchSettings.jacobian`)."""
+FLOQUETS = ("exact", "richardson")
+"""The ways to compute the DG of the multipliers with ``jacobian = "fd"``."""
 CONTINUATION_TOL = 1e-5
 """Scaled residual to which intermediate continuation points are corrected."""
 
@@ -45,6 +47,10 @@ class SearchSettings:
         Map iterations applied to every seed before Newton.
     newton_starts : int
         Newton attempts from the best warm-up walks.
+    start_failures : int or None
+        A direct-search Newton start gives up after this many failed trial steps (its iterate
+        is at the edge of where the map is defined: flight, wrong foot) and the next walk is
+        tried; None: never.
     max_period : float
         Plausible step period, in units of π√(L/g) (a backstop: spurious gaits are caught by
         the swing leg's reversals; genuine gaits on shallow slopes take 1.5–1.7 of these).
@@ -68,6 +74,10 @@ class SearchSettings:
         and plain steps between, one DG at the fixed point for the multipliers. A step with DG
         costs about 20 plain ones, so fd is the fastest from scratch and exact-broyden from a
         warm start (ARCHITECTURE §dynamics, "DG").
+    floquet : {"exact", "richardson"}
+        With ``jacobian = "fd"``: the multipliers' DG from one step with the variational
+        equations (default: one map call, within 1e-7 of the Richardson one) or from
+        Richardson-extrapolated central differences (4n map calls).
     """
 
     rtol: float = 1e-9
@@ -78,21 +88,32 @@ class SearchSettings:
     noise_factor: float = 4.0
     warmup_steps: int = 6
     newton_starts: int = 4
+    start_failures: int | None = 8
     max_period: float = 2.5
     morph: bool = True
     slope: bool = True
     slope_start_fraction: float = 0.3
     search_further: bool = False
     jacobian: str = "fd"
+    floquet: str = "exact"
 
     def __post_init__(self) -> None:
         if self.jacobian not in JACOBIANS:
             raise DynamicsError(f"jacobian = {self.jacobian!r}: must be one of {JACOBIANS}")
+        if self.floquet not in FLOQUETS:
+            raise DynamicsError(f"floquet = {self.floquet!r}: must be one of {FLOQUETS}")
+        if self.start_failures is not None and self.start_failures < 1:
+            raise DynamicsError(f"start_failures = {self.start_failures}: must be >= 1")
 
     @property
     def exact(self) -> bool:
         """Whether DG comes from the variational equations (``"exact"``, ``"exact-broyden"``)."""
         return self.jacobian != "fd"
+
+    @property
+    def exact_floquet(self) -> bool:
+        """Whether the multipliers' DG comes from the variational equations (one step each)."""
+        return self.exact or self.floquet == "exact"
 
     @property
     def every_step_dg(self) -> bool:

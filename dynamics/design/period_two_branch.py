@@ -156,7 +156,7 @@ def _checked(section: Section, search: SearchSettings, z1: FloatArray, z2: Float
     if any(verdict for verdict, _ in checks):
         return None
     multipliers = period_two_multipliers(section, z1, z2, search.floquet_step(),
-                                         exact=search.exact)
+                                         exact=search.exact_floquet)
     if multipliers is None:
         return None
     steps = [step for _, step in checks]

@@ -295,7 +295,8 @@ def _corrected(job: _BranchJob, trail: Sequence[tuple[float, LimitCycle]], slope
     """Solve the limit cycle at ``slope`` from the secant through the trail's last two."""
     walker = _at_slope(job.walker, slope)
     guess = _predict(trail, slope)
-    lc = find_limit_cycle(walker, job.foot, guess, settings=job.search)
+    lc = find_limit_cycle(walker, job.foot, guess, settings=job.search,
+                          jacobian=trail[-1][1].multipliers.matrix)
     if lc.found:
         section = Section(walker, job.foot, job.search.rtol)
         jump = np.abs(section.restrict(lc.state) - section.restrict(guess)) / section.scale

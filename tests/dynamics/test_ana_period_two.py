@@ -69,7 +69,7 @@ def test_multipliers_do_not_depend_on_which_step_starts_the_orbit(semi):
     section, _, p2 = semi
     z1, z2 = (section.restrict(s) for s in p2.states)
     other = period_two_multipliers(section, z2, z1, SearchSettings().floquet_step(),
-                                   exact=SearchSettings().exact)  # as the search computed them
+                                   exact=SearchSettings().exact_floquet)  # as the search did
     np.testing.assert_allclose(other.nontrivial[:2], p2.multipliers.nontrivial[:2], rtol=1e-6)
 
 
