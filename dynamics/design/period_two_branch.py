@@ -38,8 +38,10 @@ from dynamics.design.walk_point import GaitPoint, friction_ratio, period_two_gai
 from dynamics.model.models import Walker
 from footdesign import FootProfile
 
-Trail = tuple[tuple[float, FloatArray], ...]
-"""The branch so far in one direction: (slope_deg, first state (12,)) of each solved orbit."""
+Trail = tuple[tuple[float, FloatArray, FloatArray | None], ...]
+"""The branch so far in one direction: (slope_deg, first state (12,), D(G∘G) at it on the free
+coordinates or None) of each solved orbit; the next orbit's Newton starts from the last D(G∘G),
+Broyden-updated, instead of 2n forward-difference calls."""
 
 
 def period_two_row(walker: Walker, foot: FootProfile, fixed_state: FloatArray,
@@ -101,16 +103,17 @@ def _continued(section: Section, search: SearchSettings, trail: Trail, slope: fl
     """Reach ``slope`` from the trail's end, through intermediate slopes on failure."""
     for halving in range(max_halvings + 1):
         steps = np.linspace(trail[-1][0], slope, 2 ** halving + 1)[1:-1]
-        path = list(trail)
+        path = [(s, x) for s, x, _ in trail]
+        jac = trail[-1][2]
         for s in (float(v) for v in steps):
             walker = dataclasses.replace(section.walker, slope_rad=math.radians(s))
             orbit = _orbit(Section(walker, section.foot, search.rtol, tally=section.tally),
-                           search, _predict(path, s))
+                           search, _predict(path, s), jac)
             if orbit is None:
                 break
             path.append((s, orbit[2]))
         else:
-            orbit = _orbit(section, search, _predict(path, slope))
+            orbit = _orbit(section, search, _predict(path, slope), jac)
             found = None if orbit is None else _checked(section, search, *orbit[:2])
             if found is not None:
                 return found
@@ -125,14 +128,16 @@ def _twice(section: Section) -> Callable[[FloatArray], FloatArray | None]:
     return twice
 
 
-def _orbit(section: Section, search: SearchSettings, guess: FloatArray
+def _orbit(section: Section, search: SearchSettings, guess: FloatArray,
+           jacobian: FloatArray | None = None
            ) -> tuple[FloatArray, FloatArray, FloatArray] | None:
     """Newton on G∘G from ``guess`` (12,): (z₁, z₂ = G(z₁), full state of z₁), or None.
 
-    None when Newton fails or the two steps are one (the period-1 gait again).
+    ``jacobian``: a D(G∘G) to start from (the neighbouring orbit's). None when Newton fails or
+    the two steps are one (the period-1 gait again).
     """
     res = solve_fixed_point(_twice(section), section.restrict(guess), scale=section.scale,
-                            settings=search.newton())
+                            settings=search.newton(), jacobian=jacobian)
     if not res.converged:
         return None
     z2 = section(res.x)

@@ -212,7 +212,8 @@ def slope_map(
     if period_two and opts.period_two:
         mu = (opts.friction_coefficient, opts.friction_normal_fraction)
         start.append(period_two_from_record(walker, foot, period_two, srch, mu))
-    trail = tuple((study, r.state) for r in start if r.branch == "period-2" and r.found)
+    trail = tuple((study, r.state, r.floquet_matrix) for r in start
+                  if r.branch == "period-2" and r.found)
     jobs = [_BranchJob(walker, foot, cycle, d, opts, srch, trail) for d in (down, up)]
     parts: list[_BranchResult] = [r for r in map_fn(_follow_branch, jobs)
                                   if isinstance(r, _BranchResult)]
@@ -251,7 +252,7 @@ def _follow_branch(job: _BranchJob) -> _BranchResult:
         if p2 is not None and not p2.found and trail:
             events.append(f"period-2 branch lost between {trail[-1][0]:.4g} and {slope:.4g} deg")
         if p2 is not None:
-            trail = (*trail, (slope, p2.state)) if p2.found else ()
+            trail = (*trail, (slope, p2.state, p2.floquet_matrix)) if p2.found else ()
         flipped = lc.multipliers.has_flip
         points.extend(rows)
     calls += sum(p.map_calls for p in points)

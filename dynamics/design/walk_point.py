@@ -51,6 +51,9 @@ class GaitPoint:
         Gait-map steps spent on this row after its limit cycle (friction, period-2 search).
     state : ndarray, shape (12,)
         The gait's start (period-2: its first step's); NaN when not found.
+    floquet_matrix : ndarray, shape (n, n), or None
+        The DG (period-2: D(G∘G)) whose eigenvalues are the multipliers, when known (not a
+        ``slope_map.csv`` column: the next slope's Newton starts from it).
     """
 
     slope_deg: float
@@ -65,6 +68,7 @@ class GaitPoint:
     max_friction_ratio: float
     map_calls: int = 0
     state: FloatArray = field(default_factory=lambda: np.full(12, np.nan))
+    floquet_matrix: FloatArray | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         if self.branch not in BRANCHES:
@@ -140,4 +144,5 @@ def period_two_gait_point(section: Section, p2: PeriodTwo, search: SearchSetting
     lengths, periods = np.asarray(p2.step_lengths_m), np.asarray(p2.step_periods_s)
     return GaitPoint(slope, "period-2", True, p2.stable, p2.multipliers.max_abs,
                      min_real(p2.multipliers), float(lengths.mean()), float(periods.mean()),
-                     float(lengths.sum() / periods.sum()), ratio, calls + more, p2.states[0])
+                     float(lengths.sum() / periods.sum()), ratio, calls + more, p2.states[0],
+                     p2.multipliers.matrix)

@@ -1,0 +1,130 @@
+"""Benchmarks of the gait stage's parts, in map calls and seconds (issue 11, "Done when").
+
+`pytest tests/benchmarks/bench_dynamics_gait_stage.py -s` (not part of the default run). On the
+Table I biped and the feet of tests/dynamics/data (``foot_example_human.csv``: the bundled
+example's fitted foot; ``foot_example.csv``: the earlier example's), each test records
+``map_calls`` (Jacobian steps included), ``jacobian_calls`` and the CPU seconds in
+``benchmark.extra_info`` and prints them:
+
+* the search from scratch, default (multipliers from one exact DG, Newton starts giving up after
+  8 failed trial steps, the first plausible gait kept) against the Richardson multipliers and
+  no give-up budget (the route before);
+* the limit cycle at the next slope of the slope map: from the neighbour's fixed point alone, and
+  with its DG as Newton's starting Jacobian (what the slope map does);
+* the slope map (24 slopes, both branches, in this process);
+* the whole gait analysis of the gait stage (`pipeline.stages.analyse_gait`: search, 100-step
+  study from 4 starts, friction, period-2, slope map), serial;
+* ``run-pipeline --force gait`` on the bundled example, wall time of the whole command (import,
+  stages, report and figures), after one full run into a temporary folder.
+
+No assertion on time: only that the gait is found.
+"""
+
+import dataclasses
+import math
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from dynamics import CompliantBiped, SearchSettings, find_limit_cycle, study_gait
+from dynamics.design import SlopeMapSettings, slope_map
+from footdesign import FootProfile
+
+pytest.importorskip("pytest_benchmark")
+
+DATA = Path(__file__).parents[1] / "dynamics" / "data"
+BIPED = CompliantBiped()
+FEET = ("foot_example_human.csv", "foot_example.csv")
+BEFORE = SearchSettings(floquet="richardson", start_failures=None)
+
+
+def _foot(name):
+    return FootProfile.from_csv(DATA / name)
+
+
+@pytest.fixture(scope="module")
+def cycles():
+    return {name: find_limit_cycle(BIPED, _foot(name)) for name in FEET}  # loads the kernels
+
+
+def _cpu(fn, *args, **kwargs):
+    t0 = time.process_time()
+    out = fn(*args, **kwargs)
+    return out, time.process_time() - t0
+
+
+def _record(benchmark, label, calls, jac, cpu_s):
+    benchmark.extra_info.update(map_calls=calls, jacobian_calls=jac, cpu_s=round(cpu_s, 3))
+    print(f"\n{label}: {calls} map calls ({jac} with DG), {cpu_s:.2f} CPU s")
+
+
+@pytest.mark.parametrize("name", FEET)
+@pytest.mark.parametrize("route", ["default", "before"])
+def test_bench_search_from_scratch(benchmark, cycles, name, route):
+    settings = SearchSettings() if route == "default" else BEFORE
+    lc, cpu = benchmark.pedantic(_cpu, args=(find_limit_cycle, BIPED, _foot(name)),
+                                 kwargs={"settings": settings}, rounds=1, iterations=1)
+    _record(benchmark, f"search {route} on {name}", lc.map_calls, lc.jacobian_calls, cpu)
+    assert lc.found
+
+
+@pytest.mark.parametrize("warm", [False, True])
+def test_bench_next_slope_from_the_neighbour(benchmark, cycles, warm):
+    name = FEET[0]
+    near = dataclasses.replace(BIPED, slope_rad=BIPED.slope_rad - math.radians(0.25))
+    cycle = cycles[name]
+    jac = cycle.multipliers.matrix if warm else None
+    lc, cpu = benchmark.pedantic(_cpu, args=(find_limit_cycle, near, _foot(name), cycle.state),
+                                 kwargs={"jacobian": jac}, rounds=1, iterations=1)
+    _record(benchmark, f"next slope, neighbour's DG {warm}", lc.map_calls, lc.jacobian_calls,
+            cpu)
+    assert lc.found
+
+
+def test_bench_slope_map(benchmark, cycles):
+    name = FEET[0]
+    foot = _foot(name)
+    study = study_gait(BIPED, foot, cycle=cycles[name])
+    smap, cpu = benchmark.pedantic(_cpu, args=(slope_map, BIPED, foot, cycles[name]),
+                                   kwargs={"settings": SlopeMapSettings(),
+                                           "period_two": study.period_two},
+                                   rounds=1, iterations=1)
+    _record(benchmark, f"slope map on {name}", smap.map_calls, 0, cpu)
+    assert any(p.found for p in smap.points)
+
+
+def test_bench_convergence_study(benchmark, cycles):
+    name = FEET[0]
+    study, cpu = benchmark.pedantic(_cpu, args=(study_gait, BIPED, _foot(name)),
+                                    kwargs={"cycle": cycles[name]}, rounds=1, iterations=1)
+    _record(benchmark, f"study (100 steps x 4 starts, friction, period-2) on {name}", 0, 0, cpu)
+    assert study.found
+
+
+def test_bench_gait_analysis(benchmark, cycles):
+    from pipeline.params import GaitParams
+    from pipeline.stages import analyse_gait
+
+    foot = _foot(FEET[0])
+    result, cpu = benchmark.pedantic(_cpu, args=(analyse_gait, foot, GaitParams(), None,
+                                                 lambda *_: None), rounds=1, iterations=1)
+    _record(benchmark, "gait analysis (the gait stage's compute, serial)", 0, 0, cpu)
+    assert result.found
+
+
+def test_bench_run_pipeline_force_gait(benchmark, tmp_path):
+    command = [sys.executable, "-c", "from pipeline.cli import app; app()",
+               "--data-dir", str(tmp_path)]
+    subprocess.run(command, check=True, capture_output=True)  # the earlier stages, once
+
+    def force_gait():
+        t0 = time.perf_counter()
+        subprocess.run([*command, "--force", "gait"], check=True, capture_output=True)
+        return time.perf_counter() - t0
+
+    wall = benchmark.pedantic(force_gait, rounds=1, iterations=1)
+    benchmark.extra_info["wall_s"] = round(wall, 2)
+    print(f"\nrun-pipeline --force gait: {wall:.2f} s wall")
