@@ -74,8 +74,11 @@ period-2 search, when it runs, with the bar already full); the slope map is the 
 # begins), its study-slope row from the study's record;
 # design 2: the verdict (stable_means: margin, no slip, multipliers three ways; converged
 # starts break ties), rechecked, exact_max_abs_difference; design 3: the foot cut to its gait's
-# contact angles (pivots beyond), studied and written
-VERSIONS = {"keypoints": "3", "trajectory": "4", "foot": "3", "foot-given": "2", "gait": "6",
+# contact angles (pivots beyond), studied and written;
+# gait 7: multipliers from one exact DG ([gait] floquet), the first plausible gait kept, Newton
+# starts giving up after start_failures failed trial steps, the slope map's Newton from the
+# neighbour's DG
+VERSIONS = {"keypoints": "3", "trajectory": "4", "foot": "3", "foot-given": "2", "gait": "7",
             "design": "3"}
 
 
