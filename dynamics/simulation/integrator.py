@@ -239,6 +239,9 @@ def _sens_trial(phase: int, env: Env, data: tuple[FloatArray, FloatArray, float]
 
     The returned carry holds the start's S and the K_0 used (recomputed when the step's piece
     differs from the one K_0 was taken on: Df jumps at a node the previous step landed on).
+    The directional differences write into scratch arrays (`variational.workspace`), none
+    allocated per difference. (numba's cache keys on this file only: edit it when a kernel it
+    calls changes, or its cached code keeps the old callee.)
     """
     stages, k, h = data
     s_mat, k_first, first = carry

@@ -51,17 +51,29 @@ DIRECTION_STEP = 1e-5
 
 
 @njit(cache=True, error_model="numpy")
-def _shifted(env: Env, y: FloatArray, t_dir: FloatArray, eps: float
-             ) -> tuple[Env, FloatArray]:
-    """Env and y moved by ε T along an extended direction T (11,)."""
+def _shift_into(env: Env, y: FloatArray, shift: tuple[FloatArray, float],
+                out: tuple[FloatArray, FloatArray]) -> Env:
+    """Env and y moved by ε T along an extended direction T (11,), written into ``out``.
+
+    ``out`` = (y′ (9,), ctl′ (like env[3])): scratch arrays, so that no array is allocated
+    per difference (the sensitivities take 12m of them a step).
+    """
     par, fh, fc, ctl = env
-    c2 = ctl.copy()
+    t_dir, eps = shift
+    y2, c2 = out
+    for i in range(ctl.size):
+        c2[i] = ctl[i]
     c2[0] += eps * t_dir[NY]
     c2[1] += eps * t_dir[NY + 1]
-    y2 = np.empty(NY)
     for i in range(NY):
         y2[i] = y[i] + eps * t_dir[i]
-    return (par, fh, fc, c2), y2
+    return par, fh, fc, c2
+
+
+@njit(cache=True, error_model="numpy")
+def workspace(env: Env) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Scratch arrays of :func:`directional_rhs`: states and rates (4, 9), λ (4,), ctl (2, k)."""
+    return np.empty((4, NY)), np.empty(4), np.empty((2, env[3].size))
 
 
 @njit(cache=True, error_model="numpy")
@@ -89,8 +101,9 @@ def _side(fh: FloatArray, y: FloatArray, shift: tuple[FloatArray, float],
 
 @njit(cache=True, error_model="numpy")
 def directional_rhs(phase: int, env: Env, point: tuple[FloatArray, FloatArray],
-                    t_dir: FloatArray, piece: tuple[int, int]) -> FloatArray:
-    """Return Df(Y) T (11,): a central (or, next to a node, one-sided) difference.
+                    along: tuple[FloatArray, tuple[int, int]],
+                    io: tuple[FloatArray, tuple[FloatArray, FloatArray, FloatArray]]) -> None:
+    """Write Df(Y) T (11,) into ``io[0]``: a central (or, next to a node, one-sided) difference.
 
     Parameters
     ----------
@@ -98,36 +111,35 @@ def directional_rhs(phase: int, env: Env, point: tuple[FloatArray, FloatArray],
         As for :func:`dynamics.model.phases.rhs`; ``env[3][0:2]`` are x₁, x₂ of Y.
     point : tuple of ndarray
         The integrator state y (9,) and f(y) (9,).
-    t_dir : (11,) ndarray
-        Direction in the extended state.
-    piece : tuple of int
-        Table cells of γ₁ = θ and γ₂ = −ψ that the step integrates (γ₂ < −1: not used).
-
-    Returns
-    -------
-    (11,) ndarray
-        Its last two rows (the references' rates) are 0.
+    along : tuple
+        The direction T (11,) in the extended state, and the table cells (piece) of γ₁ = θ
+        and γ₂ = −ψ that the step integrates (γ₂ < −1: not used).
+    io : tuple
+        The output (11,) (its last two rows, the references' rates, are 0) and the
+        :func:`workspace` scratch arrays.
     """
     y, f0 = point
-    out = np.zeros(NE)
+    t_dir, piece = along
+    out, (rows, lam, ctls) = io
+    out[:] = 0.0
     size = 0.0
     for i in range(NE):
         size = max(size, abs(t_dir[i]))
     if size == 0.0:
-        return out
+        return
     eps = DIRECTION_STEP / size
     side = _side(env[1], y, (t_dir, eps), piece)
-    f1, f2, lam = np.empty(NY), np.empty(NY), np.empty(4)
-    e1, y1 = _shifted(env, y, t_dir, eps if side == 0.0 else side * eps)
-    e2, y2 = _shifted(env, y, t_dir, -eps if side == 0.0 else 2.0 * side * eps)
-    rhs(phase, e1, y1, f1, lam)
-    rhs(phase, e2, y2, f2, lam)
+    e1 = _shift_into(env, y, (t_dir, eps if side == 0.0 else side * eps), (rows[0], ctls[0]))
+    e2 = _shift_into(env, y, (t_dir, -eps if side == 0.0 else 2.0 * side * eps),
+                     (rows[1], ctls[1]))
+    f1, f2 = rows[2], rows[3]
+    rhs(phase, e1, rows[0], f1, lam)
+    rhs(phase, e2, rows[1], f2, lam)
     for i in range(NY):
         if side == 0.0:
             out[i] = (f1[i] - f2[i]) / (2.0 * eps)
         else:
             out[i] = side * (-3.0 * f0[i] + 4.0 * f1[i] - f2[i]) / (2.0 * eps)
-    return out
 
 
 @njit(cache=True, error_model="numpy")
@@ -149,7 +161,7 @@ def _stage_slopes(phase: int, env: Env, stage_data: tuple[FloatArray, FloatArray
     a = A_TABLEAU
     kk = np.zeros((7, NE, m))
     kk[0] = k_first
-    t_dir = np.empty(NE)
+    t_dir, col, work = np.empty(NE), np.empty(NE), workspace(env)
     for s in range(1, 7):
         for j in range(m):
             for i in range(NE):
@@ -157,7 +169,8 @@ def _stage_slopes(phase: int, env: Env, stage_data: tuple[FloatArray, FloatArray
                 for q in range(s):
                     acc += a[s, q] * kk[q, i, j]
                 t_dir[i] = s_mat[i, j] + h * acc
-            kk[s, :, j] = directional_rhs(phase, env, (stages[s], k[s]), t_dir, piece)
+            directional_rhs(phase, env, (stages[s], k[s]), (t_dir, piece), (col, work))
+            kk[s, :, j] = col
     return kk
 
 
@@ -166,8 +179,11 @@ def first_slope(phase: int, env: Env, point: tuple[FloatArray, FloatArray], s_ma
                 piece: tuple[int, int]) -> FloatArray:
     """K_0 = Df(Y) S (11, m) at a step's start, on the step's piece."""
     out = np.zeros(s_mat.shape)
+    t_dir, col, work = np.empty(NE), np.empty(NE), workspace(env)
     for j in range(s_mat.shape[1]):
-        out[:, j] = directional_rhs(phase, env, point, s_mat[:, j].copy(), piece)
+        t_dir[:] = s_mat[:, j]
+        directional_rhs(phase, env, point, (t_dir, piece), (col, work))
+        out[:, j] = col
     return out
 
 
