@@ -105,3 +105,16 @@ def test_search_settings_reject_unknown_floquet_route():
         SearchSettings(floquet="central")
     with pytest.raises(DynamicsError, match="start_failures"):
         SearchSettings(start_failures=0)
+
+
+def test_a_warm_start_from_another_foots_gait_still_gives_this_foots_gait(example_foot,
+                                                                          example_cycle):
+    # an old cache: the gait (and DG) of another fitted foot, same walker and slope
+    other = find_limit_cycle(BIPED, FootProfile.from_csv(DATA / "foot_hl12.csv"))
+    assert other.found and np.max(np.abs(other.state - example_cycle.state)) > 1e-3
+    warm = find_limit_cycle(BIPED, example_foot, other.state,
+                            jacobian=other.multipliers.matrix)
+    assert warm.found, warm.reason
+    # Newton converges to 100·rtol on the scaled residual: ~1e-9 in the state
+    assert np.max(np.abs(warm.state - example_cycle.state)) <= 1e-8
+    assert warm.map_calls < example_cycle.map_calls
