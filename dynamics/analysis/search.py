@@ -6,8 +6,9 @@ strategy has three parts, each returning only *plausible* fixed points
 (:mod:`dynamics.analysis.candidates`):
 
 1. **Direct.** The 48 seeds of :mod:`dynamics.analysis.seeds` are walked ``warmup_steps`` steps
-   through the map; Newton (:mod:`dynamics.analysis.newton`) starts from the walks that went
-   furthest, each from its iterate that moved least; a stable fixed point, or one reached
+   through the map; Newton (:mod:`dynamics.analysis.newton`) starts from the walks that
+   completed every step, then those whose rates changed least over a step (their energy
+   balance), each from its iterate that moved least; a stable fixed point, or one reached
    twice, ends the attempts and the least unstable of the distinct plausible fixed points
    found is kept.
 2. **Slope.** The direct search on a shallower slope (``slope_start_fraction`` of it), where
@@ -66,14 +67,16 @@ def direct_search(section: Section, settings: SearchSettings, log: SearchLog, *,
                   where: str = "") -> Candidate | None:
     """Seeds → warm-up → Newton; the first plausible gait (or, searching further, the best).
 
-    Seeds are walked ``warmup_steps`` steps in order until ``newton_starts`` of them complete
-    a step (with ``search_further``: every seed is walked); Newton starts from those walks,
-    furthest (then least moved) first, until a stable fixed point, or a second start landing
-    on a fixed point already found (its basin under Newton is then the dominant one); the least
-    unstable is kept. ``where`` names the walker and foot in the log.
+    Seeds are walked ``warmup_steps`` steps in order until ``ranked_walks`` of them complete
+    a step (with ``search_further``: every seed is walked); Newton starts from up to
+    ``newton_starts`` of those walks, the best energy balance first (least change of the
+    rates over a step, :mod:`dynamics.analysis.seeds`), until the first plausible gait
+    (``search_further``: a stable fixed point, or a second start landing on a fixed point
+    already found — its basin under Newton is then the dominant one — the least unstable
+    kept). ``where`` names the walker and foot in the log.
     """
     start = len(log.lines)
-    lazy = None if settings.search_further else settings.newton_starts
+    lazy = None if settings.search_further else settings.ranked_walks
     walks, failures, _ = walk_seeds(section, settings.warmup_steps, enough=lazy)
     found, outcomes = _newton_over(section, walks, settings, log, where)
     head = f"direct search{where}: {len(walks)} of {len(walks) + sum(failures.values())} seeds " \

@@ -47,6 +47,10 @@ class SearchSettings:
         Map iterations applied to every seed before Newton.
     newton_starts : int
         Newton attempts from the best warm-up walks.
+    ranked_walks : int
+        Seeds are walked until this many complete a step (unless ``search_further``); Newton
+        starts from them in the order of their energy balance
+        (:attr:`dynamics.analysis.seeds.Walk.rate_change`).
     start_failures : int or None
         A direct-search Newton start gives up after this many failed trial steps (its iterate
         is at the edge of where the map is defined: flight, wrong foot) and the next walk is
@@ -88,6 +92,7 @@ class SearchSettings:
     noise_factor: float = 4.0
     warmup_steps: int = 6
     newton_starts: int = 4
+    ranked_walks: int = 6
     start_failures: int | None = 8
     max_period: float = 2.5
     morph: bool = True
@@ -102,6 +107,8 @@ class SearchSettings:
             raise DynamicsError(f"jacobian = {self.jacobian!r}: must be one of {JACOBIANS}")
         if self.floquet not in FLOQUETS:
             raise DynamicsError(f"floquet = {self.floquet!r}: must be one of {FLOQUETS}")
+        if self.ranked_walks < 1:
+            raise DynamicsError(f"ranked_walks = {self.ranked_walks}: must be >= 1")
         if self.start_failures is not None and self.start_failures < 1:
             raise DynamicsError(f"start_failures = {self.start_failures}: must be >= 1")
 

@@ -7,7 +7,19 @@ vault over the stance foot) and swing rates spanning the published walkers (:dat
 legs, the stance leg statically compressed and still shortening, the trailing leg unloaded and
 extending. Every seed is *walked* a few steps through the map (:func:`walk_seeds`): the passive
 dynamics carry it onto the section and toward an attracting gait, and most bad seeds fail at
-once, for a few ms.
+once, for a few ms (their first step is the cheap test that drops them).
+
+A walk that completes every warm-up step is being attracted to a stable gait and comes first
+(Garcia's simplest walker: its long-period gait). The others are ranked by the **energy
+balance of a step** (:attr:`Walk.rate_change`): how much
+the stance and swing rates change over the best iterate's step (scaled, free: that step is
+the walk's next one). A start walking at the slope's energy-balanced speed gets its rates
+back after a step — what a passive gait does — whatever its angles, which Newton corrects
+cheaply; a start far from that balance gains or loses speed and Newton from it runs into
+flight or a fall. Measured (Newton from each of the first 8 walks, map calls to the gait or
+failing): the walk of least rate change converges first time on the bundled example's foot
+(rate change 0.11: 33 calls; the previous order's first start, the longest walk, failed after
+44), ``foot_example.csv`` (0.03: 18) and ``foot_hl12.csv`` (0.02: 13).
 """
 
 from __future__ import annotations
@@ -22,6 +34,7 @@ from scipy.optimize import brentq
 from dynamics.analysis.finite_differences import FloatArray
 from dynamics.analysis.section import Section
 from dynamics.model.models import CompliantBiped
+from dynamics.model.state import PSI, THETA
 
 SEED_ANGLES = (1.0, 0.8, 1.25, 1.5)
 """Half inter-leg angles of the seeds, in units of a₀."""
@@ -38,12 +51,17 @@ the Table I biped's gaits on rocker feet)."""
 
 
 class Walk(NamedTuple):
-    """A seed's warm-up walk: steps completed, smallest move, seed number, best iterate."""
+    """A seed's warm-up walk: steps completed, smallest move, seed number, best iterate.
+
+    ``rate_change``: the largest scaled change of the stance and swing rates (θ̇, ψ̇) over the
+    best iterate's step (module docstring: the walks' ranking).
+    """
 
     steps: int
     moved: float
     seed: int
     z: FloatArray
+    rate_change: float = math.inf
 
 
 def seed_states(section: Section) -> list[FloatArray]:
@@ -92,23 +110,32 @@ def _seed(section: Section, half_angle: float, omega: float, kappa: float) -> Fl
     return section.restrict(full)
 
 
-def warm_up(section: Section, z: FloatArray, steps: int) -> tuple[FloatArray, int, float]:
+def rate_positions(section: Section) -> list[int]:
+    """Positions of the stance and swing rates θ̇, ψ̇ among the free coordinates."""
+    return [section.free.index(6 + THETA), section.free.index(6 + PSI)]
+
+
+def warm_up(section: Section, z: FloatArray, steps: int
+            ) -> tuple[FloatArray, int, float, float]:
     """Iterate the map up to ``steps`` times from ``z``.
 
     Returns the iterate z_i that moved least (scaled ``|G(z_i) − z_i|``, free since
     G(z_i) = z_(i+1): the best Newton start the walk offers; an iterate whose own step failed
-    is never returned), the number of steps completed, and that smallest move.
+    is never returned), the number of steps completed, that smallest move and the scaled
+    change of the rates over that iterate's step (:attr:`Walk.rate_change`).
     """
-    best, best_res, done = z, math.inf, 0
+    best, best_res, best_rates, done = z, math.inf, math.inf, 0
+    rates = rate_positions(section)
     for _ in range(steps):
         nxt = section(z)
         if nxt is None:
             break
-        res = float(np.max(np.abs((nxt - z) / section.scale)))
+        moved = np.abs((nxt - z) / section.scale)
+        res = float(np.max(moved))
         if res < best_res:
-            best, best_res = z, res
+            best, best_res, best_rates = z, res, float(np.max(moved[rates]))
         z, done = nxt, done + 1
-    return best, done, best_res
+    return best, done, best_res, best_rates
 
 
 def walk_seeds(section: Section, steps: int, *, seeds: range | None = None,
@@ -129,7 +156,8 @@ def walk_seeds(section: Section, steps: int, *, seeds: range | None = None,
     Returns
     -------
     walks : list of Walk
-        The seeds that completed at least one step: furthest walks first, then least moved.
+        The seeds that completed at least one step: those that walked all ``steps`` first
+        (attracted to a stable gait), each group by least :attr:`Walk.rate_change`.
     failures : Counter
         How the other seeds' first step ended (``fell``, ``flight``, ...).
     next_seed : int
@@ -144,14 +172,14 @@ def walk_seeds(section: Section, steps: int, *, seeds: range | None = None,
             break
         seed = states[k]
         section.failures.clear()
-        z, done, moved = warm_up(section, seed, steps)
+        z, done, moved, rate_change = warm_up(section, seed, steps)
         if done == 0:
             failures[top_failure(section)] += 1
         else:
-            walks.append(Walk(done, moved, k, z))
+            walks.append(Walk(done, moved, k, z, rate_change))
     else:
         k = order.stop
-    walks.sort(key=lambda w: (-w.steps, w.moved))
+    walks.sort(key=lambda w: (w.steps < steps, w.rate_change, -w.steps, w.moved))
     return walks, failures, k
 
 

@@ -31,10 +31,9 @@ def example_cycle(example_foot):
     return find_limit_cycle(BIPED, example_foot)
 
 
+# measured 54, 31, 49 (walks ranked by their energy balance; 46, 27, 90 in the previous order)
 @pytest.mark.parametrize(("name", "budget"), [("foot_example.csv", 60), ("foot_hl12.csv", 60),
-                                               # not yet ≤ 60: its first Newton start walks into
-                                               # flight and gives up after 40 calls (measured 90)
-                                               ("foot_example_human.csv", 100)])
+                                               ("foot_example_human.csv", 60)])
 def test_default_search_finds_the_gait_within_its_map_call_budget(name, budget):
     lc = find_limit_cycle(BIPED, FootProfile.from_csv(DATA / name))
     assert lc.found and lc.strategy.startswith("direct search")
@@ -98,6 +97,31 @@ def test_newton_gives_up_after_its_failure_budget():
     assert capped.map_calls < free.map_calls
 
 
+def test_the_walk_of_least_rate_change_is_newtons_first_start():
+    # the bundled example's foot: the longest walk (seed 4) ran into flight before, the walk
+    # that keeps its rates over a step converges first time
+    lc = find_limit_cycle(BIPED, FootProfile.from_csv(DATA / "foot_example_human.csv"))
+    newton = [line for line in lc.attempts if line.startswith("direct seed")]
+    assert len(newton) == 1 and "converged" in newton[0]
+
+
+def test_walks_are_ranked_by_the_change_of_their_rates(example_foot):
+    from dynamics.analysis.section import Section
+    from dynamics.analysis.seeds import rate_positions, walk_seeds
+
+    section = Section(BIPED, example_foot, 1e-9)
+    walks, _, _ = walk_seeds(section, 6, enough=6)
+    assert len(walks) == 6
+    assert all(w.steps < 6 for w in walks)  # an unstable gait: no walk completes every step
+    changes = [w.rate_change for w in walks]
+    assert changes == sorted(changes)
+    best = walks[0]
+    image = section(best.z)  # the rate change is that of the best iterate's own step
+    rates = rate_positions(section)
+    assert np.max(np.abs((image - best.z)[rates] / section.scale[rates])) == pytest.approx(
+        best.rate_change, rel=1e-12)
+
+
 def test_search_settings_reject_unknown_floquet_route():
     from dynamics import DynamicsError
 
@@ -105,6 +129,8 @@ def test_search_settings_reject_unknown_floquet_route():
         SearchSettings(floquet="central")
     with pytest.raises(DynamicsError, match="start_failures"):
         SearchSettings(start_failures=0)
+    with pytest.raises(DynamicsError, match="ranked_walks"):
+        SearchSettings(ranked_walks=0)
 
 
 def test_a_warm_start_from_another_foots_gait_still_gives_this_foots_gait(example_foot,
