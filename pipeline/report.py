@@ -16,6 +16,7 @@ from pipeline.cache import (
     canonical_json,
     file_fingerprint,
     file_sha256,
+    read_manifest_file,
     sha256_text,
     valid_manifest_file,
     write_json_atomic,
@@ -24,7 +25,8 @@ from pipeline.runner import Reporter, RunResult
 from pipeline.summary import markdown_table, summary_rows
 
 REPORT_VERSION = "4"  # 2: instability, failed starts, period-2 row; 3: slip onset, fit convergence;
-# 4: the slope map (row and figure), the design (rows and figure)
+# 4: the slope map (row and figure), the design (rows and figure); report.json "figure_keys"
+# (each figure's own key: a figure whose stages did not change is reused, not redrawn)
 REPORT_MANIFEST = "report.json"  # also read by pipeline.fastpath
 REPORT_NAME = "report.md"
 
@@ -69,14 +71,32 @@ def write_report(
     rows = summary_rows(result)
     tmp = Path(tempfile.mkdtemp(dir=run_dir, prefix=".report.tmp-"))
     try:
-        figures = render_figures(result, tmp, video=video)
+        figures, figure_keys = render_figures(result, tmp, video=video,
+                                              previous=previous_figures(run_dir))
         (tmp / REPORT_NAME).write_text(render_markdown(run_dir.name, rows, figures), "utf-8")
-        extra = {"fingerprint": fingerprint, "stage_keys": stage_keys}
+        extra = {"fingerprint": fingerprint, "stage_keys": stage_keys,
+                 "figure_keys": figure_keys}
         _publish(tmp, run_dir, {"key": key, "version": REPORT_VERSION, "summary": rows, **extra})
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     reporter.detail(f"report: written ({run_dir / REPORT_NAME})")
     return run_dir / REPORT_NAME, rows
+
+
+def previous_figures(run_dir: Path) -> dict[str, str]:
+    """Return the figures of the last report still intact: file name → that figure's key.
+
+    A figure is listed when the previous ``report.json`` gave it a key and the file is still
+    there with the recorded sha256 (`pipeline.figures.registry.render_figures` reuses it when
+    its key is unchanged).
+    """
+    manifest = read_manifest_file(run_dir / REPORT_MANIFEST)
+    if manifest is None:
+        return {}
+    keys, hashes = manifest.get("figure_keys") or {}, manifest.get("files") or {}
+    return {name: str(key) for name, key in keys.items()
+            if name in hashes and (run_dir / name).is_file()
+            and file_sha256(run_dir / name) == hashes[name]}
 
 
 def _publish(tmp: Path, run_dir: Path, payload: dict[str, object]) -> None:

@@ -6,13 +6,15 @@ artifacts out of a `RunResult` (loading cached ones on demand).
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import shutil
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from matplotlib.figure import Figure
 
+from pipeline.cache import canonical_json, file_fingerprint, sha256_text
 from pipeline.figures.fig4_stance import StanceWindow, figure_stance, select_frames
 from pipeline.figures.fig5_foot import figure_foot
 from pipeline.figures.fig6_convergence import figure_convergence
@@ -27,12 +29,16 @@ from pipeline.stages import smoothed_tracks
 
 @dataclass(frozen=True)
 class FigureSpec:
-    """One figure: file name, caption, stages needed, and the adapter drawing it."""
+    """One figure: file name, caption, stages needed, the adapter drawing it.
+
+    ``optional``: stages it reads when present (part of its key).
+    """
 
     filename: str
     caption: str
     needs: tuple[str, ...]
     draw: Callable[[RunResult, Path | None], Figure]
+    optional: tuple[str, ...] = ()
 
 
 def middle_stance(trajectories: Any) -> StanceWindow:
@@ -80,6 +86,7 @@ def figure_specs() -> list[FigureSpec]:
             "measured one.",
             ("foot",),
             draw_fig5,
+            ("trajectory",),
         ),
         FigureSpec(
             "fig6_convergence.png",
@@ -112,11 +119,47 @@ def figure_specs() -> list[FigureSpec]:
     ]
 
 
-def render_figures(result: RunResult, folder: Path, *, video: Path | None) -> list[tuple[str, str]]:
-    """Draw every figure whose stages ran into ``folder``; return (filename, caption) pairs."""
+FIGURES_VERSION = "1"
+"""Part of every figure's key: bump it when a figure's drawing changes."""
+
+
+def figure_key(result: RunResult, spec: FigureSpec, video: Path | None) -> str:
+    """Return one figure's cache key: its stages' output hashes (and the video for Fig. 4)."""
+    payload = {"version": FIGURES_VERSION, "figure": spec.filename,
+               "stages": {name: result.records[name].output_hash
+                          for name in (*spec.needs, *spec.optional) if result.has(name)},
+               "video": None if video is None or "keypoints" not in spec.needs
+               else file_fingerprint(video)}
+    return sha256_text(canonical_json(payload))
+
+
+def render_figures(result: RunResult, folder: Path, *, video: Path | None,
+                   previous: Mapping[str, str] | None = None
+                   ) -> tuple[list[tuple[str, str]], dict[str, str]]:
+    """Draw every figure whose stages ran into ``folder`` (reusing unchanged ones).
+
+    ``previous``: the last report's intact figures, file name → key
+    (`pipeline.report.previous_figures`); a figure whose key is unchanged is copied from
+    ``result.run_dir`` instead of redrawn (``--force gait`` redraws only the gait's figures).
+
+    Returns
+    -------
+    written : list of (str, str)
+        (filename, caption) pairs in report order.
+    keys : dict of str to str
+        Each written figure's key (``report.json`` ``figure_keys``).
+    """
     written: list[tuple[str, str]] = []
+    keys: dict[str, str] = {}
+    old = previous or {}
     for spec in figure_specs():
-        if all(result.has(name) for name in spec.needs):
+        if not all(result.has(name) for name in spec.needs):
+            continue
+        key = figure_key(result, spec, video)
+        if old.get(spec.filename) == key:
+            shutil.copyfile(result.run_dir / spec.filename, folder / spec.filename)
+        else:
             save_png(spec.draw(result, video), folder / spec.filename)
-            written.append((spec.filename, spec.caption))
-    return written
+        written.append((spec.filename, spec.caption))
+        keys[spec.filename] = key
+    return written, keys
