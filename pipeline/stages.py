@@ -77,8 +77,8 @@ period-2 search, when it runs, with the bar already full); the slope map is the 
 # contact angles (pivots beyond), studied and written;
 # gait 7: multipliers from one exact DG ([gait] floquet), the first plausible gait kept, Newton
 # starts giving up after start_failures failed trial steps, the slope map's Newton from the
-# neighbour's DG
-VERSIONS = {"keypoints": "3", "trajectory": "4", "foot": "3", "foot-given": "2", "gait": "7",
+# neighbour's DG; gait 8: the search's walks ranked by their energy balance (ranked_walks)
+VERSIONS = {"keypoints": "3", "trajectory": "4", "foot": "3", "foot-given": "2", "gait": "8",
             "design": "3"}
 
 
