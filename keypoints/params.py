@@ -205,6 +205,13 @@ class TrajectoryParams(_FromDict):
         is dropped (`keypoints.trajectory.rigid_consistency`) ...
     nonrigid_floor_m : float
         ... and by more than this distance.
+    unplanted_sigmas : float
+        A stance sample whose lowest contact keypoint stands above the footfall's floor, or
+        whose ankle lies off the forward-only path, by more than this many noise SDs is not on
+        the planted foot (labels on the passing swing foot) and its foot keypoints are dropped
+        (`keypoints.trajectory.planted`) ...
+    unplanted_floor_m : float
+        ... and by more than this distance.
     """
 
     robot_leg_length_m: float = 0.98
@@ -224,12 +231,15 @@ class TrajectoryParams(_FromDict):
     footfall_ground_sigmas: float = 3.0
     nonrigid_sigmas: float = 4.0
     nonrigid_floor_m: float = 0.01
+    unplanted_sigmas: float = 4.0
+    unplanted_floor_m: float = 0.02
 
     def __post_init__(self) -> None:
         _positive(self, "robot_leg_length_m", "subject_leg_length_m", "px_per_m",
                   "still_speed_ratio", "contact_height_m", "contact_speed_m_s",
                   "contact_speed_sigmas",
                   "bridge_height_m", "min_stance_s", "min_walk_speed_legs", "min_stride_legs",
-                  "footfall_ground_sigmas", "nonrigid_sigmas", "nonrigid_floor_m")
+                  "footfall_ground_sigmas", "nonrigid_sigmas", "nonrigid_floor_m",
+                  "unplanted_sigmas", "unplanted_floor_m")
         if self.n_phase < 2:
             raise ParameterError(f"TrajectoryParams.n_phase must be >= 2, got {self.n_phase}")

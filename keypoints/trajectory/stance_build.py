@@ -23,6 +23,7 @@ from keypoints.trajectory.ground import GroundLine
 from keypoints.trajectory.leg_floors import leg_floor_step_m
 from keypoints.trajectory.legs import PART_KEYS, LegPoints
 from keypoints.trajectory.local_ground import footfall_ground_m, lowered
+from keypoints.trajectory.planted import drop_unplanted
 from keypoints.trajectory.reidentify import reidentify
 from keypoints.trajectory.rigid_consistency import drop_nonrigid
 from keypoints.trajectory.rigid_foot import FusedStance, StanceInput, fuse_stances
@@ -115,6 +116,7 @@ class _Prepared:
     stance: StanceInput
     floor_m: float = 0.0
     nonrigid_dropped: int = 0
+    unplanted_dropped: int = 0
 
 
 def _prepare(legs: dict[str, LegPoints], fall: Footfall, direction: int, *, ground: GroundLine,
@@ -124,12 +126,13 @@ def _prepare(legs: dict[str, LegPoints], fall: Footfall, direction: int, *, grou
     scale = stance_px_per_m(segment_length_px(px["hip"], px["knee"], px["ankle"]), params)
     points = _to_metres(px, ground, fall.leg, scale, direction)
     floor = footfall_ground_m(points, params.footfall_ground_sigmas)
-    points, dropped = drop_nonrigid(lowered(points, floor), params.nonrigid_sigmas,
-                                    params.nonrigid_floor_m)
+    points, unplanted = drop_unplanted(lowered(points, floor), params.unplanted_sigmas,
+                                       params.unplanted_floor_m)
+    points, dropped = drop_nonrigid(points, params.nonrigid_sigmas, params.nonrigid_floor_m)
     t_s = tracks.t_s[fall.start:fall.stop].copy()
     return _Prepared(fall, direction, scale, points,
                      StanceInput(t_s=t_s, points_m=points, confidence=_confidence(legs, fall)),
-                     floor_m=floor, nonrigid_dropped=dropped)
+                     floor_m=floor, nonrigid_dropped=dropped, unplanted_dropped=unplanted)
 
 
 def _seen(p: _Prepared) -> bool:
@@ -165,7 +168,8 @@ def _event_row(p: _Prepared, fused: FusedStance, index: int, zeni: dict[str, int
         "toe_off_method": f"foot contact: {_lowest_part(p.points, -1)} leaves the ground",
         **zeni, "px_per_m": p.px_per_m, "noise_sd_m": fused.noise_sd_m,
         "smoothing": fused.method, "footfall_floor_m": p.floor_m,
-        "nonrigid_samples_dropped": p.nonrigid_dropped}
+        "nonrigid_samples_dropped": p.nonrigid_dropped,
+        "unplanted_samples_dropped": p.unplanted_dropped}
 
 
 def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], *,

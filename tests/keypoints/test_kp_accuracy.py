@@ -136,9 +136,9 @@ TARGETS = {"noise_1.5": (0.002, 1.0), "noise_2": (0.002, 1.0), "noise_3": (0.004
            "everything": (0.002, 1.0), "everything_60fps": (0.004, 2.0)}
 MISSED = {  # measured at this commit: the issue's targets not met yet. Heights: the legs'
     # rolling lines, whose mean is the sole, scatter by ±3 mm and the within-stance noise is
-    # ~1.5 mm at 2 px. noise_2 was 1.98 mm at the previous commit (seeds 0–3: 2.0–5.4, mean
-    # 3.4 mm) and is 2.03 mm here (seeds 0–3: 2.0–3.4, mean 2.6 mm): met on neither robustly.
-    ("everything", "height"): "2.20 mm RMS", ("noise_2", "height"): "2.03 mm RMS"}
+    # ~1.5 mm at 2 px. noise_2 was 2.03 mm before the unplanted samples were dropped
+    # (`keypoints.trajectory.planted`) and is 1.87 mm since; everything went 2.20 → 2.29 mm.
+    ("everything", "height"): "2.29 mm RMS"}
 
 
 def _case_comparison(tmp_path: Path, name: str):

@@ -51,8 +51,9 @@ def test_every_stance_is_found_whole(tmp_path: Path) -> None:
     assert c.event_error_max_frames <= 1
 
 
-@pytest.mark.xfail(strict=True, reason="measured 36.6 mm RMS: the stuck and gliding samples "
-                   "stay in the stance (both labels 20–30 px from the planted ankle's path)")
+@pytest.mark.xfail(strict=True, reason="measured 2.2 mm RMS (36.6 before the unplanted samples "
+                   "were dropped; 1.4 mm without sticking): the rolling foot bridges a 5–7 "
+                   "sample gap at the same foot angles in every stance")
 def test_stance_heights_with_sticky_feet(tmp_path: Path) -> None:
     spec = case("sticky_feet")
     seq = generate(spec)
