@@ -77,11 +77,12 @@ period-2 search, when it runs, with the bar already full); the slope map is the 
 # contact angles (pivots beyond), studied and written;
 # trajectory 5: each leg's floor from the step between the legs' fused ankles, a footfall
 # state's running median over ±1/30 s, planted feet reappearing continue their footfall;
+# trajectory 6: stance samples off the planted foot dropped (planted.py);
 # foot 4: a stance moving back beyond the noise keeps its longest rollable run;
 # gait 7: multipliers from one exact DG ([gait] floquet), the first plausible gait kept, Newton
 # starts giving up after start_failures failed trial steps, the slope map's Newton from the
 # neighbour's DG; gait 8: the search's walks ranked by their energy balance (ranked_walks)
-VERSIONS = {"keypoints": "3", "trajectory": "5", "foot": "4", "foot-given": "2", "gait": "8",
+VERSIONS = {"keypoints": "3", "trajectory": "6", "foot": "4", "foot-given": "2", "gait": "8",
             "design": "3"}
 
 

@@ -219,10 +219,13 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
     for f, _ in used:
         walking[f.start:f.stop] = True
     ground = with_vertical(ground, pelvis[walking])
-    stances, events = build_stances(legs, used, pelvis=pelvis, ground=ground, tracks=tracks,
-                                    params=params)
+    stances, events, unseen = build_stances(legs, used, pelvis=pelvis, ground=ground,
+                                            tracks=tracks, params=params)
     if not stances:
         raise NoStanceError("no complete stance with the ankle and hip seen throughout")
+    lost = {(u.leg, u.start, u.stop) for u in unseen}
+    kinds = [("unseen", 0) if (f.leg, f.start, f.stop) in lost else k
+             for f, k in zip(falls, kinds, strict=True)]
     info = _info(tracks, ground=ground, scale=scale, stances=stances, events=events,
                  excluded=excluded_rows(falls, kinds, tracks))
     return StanceTrajectories(stances=stances, mean=mean_trajectory(stances, params.n_phase),

@@ -174,8 +174,13 @@ def _event_row(p: _Prepared, fused: FusedStance, index: int, zeni: dict[str, int
 
 def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], *,
                   pelvis: np.ndarray, ground: GroundLine, tracks: KeypointTracks,
-                  params: TrajectoryParams) -> tuple[tuple[Stance, ...], list[dict[str, Any]]]:
-    """Return the stances (numbered in order of heel strike) and one event row per stance.
+                  params: TrajectoryParams
+                  ) -> tuple[tuple[Stance, ...], list[dict[str, Any]], list[Footfall]]:
+    """Return the stances (by heel strike), their event rows and the footfalls not usable.
+
+    A forward footfall is not usable when its ankle or hip is seen in too few samples to fuse
+    (after the samples off the planted foot or breaking its rigidity were dropped): it is
+    returned, and reported as ``unseen`` in ``excluded_stances``.
 
     Each leg's stances are fused together (`fuse_stances`: one foot shape, one rolling line).
     Heights are above the sole: the keypoints sit above it by the same amount on both feet, so
@@ -200,9 +205,8 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
         For the times and frame numbers.
     params : TrajectoryParams
     """
-    prepared = [p for p in (_prepare(legs, f, d, ground=ground, tracks=tracks, params=params)
-                                   for f, d in used)
-                if _seen(p)]
+    ready = [_prepare(legs, f, d, ground=ground, tracks=tracks, params=params) for f, d in used]
+    prepared = [p for p in ready if _seen(p)]
     fused: dict[int, FusedStance | None] = {}
     for leg in SIDES:
         group = [i for i, p in enumerate(prepared) if p.fall.leg == leg]
@@ -213,9 +217,11 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
     lines = {leg: _rolling_line_m(v) for leg, v in by_leg.items()}
     sole = float(np.mean([v for v in lines.values() if v < 0] or [0.0]))  # NaN: never rolled
     floors = _leg_floors_m(sole, by_leg)
+    unseen = [p.fall for p in ready if not _seen(p)]
     for i, p in enumerate(prepared):
         f = fused[i]
         if f is None:
+            unseen.append(p.fall)
             continue
         ankle = f.ankle_xy_m
         floor = floors[p.fall.leg] if floors is not None else sole
@@ -228,7 +234,7 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
         row = _event_row(p, f, len(stances) - 1, zeni, tracks)
         events.append({**row, "rolling_line_m": f.ground_m, "sole_offset_m": sole,
                        "leg_floor_m": floor if f.method == _ROLLING else sole})
-    return tuple(stances), events
+    return tuple(stances), events, sorted(unseen, key=lambda fall: fall.start)
 
 
 def _leg_floors_m(sole: float, by_leg: dict[str, list[FusedStance | None]]
@@ -258,7 +264,12 @@ def _rolling_line_m(fused: list[FusedStance | None]) -> float:
 
 def excluded_rows(falls: list[Footfall], kinds: list[tuple[str, int]],
                   tracks: KeypointTracks) -> list[dict[str, Any]]:
-    """Return the footfalls left out (not forward walking) with their kind and frame range."""
-    return [{"leg": f.leg, "kind": kind, "first_frame": int(tracks.frame[f.start]),
+    """Return the footfalls left out with their kind and frame range, in frame order.
+
+    Kinds: those of `classify` other than forward walking, and ``"unseen"`` for a forward
+    footfall whose ankle or hip is seen in too few samples to fuse.
+    """
+    rows = [{"leg": f.leg, "kind": kind, "first_frame": int(tracks.frame[f.start]),
              "last_frame": int(tracks.frame[f.stop - 1])}
             for f, (kind, _) in zip(falls, kinds, strict=True) if kind != "forward"]
+    return sorted(rows, key=lambda r: r["first_frame"])

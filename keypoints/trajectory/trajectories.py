@@ -139,7 +139,8 @@ class TrajectoryInfo:
         `rigid_consistency`).
     excluded_stances : list of dict
         Footfalls left out: ``leg``, ``kind`` (``backward``, ``standing``, ``shuffle``,
-        ``incomplete``), ``first_frame``, ``last_frame``.
+        ``incomplete``; ``unseen``: walking forward, but its ankle or hip seen in too few
+        samples to fuse), ``first_frame``, ``last_frame``, in frame order.
     scale_spread : float
         (max − min) / median of the stances' px per m.
     vertical_tilt_rad : float
