@@ -196,9 +196,8 @@ def solve_fixed_point(
         exact DP (``map_fn`` only probes the noise floor). The result's ``jacobian`` is DP at
         ``x``.
     refresh_fn : callable, optional
-        z -> (P(z), DP(z)) or ``None``, used only where a Jacobian is (re)computed, instead
-        of forward differences (one evaluation for n + 1); plain ``map_fn`` evaluations and
-        Broyden updates in between. The result's ``jacobian`` is then the updated one.
+        z -> (P(z), DP(z)) or ``None`` where a Jacobian is (re)computed, instead of n + 1
+        forward differences; ``map_fn`` and Broyden updates between (result: the updated DP).
 
     Returns
     -------
@@ -208,9 +207,7 @@ def solve_fixed_point(
     opts = settings or NewtonSettings()
     x0 = np.asarray(x0, dtype=float)
     sc = coordinate_scale(x0, scale)
-    counted = CountedMap(map_fn, refresh_fn=refresh_fn) if jacobian_fn is None else (
-        CountedJacobianMap(map_fn, jacobian_fn=jacobian_fn))
-    counted.max_failed = opts.max_failed_calls
+    counted = _counted(map_fn, jacobian_fn, refresh_fn, opts)
     px = counted(x0)
     if px is None:
         return FixedPointResult(x0, False, np.inf, 0, counted.calls, "map failed at the guess")
@@ -229,6 +226,15 @@ def solve_fixed_point(
             return _result(st, st.done, it, counted, st.verdict(opts.tol) if st.done else reason)
     return _result(st, st.done, opts.max_iterations, counted,
                    st.verdict(opts.tol) if st.done else "maximum iterations reached")
+
+
+def _counted(map_fn: MapFunction, jacobian_fn: JacobianFunction | None,
+             refresh_fn: JacobianFunction | None, opts: NewtonSettings) -> CountedMap:
+    """Wrap the map Newton evaluates in its call counter (with its exact DP if given)."""
+    counted = CountedMap(map_fn, refresh_fn=refresh_fn) if jacobian_fn is None else (
+        CountedJacobianMap(map_fn, jacobian_fn=jacobian_fn))
+    counted.max_failed = opts.max_failed_calls
+    return counted
 
 
 def _probe_noise(counted: CountedMap, st: _State, sc: FloatArray, opts: NewtonSettings) -> None:

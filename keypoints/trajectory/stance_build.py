@@ -155,6 +155,15 @@ def _fuse(group: list[_Prepared]) -> list[FusedStance | None]:
         return out
 
 
+def _fuse_legs(prepared: list[_Prepared]) -> dict[int, FusedStance | None]:
+    """Fuse each leg's stances (`_fuse`), keyed by their position in ``prepared``."""
+    fused: dict[int, FusedStance | None] = {}
+    for leg in SIDES:
+        group = [i for i, p in enumerate(prepared) if p.fall.leg == leg]
+        fused.update(zip(group, _fuse([prepared[i] for i in group]), strict=True))
+    return fused
+
+
 def _event_row(p: _Prepared, fused: FusedStance, index: int, zeni: dict[str, int | None],
                tracks: KeypointTracks) -> dict[str, Any]:
     """One stance's row of ``trajectory.json`` ``stance_events``."""
@@ -207,10 +216,7 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
     """
     ready = [_prepare(legs, f, d, ground=ground, tracks=tracks, params=params) for f, d in used]
     prepared = [p for p in ready if _seen(p)]
-    fused: dict[int, FusedStance | None] = {}
-    for leg in SIDES:
-        group = [i for i, p in enumerate(prepared) if p.fall.leg == leg]
-        fused.update(zip(group, _fuse([prepared[i] for i in group]), strict=True))
+    fused = _fuse_legs(prepared)
     stances: list[Stance] = []
     events: list[dict[str, Any]] = []
     by_leg = {leg: [f for i, f in fused.items() if prepared[i].fall.leg == leg] for leg in SIDES}
