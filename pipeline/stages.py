@@ -60,28 +60,8 @@ DESIGN_PHASES = 2
 GAIT_PHASES = 4
 """`dynamics.study_gait` reports three phases: limit cycle, perturbed starts, forces (and the
 period-2 search, when it runs, with the bar already full); the slope map is the fourth."""
-# keypoints 2 / trajectory 3: the low-pass moved from keypoints (tracks.csv not low-passed) to
-# trajectory ([trajectory] filter keys); trajectory 2: stances bridged across a rocker sole's
-# mid-stance; gait 2: the period-2 search; gait 3: the friction check on the interpolated record;
-# gait 4: steps landed on the foot's kinks (no noise floor), exact DG, first plausible gait;
-# gait 5: the slope map (slope_map.csv, gait.json slope_deg / stable_slope_ranges_deg);
-# keypoints 3: marker files and suspect values (tracks.json source_kind, suspect_values);
-# trajectory 4: footfalls whatever the labels, forward walking only, per-stance scale (thigh +
-# shank), within-stance fusion on the unfiltered track (issue 9);
-# foot 2: foot.dxf and foot.stl; foot 3: every stance fitted jointly, its bootstrap and
-# plausibility (issue 9);
-# gait 6: the period-2 branch continued over the slope map (cold search only where a flip
-# begins), its study-slope row from the study's record;
-# design 2: the verdict (stable_means: margin, no slip, multipliers three ways; converged
-# starts break ties), rechecked, exact_max_abs_difference; design 3: the foot cut to its gait's
-# contact angles (pivots beyond), studied and written;
-# trajectory 5: each leg's floor from the step between the legs' fused ankles, a footfall
-# state's running median over ±1/30 s, planted feet reappearing continue their footfall;
-# trajectory 6: stance samples off the planted foot dropped (planted.py);
-# foot 4: a stance moving back beyond the noise keeps its longest rollable run;
-# gait 7: multipliers from one exact DG ([gait] floquet), the first plausible gait kept, Newton
-# starts giving up after start_failures failed trial steps, the slope map's Newton from the
-# neighbour's DG; gait 8: the search's walks ranked by their energy balance (ranked_walks)
+# Each stage's version is part of its cache key: bump it when its output changes
+# (the history: docs/ARCHITECTURE.md, "Stage versions").
 VERSIONS = {"keypoints": "3", "trajectory": "6", "foot": "4", "foot-given": "2", "gait": "8",
             "design": "3"}
 
