@@ -14,7 +14,12 @@ refits them twice from the full fit (:func:`footdesign.fit.joint.refit`, warm-st
   choice is part of the estimate: with the edges held, the round trips' heel SD was 1.7–3.4 mm
   for errors of 4.4–8.9 mm; chosen again, 8–12 mm (``tests/footdesign/test_fit_targets.py``).
 
-The SDs across replicates are ``fit.json``'s ``uncertainty``.
+The spreads across replicates are ``fit.json``'s ``uncertainty``: the SD of h(γ), and for the
+ends a robust SD, half the 15.9–84.1 % range of each coordinate (the SD of a normal spread). An
+end's replicates are not normal: a pivot chosen far off in one replicate of 30 used to double the
+SD, and the real clip's heel gave ±66 mm read back from ``stances.csv`` against ±28 mm in memory
+(2e-16 rounding moving one choice); the robust SD gives 10–22 mm over four bootstrap seeds on either
+route, against 15–66 mm for the SD.
 """
 
 from __future__ import annotations
@@ -48,7 +53,7 @@ class FitUncertainty:
     replicates : int
         Replicates run (0 without a bootstrap).
     heel_sd_m, toe_sd_m : float or None
-        √(sd_x² + sd_y²) of the heel and toe points (m).
+        √(sd_x² + sd_y²) of the heel and toe points (m), each a robust SD (`robust_sd`).
     profile_sd_max_m : float or None
         Largest SD of h(γ) over the measured foot angles (m).
     gamma_rad, h_sd_m : (k,) arrays
@@ -98,6 +103,23 @@ def ends_of(table: SupportTable) -> FloatArray:
     return np.column_stack([x, y])
 
 
+def robust_sd(samples: FloatArray) -> FloatArray:
+    """Half the 15.9–84.1 % range along axis 0: the SD of a normal spread, robust to outliers.
+
+    Parameters
+    ----------
+    samples : (r, ...) array
+        Replicates along axis 0.
+
+    Returns
+    -------
+    (...) array
+        The robust SD of each remaining entry.
+    """
+    lo, hi = np.percentile(samples, [15.865, 84.135], axis=0)
+    return np.asarray(0.5 * (hi - lo))
+
+
 def stance_bootstrap(data: StanceData, full: JointState, params: FitParams) -> FitUncertainty:
     """Resample the stances ``bootstrap_replicates`` times and refit (see the module notes).
 
@@ -132,7 +154,7 @@ def stance_bootstrap(data: StanceData, full: JointState, params: FitParams) -> F
         assert state.table is not None
         ends.append(ends_of(state.table))
     h_sd = np.std(np.array(heights), axis=0, ddof=1)
-    end_sd = np.sqrt(np.sum(np.var(np.array(ends), axis=0, ddof=1), axis=1))
+    end_sd = np.sqrt(np.sum(robust_sd(np.array(ends)) ** 2, axis=1))
     return FitUncertainty(method=METHOD, replicates=params.bootstrap_replicates,
                           heel_sd_m=float(end_sd[0]), toe_sd_m=float(end_sd[1]),
                           profile_sd_max_m=float(h_sd.max()), gamma_rad=grid, h_sd_m=h_sd)

@@ -109,22 +109,22 @@ def noisy_bootstrapped():
 
 @pytest.mark.parametrize("seed", range(3))
 def test_a_heel_end_off_by_more_than_4_mm_is_stated(noisy_bootstrapped, seed):
-    # Measured: heel 4.4, 8.9, 9.0 mm off; its bootstrap SD 8.0, 11.5, 17.2 mm (1.3-1.9 times
-    # the error; with the edges held it was 1.7, 3.4, 9.6 mm). Asserted: the heel is named,
-    # and its SD is not below half its error (one SD covers a normal error 68 % of the time;
-    # half an SD of margin for 30 replicates and 3 seeds).
+    # Measured: heel 4.4, 8.9, 9.0 mm off; its robust bootstrap SD 4.2, 12.3, 11.6 mm (the
+    # plain SD 8.0, 11.5, 17.2 mm; with the edges held it was 1.7, 3.4, 9.6 mm). Asserted: the
+    # heel is named, and its SD is not below half its error (one SD covers a normal error 68 %
+    # of the time; half an SD of margin for 30 replicates and 3 seeds).
     fit, c = noisy_bootstrapped[seed]
     assert c.heel_error_m > 4e-3 and "heel" in uncertain_ends(fit)
     assert fit.uncertainty.heel_sd_m > 0.5 * c.heel_error_m
 
 
 TOE_UNSTATED = pytest.mark.xfail(strict=True, reason="the toe's SD misses the fit's bias to a "
-                                 "toe pivot: toe 6.1, 4.3 mm off with SD 1.7, 2.3 mm (seeds 0, 1)")
+                                 "toe pivot: toe 6.1, 4.3 mm off with SD 1.1, 2.7 mm (seeds 0, 1)")
 
 
 @pytest.mark.parametrize("seed", [pytest.param(0, marks=TOE_UNSTATED),
                                   pytest.param(1, marks=TOE_UNSTATED), 2])
 def test_a_toe_end_off_by_more_than_4_mm_is_stated(noisy_bootstrapped, seed):
-    # seed 2: toe 7.1 mm off, SD 20.6 mm, named
+    # seed 2: toe 7.1 mm off, robust SD 12.4 mm, named
     fit, c = noisy_bootstrapped[seed]
     assert c.toe_error_m <= 4e-3 or "toe" in uncertain_ends(fit)
