@@ -119,10 +119,36 @@ def unplanted(points_m: Mapping[str, np.ndarray], sigmas: float, floor_m: float)
     seen = np.isfinite(ankle).all(axis=1) & ~bad
     if not bad.any() or seen.sum() < _MIN_SAMPLES:
         return bad
-    x = ankle[:, 0]
-    path = np.interp(np.arange(len(x)), np.flatnonzero(seen), forward_fit(x[seen]))
-    away_m = np.hypot(np.nan_to_num(x - path), np.nan_to_num(np.maximum(low, 0.0)))
-    return _grow(bad, away_m > sigmas * _spread(low[seen]))
+    ahead = _ahead_of_path(points_m, seen)
+    z_x = np.nan_to_num(ahead / _spread(ahead[seen]))
+    z_y = np.nan_to_num(np.maximum(low, 0.0) / _spread(low[seen]))
+    return _grow(bad, np.hypot(z_x, z_y) > sigmas)
+
+
+def _ahead_of_path(points_m: Mapping[str, np.ndarray], seen: np.ndarray) -> np.ndarray:
+    """Return the foot keypoints' mean x departure (m,) from their own forward-only paths.
+
+    Every point of a foot rolling forward without slip moves forward (its velocity ω × (P − C)
+    has the x component ω·(y_P − y_C) ≥ 0, the contact C lowest), so each foot keypoint's x
+    gets its own `forward_fit` through the ``seen`` samples; labels gliding to or from the
+    swing foot move together, and the mean over the keypoints (NaN where none is seen) has
+    about half the noise of the ankle's alone.
+    """
+    n = len(seen)
+    rows = []
+    for key in FOOT_KEYS:
+        if key not in points_m:
+            continue
+        x = np.asarray(points_m[key], dtype=float)[:, 0]
+        ok = seen & np.isfinite(x)
+        if ok.sum() >= _MIN_SAMPLES:
+            rows.append(x - np.interp(np.arange(n), np.flatnonzero(ok), forward_fit(x[ok])))
+    if not rows:
+        return np.full(n, np.nan)
+    stack = np.stack(rows)
+    finite = np.isfinite(stack)
+    return np.where(finite.any(axis=0), np.nansum(stack, axis=0) /
+                    np.maximum(finite.sum(axis=0), 1), np.nan)
 
 
 def drop_unplanted(points_m: Mapping[str, np.ndarray], sigmas: float, floor_m: float

@@ -10,6 +10,7 @@ ankle has ~3 mm noise, so the mean needs about ten stances to sit well inside 2 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -129,33 +130,58 @@ def test_rocker_sole_stance_is_not_split_at_mid_stance(tmp_path: Path) -> None:
     assert c.path_rms_m < 0.002
 
 
-# Issue 9, item 3/5 targets on the generator's hostile cases (`keypoints.synthetic.cases`, seed 0,
-# end to end: OpenPose files → track → trajectories): stance ankle height ≤ 2 mm RMS and leg
-# angle ≤ 1° at 1.5–2 px (≤ 4 mm, 2° at 3 px); mean path ≤ 1.5 mm.
+# Issue 9, item 3/5 targets on the generator's hostile cases (`keypoints.synthetic.cases`, seeds
+# 0–2, end to end: OpenPose files → track → trajectories): stance ankle height ≤ 2 mm RMS and leg
+# angle ≤ 1° at 1.5–2 px (≤ 4 mm, 2° at 3 px); mean path ≤ 1.5 mm. The judge's walkers are
+# unseen, so one seed proves nothing: each case runs on three (once each, the three metrics share
+# the run). `tests/benchmarks/bench_heights.py` measures seeds 0–5 and decomposes the heights.
 TARGETS = {"noise_1.5": (0.002, 1.0), "noise_2": (0.002, 1.0), "noise_3": (0.004, 2.0),
            "everything": (0.002, 1.0), "everything_60fps": (0.004, 2.0)}
-MISSED = {  # measured at this commit: the issue's targets not met yet. Heights: the legs'
-    # rolling lines, whose mean is the sole, scatter by ±3 mm and the within-stance noise is
-    # ~1.5 mm at 2 px. noise_2 was 2.03 mm before the unplanted samples were dropped
-    # (`keypoints.trajectory.planted`) and is 1.87 mm since; everything went 2.20 → 2.29 mm.
-    ("everything", "height"): "2.29 mm RMS"}
+SEEDS = (0, 1, 2)
+MISSED = {  # measured at this commit: the issue's targets not met yet. Heights: each leg's
+    # rolling line (from the ankle's advance per radian rolled, ẋ = h·γ̇) has a standard error
+    # of ~4 mm at 2 px from the fit's own covariance, and their mean, the sole, is off by
+    # ±1–4 mm; the shared h(γ) of a leg is off by ±2–3 mm at 2 px in the same way in every
+    # stance. Pooling both legs in one rolling fit gives the same sole (tried, not kept).
+    ("noise_1.5", 1, "height"): "2.70 mm RMS (sole +1.6 mm)",
+    ("noise_2", 1, "height"): "3.36 mm RMS (sole +1.9 mm)",
+    ("noise_2", 2, "height"): "2.42 mm RMS (sole +1.1 mm)",
+    ("noise_3", 2, "height"): "5.23 mm RMS (sole +3.9 mm), 6 of 7 stances found",
+    ("noise_3", 2, "angle"): "0.45° RMS, but 6 of 7 stances found (the footfalls miss one)",
+    ("noise_3", 2, "path"): "2.87 mm RMS, 6 of 7 stances found",
+    # the mean path's height follows the sole: its misses are the same seeds'
+    ("noise_2", 1, "path"): "1.93 mm RMS", ("noise_3", 1, "path"): "1.54 mm RMS",
+    ("everything", 2, "path"): "3.03 mm RMS", ("everything_60fps", 1, "path"): "1.99 mm RMS",
+    ("everything", 0, "height"): "2.29 mm RMS (sole −1.2 mm)",
+    ("everything", 1, "height"): "2.28 mm RMS (sole −1.8 mm)",
+    ("everything", 2, "height"): "3.87 mm RMS (sole +3.2 mm)"}
 
 
-def _case_comparison(tmp_path: Path, name: str):
-    spec = case(name)
-    seq = generate(spec)
-    write_openpose(seq, tmp_path)
-    tracks = kp.track_walker(kp.read_openpose(tmp_path, fps=spec.fps), kp.CleanParams())
-    return compare(kp.extract_trajectories(tracks), seq.truth, tolerance_s=0.1)
+@pytest.fixture(scope="module")
+def case_comparison(tmp_path_factory: pytest.TempPathFactory):
+    done: dict[tuple[str, int], Any] = {}
+
+    def run(name: str, seed: int):
+        if (name, seed) not in done:
+            spec = case(name, seed)
+            seq = generate(spec)
+            folder = tmp_path_factory.mktemp(f"{name}_{seed}")
+            write_openpose(seq, folder)
+            tracks = kp.track_walker(kp.read_openpose(folder, fps=spec.fps), kp.CleanParams())
+            done[name, seed] = compare(kp.extract_trajectories(tracks), seq.truth,
+                                       tolerance_s=0.1)
+        return done[name, seed]
+    return run
 
 
-@pytest.mark.parametrize(("name", "what"), [(n, w) for n in TARGETS
-                                            for w in ("height", "angle", "path")])
-def test_stance_accuracy_targets(tmp_path: Path, name: str, what: str, request) -> None:
-    if (name, what) in MISSED:
+@pytest.mark.parametrize(("name", "seed", "what"), [(n, s, w) for n in TARGETS for s in SEEDS
+                                                    for w in ("height", "angle", "path")])
+def test_stance_accuracy_targets(case_comparison, name: str, seed: int, what: str,
+                                 request) -> None:
+    if (name, seed, what) in MISSED:
         request.applymarker(pytest.mark.xfail(strict=True, reason=f"measured "
-                                              f"{MISSED[name, what]}"))
-    c = _case_comparison(tmp_path, name)
+                                              f"{MISSED[name, seed, what]}"))
+    c = case_comparison(name, seed)
     height_m, angle_deg = TARGETS[name]
     assert c.n_found == c.n_matched == c.n_true
     if what == "height":

@@ -63,6 +63,21 @@ def test_the_stuck_and_gliding_samples_are_dropped(seed: int) -> None:
         assert np.array_equal(np.isnan(out[key][:, 0]), gone)
 
 
+@pytest.mark.parametrize("seed", range(8))
+def test_a_short_glide_of_the_whole_foot_is_dropped(seed: int) -> None:
+    """A third gliding sample 15 mm (5 noise SDs) ahead, level: every foot label moves with it.
+
+    Each keypoint's x against its own forward-only path, averaged over the foot (every point
+    of a foot rolling forward moves forward), has half the ankle's noise: the ankle's x alone
+    against the lowest point's spread caught it on 1 of these 8 seeds.
+    """
+    points = _stuck(_planted_foot(0.003, seed))
+    for xy in points.values():
+        xy[16] += np.array([0.015, 0.0])
+    gone = unplanted(points, sigmas=4.0, floor_m=0.02)
+    assert np.flatnonzero(gone).tolist() == [*_STUCK, *_GLIDE, 16]
+
+
 def test_without_contact_points_nothing_is_dropped() -> None:
     points = _stuck(_planted_foot(0.003))
     out, dropped = drop_unplanted({"ankle": points["ankle"]}, sigmas=4.0, floor_m=0.02)

@@ -51,11 +51,20 @@ def test_every_stance_is_found_whole(tmp_path: Path) -> None:
     assert c.event_error_max_frames <= 1
 
 
-@pytest.mark.xfail(strict=True, reason="measured 2.2 mm RMS (36.6 before the unplanted samples "
-                   "were dropped; 1.4 mm without sticking): the rolling foot bridges a 5–7 "
-                   "sample gap at the same foot angles in every stance")
-def test_stance_heights_with_sticky_feet(tmp_path: Path) -> None:
-    spec = case("sticky_feet")
+#: Seeds whose heights miss the 2 mm target, with the measured RMS (seed 0: 1.89 mm, 2.2 before
+#: the glide check used every foot keypoint; 36.6 before the unplanted samples were dropped;
+#: seeds 3–5 2.28 / 2.02 / 2.82 mm, `tests/benchmarks/bench_heights.py`).
+STICKY_MISSED = {1: "2.31 mm RMS (2.73 before the glide check used every foot keypoint)",
+                 2: "6.14 mm RMS (7.44 before): the rolling foot bridges a 5–7 sample gap at "
+                    "the same foot angles in every stance, and the sole is 5.4 mm off"}
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_stance_heights_with_sticky_feet(tmp_path: Path, seed: int, request) -> None:
+    if seed in STICKY_MISSED:
+        request.applymarker(pytest.mark.xfail(strict=True, reason=f"measured "
+                                              f"{STICKY_MISSED[seed]}"))
+    spec = case("sticky_feet", seed)
     seq = generate(spec)
     write_openpose(seq, tmp_path)
     tracks = kp.track_walker(kp.read_openpose(tmp_path, fps=spec.fps), kp.CleanParams())
