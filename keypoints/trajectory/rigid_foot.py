@@ -68,6 +68,13 @@ class FusionParams(_FromDict):
         The rolling foot is replaced by the free fits when its residual SD exceeds the
         keypoints' model-free noise SD (third differences) by more than this factor
         (`keypoints.trajectory.rigid_leg`).
+    keypoint_noise_weights : bool
+        Weight each keypoint in the rolling fit by its own noise, (σ / σₖ)² from the leg's free
+        fits (`keypoints.trajectory.rigid_leg.keypoint_precision`). Off by default: on the
+        generator's cases it lowers the stance height RMS by 2–8 % on average (35 of 48 cells
+        of `tests/benchmarks/bench_heights.py` better, 4 worse by 0.13–0.49 mm) and the mean
+        path error on every case, but it changes the bundled example's foot and loses the
+        "toe end uncertain" statement on `noise_2` (toe 18 mm off, its bootstrap SD < 4 mm).
     """
 
     passes: int = 3
@@ -79,6 +86,7 @@ class FusionParams(_FromDict):
     ground_sd_m: float = 0.03
     ground_step_sd_m: float = 0.003
     max_misfit_ratio: float = 2.0
+    keypoint_noise_weights: bool = False
 
     def __post_init__(self) -> None:
         for name in ("passes", "huber_k", "min_foot_samples", "ground_sd_m",
@@ -96,7 +104,8 @@ class FusionParams(_FromDict):
                            rolling=self.rolling, rolling_hats=self.rolling_hats,
                            ground_sd_m=self.ground_sd_m,
                            ground_step_sd_m=self.ground_step_sd_m,
-                           max_misfit_ratio=self.max_misfit_ratio)
+                           max_misfit_ratio=self.max_misfit_ratio,
+                           keypoint_noise_weights=self.keypoint_noise_weights)
 
 
 @dataclass(frozen=True)

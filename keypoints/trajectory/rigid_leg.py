@@ -7,7 +7,8 @@ stance keeps its own foot-angle trajectory, start x₀ and rolling-line height y
 1. a free rigid fit per stance (`keypoints.trajectory.rigid_free`);
 2. the stances' foot-angle gauges aligned (the rotation that best maps each stance's shape
    onto the reference stance's, about the ankle);
-3. the joint rolling fit, started from the free fits;
+3. the joint rolling fit, started from the free fits (with ``keypoint_noise_weights``, each
+   keypoint weighted by its own noise in the free fits: `keypoint_precision`);
 4. the check: the rolling foot is kept unless its residuals are larger than a model-free
    estimate of the keypoint noise allows (`_rolling_consistent`: a foot that slides or bends);
 5. the gauge: foot angle 0 when the shared shape's heel and toes are level.
@@ -33,6 +34,8 @@ from keypoints.trajectory.rigid_spline import (
     robust_smooth,
 )
 
+_MIN_RESIDUALS = 20
+
 
 @dataclass(frozen=True, kw_only=True)
 class LegSettings:
@@ -46,6 +49,7 @@ class LegSettings:
     ground_sd_m: float
     ground_step_sd_m: float
     max_misfit_ratio: float
+    keypoint_noise_weights: bool = False
 
 
 @dataclass(frozen=True)
@@ -92,10 +96,14 @@ def _aligned(shapes: list[np.ndarray]) -> tuple[list[float], np.ndarray]:
     return deltas, np.nan_to_num(median)
 
 
-def _problem(s: _Stance, delta: float) -> RollingProblem:
-    """Build the rolling problem of one stance in the common gauge (γ shifted by −δ)."""
+def _problem(s: _Stance, delta: float, precision: np.ndarray) -> RollingProblem:
+    """Build the rolling problem of one stance in the common gauge (γ shifted by −δ).
+
+    Its keypoint weights are the prior ones × each keypoint's ``precision`` (K,).
+    """
     basis = s.fit.basis
-    return RollingProblem(points=s.points, weights=s.weights, gamma_design=basis.design(s.tau),
+    return RollingProblem(points=s.points, weights=s.weights * precision[None],
+                          gamma_design=basis.design(s.tau),
                           difference=basis.difference, lam=s.angle.lam,
                           gamma_coef=s.angle.coef - delta, ankle_m=s.fit.ankle_m,
                           sigma_m=s.fit.sigma_m)
@@ -149,6 +157,34 @@ def _stance(st: Prepared, names: tuple[str, ...], settings: LegSettings) -> _Sta
                    robust=_columns(fit.weights, st.names, names, 0.0),
                    shape_m=_columns(fit.shape_m[None], st.names, names, np.nan)[0], fit=fit,
                    angle=fit.gamma_fit)
+
+
+def _mad_sd(values: np.ndarray) -> float:
+    """1.4826 × the median absolute value: a robust SD about 0 (0 for no values)."""
+    return 1.4826 * float(np.median(np.abs(values))) if values.size else 0.0
+
+
+def keypoint_precision(stances: list[_Stance]) -> np.ndarray:
+    """Return each keypoint's weight (K,) in the rolling fit: (σ / σₖ)².
+
+    σₖ is the robust SD (MAD about 0) of keypoint k's residuals from the leg's free rigid
+    fits, pooled over its stances and both coordinates; σ that of every keypoint together.
+    A pose estimator's foot points jitter more than its ankle (MediaPipe-like: 1.5×), and a
+    keypoint weighted by its own noise is the least-squares optimum: the rolling residuals
+    √w·r / σ become rₖ / σₖ. A keypoint with fewer than 20 residual coordinates keeps 1.
+    (Over both legs' stances together the estimate has half the variance but came out
+    worse: the legs' keypoints differ by perspective, the near foot's and the far one's.)
+    """
+    resid = [rigid_residuals(s.points, s.fit.ankle_m, s.fit.gamma_rad, np.nan_to_num(s.shape_m))
+             for s in stances]
+    seen = [s.weights > 0 for s in stances]
+    sigma = _mad_sd(np.concatenate([r[m].ravel() for r, m in zip(resid, seen, strict=True)]))
+    out = np.ones(stances[0].points.shape[1])
+    for k in range(len(out)):
+        r = np.concatenate([r_[:, k][m[:, k]].ravel() for r_, m in zip(resid, seen, strict=True)])
+        sd = _mad_sd(r) if r.size >= _MIN_RESIDUALS else 0.0
+        out[k] = (sigma / sd) ** 2 if sd > 0 and sigma > 0 else 1.0
+    return out
 
 
 def _rolling_consistent(stances: list[_Stance], rolled: list[RollingFit], *,
@@ -211,7 +247,9 @@ def fit_leg(stances: list[Prepared], settings: LegSettings) -> list[StancePose]:
     grounds = [0.0] * len(legs)
     if settings.rolling:
         legs = _pooled_angles(legs)
-        probs = tuple(_problem(s, d) for s, d in zip(legs, deltas, strict=True))
+        precision = keypoint_precision(legs) if settings.keypoint_noise_weights else \
+            np.ones(len(names))
+        probs = tuple(_problem(s, d, precision) for s, d in zip(legs, deltas, strict=True))
         rolled = fit_rolling(probs, shape, n_hats=settings.rolling_hats,
                              ground_sd_m=settings.ground_sd_m,
                              ground_step_sd_m=settings.ground_step_sd_m)

@@ -209,6 +209,28 @@ def test_confidences_down_weight_a_bad_keypoint():
     assert errors(weighted, case)[0] < errors(plain, case)[0]
 
 
+def test_a_noisy_keypoint_is_down_weighted_by_its_own_noise():
+    """A heel with 50 mm noise (15× the others'), at full confidence: weighted by its own
+    residual noise in the free fits (``keypoint_noise_weights``, `rigid_leg.keypoint_precision`,
+    (σ / σₖ)² ≈ 0.01 here) it costs nothing against leaving it out. Over seeds 0–3 the mean
+    height error is 2.31 mm against 2.45 mm without the heel and 7.5 mm weighted like the
+    others; one stance's errors differ by ±0.8 mm between fits of the same data, their mean
+    over 4 by ~0.4 mm."""
+    by_noise = FusionParams(keypoint_noise_weights=True)
+    weighted, plain, without = [], [], []
+    for seed in range(4):
+        case = rolling_stance(seed=seed, noise_px=1.0, tail=0.0)
+        points = dict(case["points"])
+        points["heel"] = points["heel"] + np.random.default_rng(0).normal(
+            0, 0.05, (len(case["t"]), 2))
+        weighted.append(errors(fuse_stance(case["t"], points, params=by_noise), case)[0])
+        plain.append(errors(fuse_stance(case["t"], points), case)[0])
+        no_heel = {k: v for k, v in points.items() if k != "heel"}
+        without.append(errors(fuse_stance(case["t"], no_heel, params=by_noise), case)[0])
+    assert np.mean(weighted) < np.mean(without) + 0.0005
+    assert np.mean(plain) > np.mean(weighted) + 0.002
+
+
 def test_bad_inputs_are_named():
     case = rolling_stance(seed=0)
     with pytest.raises(ParameterError, match="no 'hip'"):
