@@ -11,6 +11,10 @@ the whole curve) and the rest (the *within*-stance residual), RMS² = offset² +
 (sample-weighted). The offsets split further into the legs' mean offsets (``leg``: a bias of a
 whole leg's floor) and the stances' scatter about them (``scatter``).
 
+``--fusion key=value,...`` runs the grid with other `FusionParams` defaults (e.g.
+``--fusion keypoint_noise_weights=True``; `extract_trajectories` takes no fusion parameters, so
+the defaults are patched for the run: a benchmark-only device).
+
 Not a pytest test (nothing asserts); ``test_bench_heights_smoke`` runs one cell under
 ``pytest tests/benchmarks/bench_heights.py`` so that the script cannot rot.
 """
@@ -22,8 +26,10 @@ import pickle
 import sys
 import tempfile
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
+from typing import Any
+from unittest import mock
 
 import numpy as np
 
@@ -31,6 +37,7 @@ import keypoints as kp
 from keypoints.synthetic import case, generate, write_openpose
 from keypoints.synthetic.compare import compare
 from keypoints.synthetic.truth import Truth
+from keypoints.trajectory import rigid_foot
 
 CASES = ("noise_1.5", "noise_2", "noise_3", "everything", "everything_60fps", "sticky_feet",
          "knee_flexion", "approaching")
@@ -91,6 +98,19 @@ def cell(name: str, seed: int, cache: Path) -> Cell:
     return Cell(rms, off, within, leg, scatter, c.n_found, c.n_true, c.n_matched)
 
 
+def _fusion_defaults(text: str) -> dict[str, Any]:
+    """Parse ``key=value,...`` into `FusionParams` overrides (bool, int or float values)."""
+    known = {f.name: f.type for f in fields(rigid_foot.FusionParams)}
+    out: dict[str, Any] = {}
+    for item in filter(None, text.split(",")):
+        key, value = item.split("=")
+        if key not in known:
+            raise SystemExit(f"--fusion: unknown FusionParams field {key!r}")
+        out[key] = value == "True" if value in ("True", "False") else \
+            (int(value) if value.isdigit() else float(value))
+    return out
+
+
 def _seeds(text: str) -> list[int]:
     if "-" in text:
         lo, hi = text.split("-")
@@ -104,7 +124,17 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--seeds", default="0-5")
     ap.add_argument("--cases", default=",".join(CASES))
     ap.add_argument("--cache", default=str(Path(tempfile.gettempdir()) / "bench_heights"))
+    ap.add_argument("--fusion", default="")
     args = ap.parse_args(argv)
+    overrides = _fusion_defaults(args.fusion)
+    original = rigid_foot.FusionParams
+    with mock.patch.object(rigid_foot, "FusionParams",
+                           lambda **kw: original(**{**overrides, **kw})):
+        _grid(args)
+
+
+def _grid(args: argparse.Namespace) -> None:
+    """Print the table for the parsed arguments."""
     cache = Path(args.cache)
     cache.mkdir(parents=True, exist_ok=True)
     print("case              seed   rms  offset within   leg scatter  found/true/matched  (mm)")
