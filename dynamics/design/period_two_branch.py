@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -34,6 +34,7 @@ from dynamics.analysis.period_two import (
 )
 from dynamics.analysis.search_settings import SearchSettings
 from dynamics.analysis.section import Section
+from dynamics.design.branch_predictor import BranchPoint, predict_jacobian, predict_state
 from dynamics.design.walk_point import GaitPoint, friction_ratio, period_two_gait_point
 from dynamics.model.models import Walker
 from footdesign import FootProfile
@@ -103,48 +104,66 @@ def _continued(section: Section, search: SearchSettings, trail: Trail, slope: fl
     """Reach ``slope`` from the trail's end, through intermediate slopes on failure."""
     for halving in range(max_halvings + 1):
         steps = np.linspace(trail[-1][0], slope, 2 ** halving + 1)[1:-1]
-        path = [(s, x) for s, x, _ in trail]
-        jac = trail[-1][2]
+        path = [BranchPoint(s, np.asarray(x, dtype=float), j) for s, x, j in trail]
         for s in (float(v) for v in steps):
             walker = dataclasses.replace(section.walker, slope_rad=math.radians(s))
             orbit = _orbit(Section(walker, section.foot, search.rtol, tally=section.tally),
-                           search, _predict(path, s), jac)
+                           search, predict_state(path, s), predict_jacobian(path, s))
             if orbit is None:
                 break
-            path.append((s, orbit[2]))
+            path.append(BranchPoint(s, orbit[2], orbit[3]))
         else:
-            orbit = _orbit(section, search, _predict(path, slope), jac)
+            orbit = _orbit(section, search, predict_state(path, slope),
+                           predict_jacobian(path, slope))
             found = None if orbit is None else _checked(section, search, *orbit[:2])
             if found is not None:
                 return found
     return PeriodTwo(False, f"the period-2 branch from {trail[-1][0]:.4g} deg was lost")
 
 
-def _twice(section: Section) -> Callable[[FloatArray], FloatArray | None]:
-    """G∘G on the section's free coordinates (None when either step fails)."""
-    def twice(z: FloatArray) -> FloatArray | None:
-        once = section(z)
-        return None if once is None else section(once)
-    return twice
+@dataclass
+class _Twice:
+    """G∘G on the section's free coordinates (None when either step fails).
+
+    It keeps the first step of its last evaluation, so G(z₁) at Newton's converged z₁ (whose
+    G∘G was its last evaluation) costs no further step.
+    """
+
+    section: Section
+    last: tuple[bytes, FloatArray | None] | None = None
+
+    def __call__(self, z: FloatArray) -> FloatArray | None:
+        """G(G(z)) (n,), remembering G(z)."""
+        once = self.section(z)
+        self.last = (np.asarray(z, dtype=float).tobytes(), once)
+        return None if once is None else self.section(once)
+
+    def first_step(self, z: FloatArray) -> FloatArray | None:
+        """G(z): remembered when z was the last point evaluated, else one step."""
+        if self.last is not None and self.last[0] == np.asarray(z, dtype=float).tobytes():
+            return self.last[1]
+        return self.section(z)
 
 
 def _orbit(section: Section, search: SearchSettings, guess: FloatArray,
            jacobian: FloatArray | None = None
-           ) -> tuple[FloatArray, FloatArray, FloatArray] | None:
-    """Newton on G∘G from ``guess`` (12,): (z₁, z₂ = G(z₁), full state of z₁), or None.
+           ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray | None] | None:
+    """Newton on G∘G from ``guess`` (12,): (z₁, z₂ = G(z₁), state of z₁, last D(G∘G)) or None.
 
-    ``jacobian``: a D(G∘G) to start from (the neighbouring orbit's). None when Newton fails or
-    the two steps are one (the period-1 gait again).
+    The last D(G∘G) is Newton's (Broyden-updated). ``jacobian``: a D(G∘G) to start from (the
+    neighbouring orbits', extrapolated). None when Newton fails or the two steps are one (the
+    period-1 gait again).
     """
-    res = solve_fixed_point(_twice(section), section.restrict(guess), scale=section.scale,
+    twice = _Twice(section)
+    res = solve_fixed_point(twice, section.restrict(guess), scale=section.scale,
                             settings=search.newton(), jacobian=jacobian)
     if not res.converged:
         return None
-    z2 = section(res.x)
+    z2 = twice.first_step(res.x)
     apart = PeriodTwoSettings().min_separation
     if z2 is None or np.max(np.abs(z2 - res.x) / section.scale) < apart:
         return None
-    return res.x, z2, section.lift(res.x)
+    return res.x, z2, section.lift(res.x), res.jacobian
 
 
 def _checked(section: Section, search: SearchSettings, z1: FloatArray, z2: FloatArray
@@ -169,12 +188,3 @@ def _checked(section: Section, search: SearchSettings, z1: FloatArray, z2: Float
                      multipliers,
                      (steps[0].step_length_m, steps[1].step_length_m),
                      (steps[0].step_period_s, steps[1].step_period_s), attempts=1)
-
-
-def _predict(path: Sequence[tuple[float, FloatArray]], slope: float) -> FloatArray:
-    """Secant extrapolation of the orbit's first state (constant from a single point)."""
-    s1, x1 = path[-1]
-    if len(path) < 2:
-        return np.array(x1, dtype=float)
-    s0, x0 = path[-2]
-    return x1 + (x1 - x0) * (slope - s1) / (s1 - s0)

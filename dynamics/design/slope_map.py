@@ -30,6 +30,12 @@ from dynamics.analysis.limit_cycle import LimitCycle, find_limit_cycle
 from dynamics.analysis.newton import FloatArray
 from dynamics.analysis.search_settings import SearchSettings
 from dynamics.analysis.section import Section
+from dynamics.design.branch_predictor import (
+    BranchPoint,
+    predict_jacobian,
+    predict_state,
+    slope_tangent,
+)
 from dynamics.design.period_two_branch import Trail, period_two_from_record, period_two_row
 from dynamics.design.walk_point import GaitPoint, evaluate_cycle
 from dynamics.model.models import Walker
@@ -146,12 +152,21 @@ class SlopeMap:
 
 
 @dataclass(frozen=True)
+class _Solved:
+    """A solved slope of the branch: the predictor's record and the limit cycle."""
+
+    point: BranchPoint
+    cycle: LimitCycle
+
+
+@dataclass(frozen=True)
 class _BranchJob:
     """One direction of the continuation (a picklable job for ``map_fn``)."""
 
     walker: Walker
     foot: FootProfile
     start: LimitCycle
+    start_point: BranchPoint
     slopes_deg: tuple[float, ...]
     settings: SlopeMapSettings
     search: SearchSettings = field(default_factory=SearchSettings)
@@ -214,14 +229,17 @@ def slope_map(
         start.append(period_two_from_record(walker, foot, period_two, srch, mu))
     trail = tuple((study, r.state, r.floquet_matrix) for r in start
                   if r.branch == "period-2" and r.found)
-    jobs = [_BranchJob(walker, foot, cycle, d, opts, srch, trail) for d in (down, up)]
+    tangent, spent = slope_tangent(Section(walker, foot, srch.rtol), cycle.state,
+                                   cycle.multipliers.matrix)
+    origin = BranchPoint(study, cycle.state, cycle.multipliers.matrix, tangent)
+    jobs = [_BranchJob(walker, foot, cycle, origin, d, opts, srch, trail) for d in (down, up)]
     parts: list[_BranchResult] = [r for r in map_fn(_follow_branch, jobs)
                                   if isinstance(r, _BranchResult)]
     points = sorted((*start, *(p for r in parts for p in r.points)),
                     key=lambda p: (p.slope_deg, p.branch))
     events = tuple(e for r in parts for e in r.events)
     return SlopeMap(study, tuple(points), _flips(points) + events,
-                    map_calls=cycle.map_calls + sum(r.map_calls for r in parts),
+                    map_calls=cycle.map_calls + spent + sum(r.map_calls for r in parts),
                     seconds=cycle.seconds + sum(r.seconds for r in parts))
 
 
@@ -232,19 +250,20 @@ def _follow_branch(job: _BranchJob) -> _BranchResult:
     the previous slope's orbit while it lasts, searched from scratch only at a new flip.
     """
     t0 = time.perf_counter()
-    history = [(math.degrees(job.walker.slope_rad), job.start)]
+    history = [_Solved(job.start_point, job.start)]
     points: list[GaitPoint] = []
     events: list[str] = []
     calls = 0
     trail, flipped = job.period_two_trail, job.start.multipliers.has_flip
     for i, slope in enumerate(job.slopes_deg):
-        lc, spent = _continue_to(job, history, slope)
+        solved, spent = _continue_to(job, history, slope)
         calls += spent
-        if lc is None:
+        if solved is None:
             events.append(_branch_end(history[-1], slope))
             points.extend(GaitPoint.missing(s, "period-1") for s in job.slopes_deg[i:])
             break
-        history.append((slope, lc))
+        history.append(solved)
+        lc = solved.cycle
         walker = _at_slope(job.walker, slope)
         rows = _evaluate(walker, job.foot, lc, job.settings, job.search, trail=trail,
                          search_p2=bool(trail) or not flipped)
@@ -272,47 +291,47 @@ def _evaluate(walker: Walker, foot: FootProfile, lc: LimitCycle, opts: SlopeMapS
     return rows
 
 
-def _continue_to(job: _BranchJob, history: list[tuple[float, LimitCycle]], target: float
-                 ) -> tuple[LimitCycle | None, int]:
+def _continue_to(job: _BranchJob, history: list[_Solved], target: float
+                 ) -> tuple[_Solved | None, int]:
     """Reach ``target`` from the last solved slope, halving the spacing on failure."""
     calls = 0
     for halving in range(job.settings.max_halvings + 1):
-        last = history[-1][0]
+        last = history[-1].point.slope_deg
         slopes = np.linspace(last, target, 2 ** halving + 1)[1:]
         trail = list(history)
         for s in slopes:
-            lc = _corrected(job, trail, float(s))
-            calls += lc.map_calls
-            if not lc.found:
+            solved, spent = _corrected(job, trail, float(s))
+            calls += spent
+            if solved is None:
                 break
-            trail.append((float(s), lc))
+            trail.append(solved)
         else:
-            return trail[-1][1], calls
+            return trail[-1], calls
     return None, calls
 
 
-def _corrected(job: _BranchJob, trail: Sequence[tuple[float, LimitCycle]], slope: float
-               ) -> LimitCycle:
-    """Solve the limit cycle at ``slope`` from the secant through the trail's last two."""
+def _corrected(job: _BranchJob, trail: Sequence[_Solved], slope: float
+               ) -> tuple[_Solved | None, int]:
+    """Solve the limit cycle at ``slope`` from the trail's prediction, and its tangent there.
+
+    Newton starts from the tangent prediction with the extrapolated DG
+    (:mod:`dynamics.design.branch_predictor`); a correction farther than ``max_jump`` from the
+    prediction is a jump to another branch (a failure). Returns (None, calls) on failure.
+    """
     walker = _at_slope(job.walker, slope)
-    guess = _predict(trail, slope)
+    points = [t.point for t in trail]
+    guess = predict_state(points, slope)
     lc = find_limit_cycle(walker, job.foot, guess, settings=job.search,
-                          jacobian=trail[-1][1].multipliers.matrix)
-    if lc.found:
-        section = Section(walker, job.foot, job.search.rtol)
-        jump = np.abs(section.restrict(lc.state) - section.restrict(guess)) / section.scale
-        if float(np.max(jump)) > job.settings.max_jump:
-            return dataclasses.replace(lc, found=False, reason="jumped to another branch")
-    return lc
-
-
-def _predict(trail: Sequence[tuple[float, LimitCycle]], slope: float) -> FloatArray:
-    """Secant extrapolation of the fixed point (constant from a single point)."""
-    s1, c1 = trail[-1]
-    if len(trail) < 2:
-        return c1.state.copy()
-    s0, c0 = trail[-2]
-    return c1.state + (c1.state - c0.state) * (slope - s1) / (s1 - s0)
+                          jacobian=predict_jacobian(points, slope))
+    if not lc.found:
+        return None, lc.map_calls
+    section = Section(walker, job.foot, job.search.rtol)
+    jump = np.abs(section.restrict(lc.state) - section.restrict(guess)) / section.scale
+    if float(np.max(jump)) > job.settings.max_jump:
+        return None, lc.map_calls
+    tangent, spent = slope_tangent(section, lc.state, lc.multipliers.matrix)
+    point = BranchPoint(slope, lc.state, lc.multipliers.matrix, tangent)
+    return _Solved(point, lc), lc.map_calls + spent
 
 
 def _at_slope(walker: Walker, slope_deg: float) -> Walker:
@@ -320,9 +339,9 @@ def _at_slope(walker: Walker, slope_deg: float) -> Walker:
     return dataclasses.replace(walker, slope_rad=math.radians(slope_deg))
 
 
-def _branch_end(last: tuple[float, LimitCycle], target: float) -> str:
+def _branch_end(last: _Solved, target: float) -> str:
     """Describe where and how the branch ended: a fold when a real multiplier nears +1."""
-    slope, lc = last
+    slope, lc = last.point.slope_deg, last.cycle
     lam = lc.multipliers.nontrivial
     real = lam.real[np.abs(lam.imag) < 1e-9]
     top = float(np.max(real)) if real.size else -math.inf

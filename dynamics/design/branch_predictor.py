@@ -1,0 +1,124 @@
+"""The next point of a branch over the slope: a tangent predictor and an extrapolated DG.
+
+Natural-parameter continuation of a fixed point z*(s) of the gait map G(z; s) over the slope s
+(:mod:`dynamics.design.slope_map`) corrects each prediction by Newton's method. How many
+corrections it takes depends on two things, both set here:
+
+* the prediction. Differentiating z* = G(z*; s) gives the tangent
+
+      dz*/ds = (I − DG)⁻¹ ∂G/∂s,
+
+  with DG the exact Jacobian the row's multipliers come from (it is the monodromy at z*) and
+  ∂G/∂s one forward difference in the slope, (G(z*; s + δ) − z*) / δ: one plain map call.
+  The prediction from the last point z₁ at s₁ is z₁ + t₁ h (h = s − s₁) plus, when an earlier
+  point z₀ at s₀ is known, the quadratic term c h² with c fitted so the parabola passes through
+  z₀: error O(h³) instead of the secant's O(h²) (and a first step that is not a constant);
+* Newton's Jacobian: the last two points' DG extrapolated linearly to s, DG₁ + (DG₁ − DG₀)
+  h / (s₁ − s₀) (error O(h²) instead of the neighbour's O(h)); Newton's rate of convergence is
+  that error times ‖(I − DG)⁻¹‖.
+
+Without a tangent (the period-2 branch, whose G∘G tangent would cost two more steps; a failed
+difference; I − DG singular at a fold) the prediction is the parabola through the last three
+points (the secant through two, a constant from one): no map call, error O(h³).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from dynamics.analysis.newton import FloatArray
+from dynamics.analysis.section import Section
+
+TANGENT_STEP_DEG = 0.01
+"""δ of the slope difference ∂G/∂s (deg): its truncation ½ G_ss δ and the map's noise over δ
+(≤ 1e-7 scaled / 0.01) are both far below what a predictor needs (the correction removes them)."""
+
+
+@dataclass(frozen=True)
+class BranchPoint:
+    """A solved point of a branch over the slope.
+
+    Attributes
+    ----------
+    slope_deg : float
+        Where (deg).
+    state : ndarray, shape (12,)
+        The fixed point (only its free coordinates are predicted).
+    jacobian : ndarray, shape (n, n), or None
+        DG at it on the free coordinates (the multipliers' matrix).
+    tangent : ndarray, shape (12,), or None
+        d state / d slope_deg on the free coordinates (zeros elsewhere).
+    """
+
+    slope_deg: float
+    state: FloatArray
+    jacobian: FloatArray | None = None
+    tangent: FloatArray | None = None
+
+
+def slope_tangent(section: Section, state: FloatArray, jacobian: FloatArray | None
+                  ) -> tuple[FloatArray | None, int]:
+    """Return dz*/ds (12,) per degree at the fixed point ``state`` of ``section``, and calls.
+
+    ``jacobian`` is DG at ``state`` on the free coordinates. None (0 or 1 calls) when DG is
+    unknown, the step at s + δ fails, or I − DG is singular (a fold: no tangent in s).
+    """
+    if jacobian is None:
+        return None, 0
+    walker = dataclasses.replace(
+        section.walker, slope_rad=section.walker.slope_rad + math.radians(TANGENT_STEP_DEG))
+    z = section.restrict(state)
+    moved = Section(walker, section.foot, section.rtol)(z)
+    if moved is None:
+        return None, 1
+    a = np.eye(z.size) - np.asarray(jacobian, dtype=float)
+    if np.linalg.cond(a) > 1e12:
+        return None, 1
+    out = np.zeros(12)
+    out[list(section.free)] = np.linalg.solve(a, (moved - z) / TANGENT_STEP_DEG)
+    return out, 1
+
+
+def predict_state(trail: Sequence[BranchPoint], slope_deg: float) -> FloatArray:
+    """Predicted fixed point (12,) at ``slope_deg`` from the trail's last points (module doc)."""
+    last = trail[-1]
+    h = slope_deg - last.slope_deg
+    if last.tangent is None:
+        return _extrapolated(trail[-3:], slope_deg)
+    guess = last.state + last.tangent * h
+    if len(trail) >= 2:
+        prev = trail[-2]
+        d = prev.slope_deg - last.slope_deg
+        c = (prev.state - last.state - last.tangent * d) / (d * d)
+        guess = guess + c * h * h
+    return guess
+
+
+def predict_jacobian(trail: Sequence[BranchPoint], slope_deg: float) -> FloatArray | None:
+    """Newton's starting DG at ``slope_deg``: the last two DGs extrapolated (or the last)."""
+    last = trail[-1]
+    if last.jacobian is None:
+        return None
+    if len(trail) < 2 or trail[-2].jacobian is None:
+        return last.jacobian.copy()
+    prev = trail[-2]
+    prev_jac = np.asarray(prev.jacobian, dtype=float)
+    rate = (last.jacobian - prev_jac) / (last.slope_deg - prev.slope_deg)
+    return np.asarray(last.jacobian + rate * (slope_deg - last.slope_deg), dtype=float)
+
+
+def _extrapolated(points: Sequence[BranchPoint], slope_deg: float) -> FloatArray:
+    """Return the polynomial through the points' states (constant, secant, parabola) at s."""
+    out = np.zeros_like(points[-1].state)
+    for i, p in enumerate(points):
+        weight = 1.0
+        for j, q in enumerate(points):
+            if j != i:
+                weight *= (slope_deg - q.slope_deg) / (p.slope_deg - q.slope_deg)
+        out = out + weight * p.state
+    return out
