@@ -1,6 +1,6 @@
 """Where a foot walks and a foot designed to walk stably (issue 10).
 
-slope_map, SlopeMap, SlopeMapSettings, GaitPoint
+slope_map, SlopeMap, SlopeMapSettings, GaitPoint, thread_map, serial_map
     The period-1 gait (and period-2 next to a flip) followed over the floor slope.
 GaitAnalysis
     A `dynamics.GaitStudy` with its slope map: the ``gait/`` artifact.
@@ -19,7 +19,13 @@ from dynamics.design.gait_analysis import GaitAnalysis
 from dynamics.design.optimise import DesignSettings, DesignTrace, TradeoffPoint, design_foot
 from dynamics.design.path_error import PathError, ReferencePath, path_error
 from dynamics.design.result import FootDesign
-from dynamics.design.slope_map import SlopeMap, SlopeMapSettings, serial_map, slope_map
+from dynamics.design.slope_map import (
+    SlopeMap,
+    SlopeMapSettings,
+    serial_map,
+    slope_map,
+    thread_map,
+)
 from dynamics.design.walk_point import GaitPoint
 
 __all__ = [
@@ -40,4 +46,5 @@ __all__ = [
     "path_error",
     "serial_map",
     "slope_map",
+    "thread_map",
 ]

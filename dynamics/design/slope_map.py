@@ -2,17 +2,20 @@
 
 :func:`slope_map` starts from the fixed point found at the study slope and follows it by
 natural-parameter continuation over a grid of slopes, down and up from the study slope (the
-two directions are independent jobs of ``map_fn``). Each grid slope's limit cycle starts from
-the secant prediction through the last two solved points (:func:`dynamics.find_limit_cycle`
-with ``guess=``: a few map calls); a failed step is retried at half the spacing, up to
-``max_halvings`` times, and then the branch ends there. A branch that ends with a real
-multiplier near +1 has met a *fold* (DESIGN §4: the fixed point and a twin merge and vanish);
-one whose most negative real multiplier crosses −1 between two grid slopes has a *flip*
-(period doubling), recorded at the linearly interpolated slope, and where the period-1 gait is
-flip-unstable the period-2 gait next to it is followed (:mod:`dynamics.design.period_two_branch`:
-searched from scratch where a flip begins, continued from slope to slope after that).
-A prediction that lands more than ``max_jump`` scaled units from the correction is a jump to
-another branch and counts as a failure.
+two directions are independent jobs of ``map_fn``: by default two threads of this process,
+:func:`thread_map`). Each grid slope's limit cycle starts from the tangent prediction
+dz*/ds = (I − DG)⁻¹ ∂G/∂s of the last solved point (one plain map call there; quadratic with the
+point before) and from the last two DGs extrapolated (:mod:`dynamics.design.branch_predictor`;
+:func:`dynamics.find_limit_cycle` with ``guess=`` and ``jacobian=``: two Newton corrections, a
+plausibility step and the exact DG of the multipliers, which is the next row's Jacobian); a
+failed step is retried at half the spacing, up to ``max_halvings`` times, and then the branch
+ends there. A branch that ends with a real multiplier near +1 has met a *fold* (DESIGN §4: the
+fixed point and a twin merge and vanish); one whose most negative real multiplier crosses −1
+between two grid slopes has a *flip* (period doubling), recorded at the linearly interpolated
+slope, and where the period-1 gait is flip-unstable the period-2 gait next to it is followed
+(:mod:`dynamics.design.period_two_branch`: searched from scratch where a flip begins, continued
+from slope to slope after that). A prediction that lands more than ``max_jump`` scaled units
+from the correction is a jump to another branch and counts as a failure.
 """
 
 from __future__ import annotations
@@ -20,7 +23,9 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
+from collections import Counter
 from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -49,8 +54,19 @@ FOLD_MULTIPLIER = 0.9
 
 
 def serial_map(fn: Callable[..., object], items: Iterable[object]) -> list[object]:
-    """Return ``[fn(item) for item in items]`` in this process (the default ``map_fn``)."""
+    """Return ``[fn(item) for item in items]`` in this process."""
     return [fn(item) for item in items]
+
+
+def thread_map(fn: Callable[..., object], items: Iterable[object]) -> list[object]:
+    """Return ``[fn(item) for item in items]`` from two threads of this process (the default).
+
+    The gait map's integrator releases the GIL (:mod:`dynamics.simulation.integrator`), so the
+    slope map's two directions run in parallel without spawning or re-importing anything; each
+    job owns its data, and the results are those of :func:`serial_map`.
+    """
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        return list(pool.map(fn, items))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -112,8 +128,10 @@ class SlopeMap:
         Flips, folds and branch ends, in words with their slopes.
     map_calls : int
         Gait-map steps spent.
+    jacobian_calls : int
+        Of ``map_calls``, the steps that also integrated the variational equations (DG).
     seconds : float
-        Wall time (sum over the jobs).
+        Wall time of the study slope's search plus each job's (a sum: the jobs may overlap).
     """
 
     study_slope_deg: float
@@ -121,6 +139,7 @@ class SlopeMap:
     events: tuple[str, ...] = ()
     map_calls: int = 0
     seconds: float = 0.0
+    jacobian_calls: int = 0
 
     def __post_init__(self) -> None:
         if not math.isfinite(self.study_slope_deg):
@@ -179,6 +198,7 @@ class _BranchResult:
     events: tuple[str, ...]
     map_calls: int
     seconds: float
+    jacobian_calls: int
 
 
 def slope_map(
@@ -188,7 +208,7 @@ def slope_map(
     *,
     settings: SlopeMapSettings | None = None,
     search: SearchSettings | None = None,
-    map_fn: MapFn = serial_map,
+    map_fn: MapFn = thread_map,
     period_two: dict[str, Any] | None = None,
 ) -> SlopeMap:
     """Follow the period-1 gait ``cycle`` of ``walker`` on ``foot`` over the slope grid.
@@ -206,7 +226,8 @@ def slope_map(
     search : SearchSettings, optional
         Tolerances of every limit cycle.
     map_fn : callable, optional
-        ``map``-like runner of the two directions (results must not depend on it).
+        ``map``-like runner of the two directions (results do not depend on it): by default
+        two threads (:func:`thread_map`), :func:`serial_map` in turn.
     period_two : dict, optional
         The study's own period-2 record at the study slope (``GaitStudy.period_two``; an empty
         dict: not searched there): its row is taken from it instead of searching again.
@@ -240,7 +261,8 @@ def slope_map(
     events = tuple(e for r in parts for e in r.events)
     return SlopeMap(study, tuple(points), _flips(points) + events,
                     map_calls=cycle.map_calls + spent + sum(r.map_calls for r in parts),
-                    seconds=cycle.seconds + sum(r.seconds for r in parts))
+                    seconds=cycle.seconds + sum(r.seconds for r in parts),
+                    jacobian_calls=cycle.jacobian_calls + sum(r.jacobian_calls for r in parts))
 
 
 def _follow_branch(job: _BranchJob) -> _BranchResult:
@@ -253,11 +275,10 @@ def _follow_branch(job: _BranchJob) -> _BranchResult:
     history = [_Solved(job.start_point, job.start)]
     points: list[GaitPoint] = []
     events: list[str] = []
-    calls = 0
+    tally: Counter[str] = Counter()
     trail, flipped = job.period_two_trail, job.start.multipliers.has_flip
     for i, slope in enumerate(job.slopes_deg):
-        solved, spent = _continue_to(job, history, slope)
-        calls += spent
+        solved = _continue_to(job, history, slope, tally)
         if solved is None:
             events.append(_branch_end(history[-1], slope))
             points.extend(GaitPoint.missing(s, "period-1") for s in job.slopes_deg[i:])
@@ -274,8 +295,9 @@ def _follow_branch(job: _BranchJob) -> _BranchResult:
             trail = (*trail, (slope, p2.state, p2.floquet_matrix)) if p2.found else ()
         flipped = lc.multipliers.has_flip
         points.extend(rows)
-    calls += sum(p.map_calls for p in points)
-    return _BranchResult(tuple(points), tuple(events), calls, time.perf_counter() - t0)
+    calls = tally["map calls"] + sum(p.map_calls for p in points)
+    jac = tally["jacobian calls"] + sum(p.jacobian_calls for p in points)
+    return _BranchResult(tuple(points), tuple(events), calls, time.perf_counter() - t0, jac)
 
 
 def _evaluate(walker: Walker, foot: FootProfile, lc: LimitCycle, opts: SlopeMapSettings,
@@ -291,47 +313,49 @@ def _evaluate(walker: Walker, foot: FootProfile, lc: LimitCycle, opts: SlopeMapS
     return rows
 
 
-def _continue_to(job: _BranchJob, history: list[_Solved], target: float
-                 ) -> tuple[_Solved | None, int]:
-    """Reach ``target`` from the last solved slope, halving the spacing on failure."""
-    calls = 0
+def _continue_to(job: _BranchJob, history: list[_Solved], target: float,
+                 tally: Counter[str]) -> _Solved | None:
+    """Reach ``target`` from the last solved slope, halving the spacing on failure.
+
+    ``tally`` counts the map calls (and those with DG) of every attempt, failed ones included.
+    """
     for halving in range(job.settings.max_halvings + 1):
         last = history[-1].point.slope_deg
         slopes = np.linspace(last, target, 2 ** halving + 1)[1:]
         trail = list(history)
         for s in slopes:
-            solved, spent = _corrected(job, trail, float(s))
-            calls += spent
+            solved = _corrected(job, trail, float(s), tally)
             if solved is None:
                 break
             trail.append(solved)
         else:
-            return trail[-1], calls
-    return None, calls
+            return trail[-1]
+    return None
 
 
-def _corrected(job: _BranchJob, trail: Sequence[_Solved], slope: float
-               ) -> tuple[_Solved | None, int]:
+def _corrected(job: _BranchJob, trail: Sequence[_Solved], slope: float, tally: Counter[str]
+               ) -> _Solved | None:
     """Solve the limit cycle at ``slope`` from the trail's prediction, and its tangent there.
 
     Newton starts from the tangent prediction with the extrapolated DG
     (:mod:`dynamics.design.branch_predictor`); a correction farther than ``max_jump`` from the
-    prediction is a jump to another branch (a failure). Returns (None, calls) on failure.
+    prediction is a jump to another branch (a failure): None. The calls go to ``tally``.
     """
     walker = _at_slope(job.walker, slope)
     points = [t.point for t in trail]
     guess = predict_state(points, slope)
     lc = find_limit_cycle(walker, job.foot, guess, settings=job.search,
                           jacobian=predict_jacobian(points, slope))
+    tally.update({"map calls": lc.map_calls, "jacobian calls": lc.jacobian_calls})
     if not lc.found:
-        return None, lc.map_calls
+        return None
     section = Section(walker, job.foot, job.search.rtol)
     jump = np.abs(section.restrict(lc.state) - section.restrict(guess)) / section.scale
     if float(np.max(jump)) > job.settings.max_jump:
-        return None, lc.map_calls
+        return None
     tangent, spent = slope_tangent(section, lc.state, lc.multipliers.matrix)
-    point = BranchPoint(slope, lc.state, lc.multipliers.matrix, tangent)
-    return _Solved(point, lc), lc.map_calls + spent
+    tally["map calls"] += spent
+    return _Solved(BranchPoint(slope, lc.state, lc.multipliers.matrix, tangent), lc)
 
 
 def _at_slope(walker: Walker, slope_deg: float) -> Walker:

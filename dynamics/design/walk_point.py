@@ -54,6 +54,8 @@ class GaitPoint:
     floquet_matrix : ndarray, shape (n, n), or None
         The DG (period-2: D(G∘G)) whose eigenvalues are the multipliers, when known (not a
         ``slope_map.csv`` column: the next slope's Newton starts from it).
+    jacobian_calls : int
+        Of ``map_calls``, the steps that also integrated the variational equations (DG).
     """
 
     slope_deg: float
@@ -69,6 +71,7 @@ class GaitPoint:
     map_calls: int = 0
     state: FloatArray = field(default_factory=lambda: np.full(12, np.nan))
     floquet_matrix: FloatArray | None = field(default=None, compare=False, repr=False)
+    jacobian_calls: int = 0
 
     def __post_init__(self) -> None:
         if self.branch not in BRANCHES:
@@ -136,13 +139,14 @@ def period_two_gait_point(section: Section, p2: PeriodTwo, search: SearchSetting
     """
     walker, foot = section.walker, section.foot
     slope = round(math.degrees(walker.slope_rad), 9)
-    calls = section.tally["map calls"]
+    calls, jac = section.tally["map calls"], section.tally["jacobian calls"]
     if not p2.found:
-        return dataclasses.replace(GaitPoint.missing(slope, "period-2"), map_calls=calls)
+        return dataclasses.replace(GaitPoint.missing(slope, "period-2"), map_calls=calls,
+                                   jacobian_calls=jac)
     ratio, more = friction_ratio(walker, foot, p2.states[0], rtol=search.rtol,
                                  mu_fraction=mu_fraction)
     lengths, periods = np.asarray(p2.step_lengths_m), np.asarray(p2.step_periods_s)
     return GaitPoint(slope, "period-2", True, p2.stable, p2.multipliers.max_abs,
                      min_real(p2.multipliers), float(lengths.mean()), float(periods.mean()),
                      float(lengths.sum() / periods.sum()), ratio, calls + more, p2.states[0],
-                     p2.multipliers.matrix)
+                     p2.multipliers.matrix, jac)

@@ -6,6 +6,10 @@ is bracketed on accepted steps, located on the cubic Hermite interpolant (Illino
 the state at the event is then computed by one more *full-order* Runge–Kutta step from the
 step's start to the event time, so events inherit the integrator's accuracy rather than the
 interpolant's.
+
+:func:`integrate`, the entry point (≈ 98 % of a gait-map step's time, with or without the
+variational equations), holds no Python object and releases the GIL (``nogil``): independent
+steps run in parallel threads of one process (the slope map's two directions).
 """
 
 from __future__ import annotations
@@ -287,7 +291,7 @@ def _at_event(phase: int, env: Env, seg: Segment, bufs: tuple[FloatArray, FloatA
     return ev, th * seg[4], yev, lam, s_ev, nf + nfs
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", nogil=True)
 def integrate(phase: int, env: Env, y_start: FloatArray,
               ctrl: tuple[float, float, float, float, float],
               io: tuple[FloatArray, FloatArray]

@@ -11,9 +11,10 @@ example's fitted foot; ``foot_example.csv``: the earlier example's), each test r
   no give-up budget (the route before);
 * the limit cycle at the next slope of the slope map: from the neighbour's fixed point alone, and
   with its DG as Newton's starting Jacobian (what the slope map does);
-* the slope map (24 slopes, both branches, in this process);
+* the slope map (24 slopes, both branches, in this process): in two threads (the default,
+  `dynamics.design.thread_map`) and serially;
 * the whole gait analysis of the gait stage (`pipeline.stages.analyse_gait`: search, 100-step
-  study from 4 starts, friction, period-2, slope map), serial;
+  study from 4 starts, friction, period-2, slope map), with the ``map_fn`` the stage passes;
 * ``run-pipeline --force gait`` on the bundled example, wall time of the whole command (import,
   stages, report and figures), after one full run into a temporary folder.
 
@@ -30,7 +31,7 @@ from pathlib import Path
 import pytest
 
 from dynamics import CompliantBiped, SearchSettings, find_limit_cycle, study_gait
-from dynamics.design import SlopeMapSettings, slope_map
+from dynamics.design import SlopeMapSettings, serial_map, slope_map, thread_map
 from footdesign import FootProfile
 
 pytest.importorskip("pytest_benchmark")
@@ -84,15 +85,21 @@ def test_bench_next_slope_from_the_neighbour(benchmark, cycles, warm):
     assert lc.found
 
 
-def test_bench_slope_map(benchmark, cycles):
+@pytest.mark.parametrize("runner", [thread_map, serial_map], ids=["threads", "serial"])
+def test_bench_slope_map(benchmark, cycles, runner):
     name = FEET[0]
     foot = _foot(name)
     study = study_gait(BIPED, foot, cycle=cycles[name])
+    t0 = time.perf_counter()
     smap, cpu = benchmark.pedantic(_cpu, args=(slope_map, BIPED, foot, cycles[name]),
-                                   kwargs={"settings": SlopeMapSettings(),
+                                   kwargs={"settings": SlopeMapSettings(), "map_fn": runner,
                                            "period_two": study.period_two},
                                    rounds=1, iterations=1)
-    _record(benchmark, f"slope map on {name}", smap.map_calls, 0, cpu)
+    wall = time.perf_counter() - t0
+    benchmark.extra_info["wall_s"] = round(wall, 2)
+    _record(benchmark, f"slope map on {name} ({runner.__name__}, {wall:.2f} s wall)",
+            smap.map_calls, smap.jacobian_calls, cpu)
+    assert smap.jacobian_calls >= sum(p.found for p in smap.points)  # one DG a found row
     assert any(p.found for p in smap.points)
 
 
@@ -111,7 +118,9 @@ def test_bench_gait_analysis(benchmark, cycles):
     foot = _foot(FEET[0])
     result, cpu = benchmark.pedantic(_cpu, args=(analyse_gait, foot, GaitParams(), None,
                                                  lambda *_: None), rounds=1, iterations=1)
-    _record(benchmark, "gait analysis (the gait stage's compute, serial)", 0, 0, cpu)
+    smap = result.slope_map
+    _record(benchmark, "gait analysis (the gait stage's compute; slope map's calls shown)",
+            smap.map_calls, smap.jacobian_calls, cpu)
     assert result.found
 
 
