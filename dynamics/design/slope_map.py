@@ -27,6 +27,7 @@ from collections import Counter
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
+from queue import Queue
 from typing import Any
 
 import numpy as np
@@ -268,26 +269,58 @@ def slope_map(
 def _follow_branch(job: _BranchJob) -> _BranchResult:
     """Continue the gait over ``job.slopes_deg`` in order (one direction).
 
-    The period-2 branch is followed beside it (:mod:`dynamics.design.period_two_branch`): from
-    the previous slope's orbit while it lasts, searched from scratch only at a new flip.
+    Two threads: the period-1 continuation (:func:`_period_one_chain`: Newton, the exact DG,
+    the tangent) hands each solved slope to :func:`_rows_along`, which computes its rows — the
+    friction steps, and the period-2 orbit beside it (:mod:`dynamics.design.period_two_branch`:
+    from the previous slope's orbit while it lasts, searched from scratch only at a new flip) —
+    while the chain goes on to the next slope. Each thread's work is sequential and depends on
+    the other only through the solved slopes, so the result does not depend on the timing.
     """
     t0 = time.perf_counter()
+    solved: Queue[tuple[float, LimitCycle] | None] = Queue()
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        rows = pool.submit(_rows_along, job, solved)
+        try:
+            missing, end, tally = _period_one_chain(job, solved)
+        finally:
+            solved.put(None)
+        found, events = rows.result()
+    points = found + missing
+    calls = tally["map calls"] + sum(p.map_calls for p in points)
+    jac = tally["jacobian calls"] + sum(p.jacobian_calls for p in points)
+    return _BranchResult(tuple(points), tuple(events + end), calls, time.perf_counter() - t0,
+                         jac)
+
+
+def _period_one_chain(job: _BranchJob, out: Queue[tuple[float, LimitCycle] | None]
+                      ) -> tuple[list[GaitPoint], list[str], Counter[str]]:
+    """Continue the period-1 fixed point slope by slope, putting each (slope, cycle) in ``out``.
+
+    Returns the rows of the slopes past the branch's end (not found), the event that says where
+    it ended (none when it reached the last slope) and the chain's map calls.
+    """
     history = [_Solved(job.start_point, job.start)]
-    points: list[GaitPoint] = []
-    events: list[str] = []
     tally: Counter[str] = Counter()
-    trail, flipped = job.period_two_trail, job.start.multipliers.has_flip
     for i, slope in enumerate(job.slopes_deg):
         solved = _continue_to(job, history, slope, tally)
         if solved is None:
-            events.append(_branch_end(history[-1], slope))
-            points.extend(GaitPoint.missing(s, "period-1") for s in job.slopes_deg[i:])
-            break
+            missing = [GaitPoint.missing(s, "period-1") for s in job.slopes_deg[i:]]
+            return missing, [_branch_end(history[-1], slope)], tally
         history.append(solved)
-        lc = solved.cycle
-        walker = _at_slope(job.walker, slope)
-        rows = _evaluate(walker, job.foot, lc, job.settings, job.search, trail=trail,
-                         search_p2=bool(trail) or not flipped)
+        out.put((slope, solved.cycle))
+    return [], [], tally
+
+
+def _rows_along(job: _BranchJob, solved: Queue[tuple[float, LimitCycle] | None]
+                ) -> tuple[list[GaitPoint], list[str]]:
+    """Return the rows of each solved slope from ``solved`` in order (until None), and events."""
+    points: list[GaitPoint] = []
+    events: list[str] = []
+    trail, flipped = job.period_two_trail, job.start.multipliers.has_flip
+    while (item := solved.get()) is not None:
+        slope, lc = item
+        rows = _evaluate(_at_slope(job.walker, slope), job.foot, lc, job.settings, job.search,
+                         trail=trail, search_p2=bool(trail) or not flipped)
         p2 = next((r for r in rows if r.branch == "period-2"), None)
         if p2 is not None and not p2.found and trail:
             events.append(f"period-2 branch lost between {trail[-1][0]:.4g} and {slope:.4g} deg")
@@ -295,9 +328,7 @@ def _follow_branch(job: _BranchJob) -> _BranchResult:
             trail = (*trail, (slope, p2.state, p2.floquet_matrix)) if p2.found else ()
         flipped = lc.multipliers.has_flip
         points.extend(rows)
-    calls = tally["map calls"] + sum(p.map_calls for p in points)
-    jac = tally["jacobian calls"] + sum(p.jacobian_calls for p in points)
-    return _BranchResult(tuple(points), tuple(events), calls, time.perf_counter() - t0, jac)
+    return points, events
 
 
 def _evaluate(walker: Walker, foot: FootProfile, lc: LimitCycle, opts: SlopeMapSettings,
