@@ -19,7 +19,8 @@ corrections it takes depends on two things, both set here:
 
 Without a tangent (the period-2 branch, whose G∘G tangent would cost two more steps; a failed
 difference; I − DG singular at a fold) the prediction is the parabola through the last three
-points (the secant through two, a constant from one): no map call, error O(h³).
+points (the secant through two, a constant from one): no map call, error O(h³). Both the parabola
+and the DG's trend are used near the trail only (:data:`NEAR`).
 """
 
 from __future__ import annotations
@@ -37,6 +38,13 @@ from dynamics.analysis.section import Section
 TANGENT_STEP_DEG = 0.01
 """δ of the slope difference ∂G/∂s (deg): its truncation ½ G_ss δ and the map's noise over δ
 (≤ 1e-7 scaled / 0.01) are both far below what a predictor needs (the correction removes them)."""
+
+
+NEAR = 1.5
+"""The higher-order terms (the parabola, the DG's trend) are used only for a target within this
+many of the trail's last spacings: across a gap in the branch (the period-2 branch resumes past a
+stable stretch of the period-1 gait) the secant and the last DG as they are (measured on the older
+example's foot: a parabola extrapolated over three spacings lost the orbit the secant found)."""
 
 
 @dataclass(frozen=True)
@@ -88,10 +96,11 @@ def predict_state(trail: Sequence[BranchPoint], slope_deg: float) -> FloatArray:
     """Predicted fixed point (12,) at ``slope_deg`` from the trail's last points (module doc)."""
     last = trail[-1]
     h = slope_deg - last.slope_deg
+    near = _near(trail, slope_deg)
     if last.tangent is None:
-        return _extrapolated(trail[-3:], slope_deg)
+        return _extrapolated(trail[-3:] if near else trail[-2:], slope_deg)
     guess = last.state + last.tangent * h
-    if len(trail) >= 2:
+    if len(trail) >= 2 and near:
         prev = trail[-2]
         d = prev.slope_deg - last.slope_deg
         c = (prev.state - last.state - last.tangent * d) / (d * d)
@@ -104,12 +113,20 @@ def predict_jacobian(trail: Sequence[BranchPoint], slope_deg: float) -> FloatArr
     last = trail[-1]
     if last.jacobian is None:
         return None
-    if len(trail) < 2 or trail[-2].jacobian is None:
+    if len(trail) < 2 or trail[-2].jacobian is None or not _near(trail, slope_deg):
         return last.jacobian.copy()
     prev = trail[-2]
     prev_jac = np.asarray(prev.jacobian, dtype=float)
     rate = (last.jacobian - prev_jac) / (last.slope_deg - prev.slope_deg)
     return np.asarray(last.jacobian + rate * (slope_deg - last.slope_deg), dtype=float)
+
+
+def _near(trail: Sequence[BranchPoint], slope_deg: float) -> bool:
+    """Whether ``slope_deg`` lies within the trail's last spacing (times :data:`NEAR`)."""
+    if len(trail) < 2:
+        return False
+    spacing = abs(trail[-1].slope_deg - trail[-2].slope_deg)
+    return abs(slope_deg - trail[-1].slope_deg) <= NEAR * spacing
 
 
 def _extrapolated(points: Sequence[BranchPoint], slope_deg: float) -> FloatArray:

@@ -95,6 +95,10 @@ def test_predictions_are_exact_on_polynomials():
     tangent = [BranchPoint(s, z(s), None, dz(s)) for s in slopes[1:]]
     assert predict_state(tangent, -2.5) == pytest.approx(z(-2.5), rel=1e-12, abs=1e-12)
     assert predict_state(quad[:1], -2.5) == pytest.approx(z(-1.0))  # one point: a constant
+    # across a gap (three spacings): the secant through the last two and the last DG as it is
+    secant = z(-2.0) + (z(-2.0) - z(-1.5)) * 3.0
+    assert predict_state(quad, -3.5) == pytest.approx(secant, rel=1e-12, abs=1e-12)
+    assert predict_jacobian(quad, -3.5) == pytest.approx(quad[-1].jacobian, abs=0.0)
     assert predict_jacobian([BranchPoint(-1.0, z(-1.0))], -2.5) is None
 
 
