@@ -303,9 +303,9 @@ def _period_one_chain(job: _BranchJob, out: Queue[tuple[float, LimitCycle] | Non
     tally: Counter[str] = Counter()
     for i, slope in enumerate(job.slopes_deg):
         solved = _continue_to(job, history, slope, tally)
-        if solved is None:
+        if isinstance(solved, str):
             missing = [GaitPoint.missing(s, "period-1") for s in job.slopes_deg[i:]]
-            return missing, [_branch_end(history[-1], slope)], tally
+            return missing, [_branch_end(history[-1], slope, solved)], tally
         history.append(solved)
         out.put((slope, solved.cycle))
     return [], [], tally
@@ -345,32 +345,35 @@ def _evaluate(walker: Walker, foot: FootProfile, lc: LimitCycle, opts: SlopeMapS
 
 
 def _continue_to(job: _BranchJob, history: list[_Solved], target: float,
-                 tally: Counter[str]) -> _Solved | None:
+                 tally: Counter[str]) -> _Solved | str:
     """Reach ``target`` from the last solved slope, halving the spacing on failure.
 
-    ``tally`` counts the map calls (and those with DG) of every attempt, failed ones included.
+    Returns the solved target, or why the last attempt failed. ``tally`` counts the map calls
+    (and those with DG) of every attempt, failed ones included.
     """
+    why = ""
     for halving in range(job.settings.max_halvings + 1):
         last = history[-1].point.slope_deg
         slopes = np.linspace(last, target, 2 ** halving + 1)[1:]
         trail = list(history)
         for s in slopes:
             solved = _corrected(job, trail, float(s), tally)
-            if solved is None:
+            if isinstance(solved, str):
+                why = f"at {s:.4g} deg: {solved}"
                 break
             trail.append(solved)
         else:
             return trail[-1]
-    return None
+    return why
 
 
 def _corrected(job: _BranchJob, trail: Sequence[_Solved], slope: float, tally: Counter[str]
-               ) -> _Solved | None:
+               ) -> _Solved | str:
     """Solve the limit cycle at ``slope`` from the trail's prediction, and its tangent there.
 
     Newton starts from the tangent prediction with the extrapolated DG
     (:mod:`dynamics.design.branch_predictor`); a correction farther than ``max_jump`` from the
-    prediction is a jump to another branch (a failure): None. The calls go to ``tally``.
+    prediction is a jump to another branch. On failure: why. The calls go to ``tally``.
     """
     walker = _at_slope(job.walker, slope)
     points = [t.point for t in trail]
@@ -379,11 +382,11 @@ def _corrected(job: _BranchJob, trail: Sequence[_Solved], slope: float, tally: C
                           jacobian=predict_jacobian(points, slope))
     tally.update({"map calls": lc.map_calls, "jacobian calls": lc.jacobian_calls})
     if not lc.found:
-        return None
+        return lc.reason.removeprefix("no plausible period-1 gait: from the guess: ")
     section = Section(walker, job.foot, job.search.rtol)
     jump = np.abs(section.restrict(lc.state) - section.restrict(guess)) / section.scale
     if float(np.max(jump)) > job.settings.max_jump:
-        return None
+        return f"jumped to another branch ({float(np.max(jump)):.2g} scaled from the prediction)"
     tangent, spent = slope_tangent(section, lc.state, lc.multipliers.matrix)
     tally["map calls"] += spent
     return _Solved(BranchPoint(slope, lc.state, lc.multipliers.matrix, tangent), lc)
@@ -394,15 +397,18 @@ def _at_slope(walker: Walker, slope_deg: float) -> Walker:
     return dataclasses.replace(walker, slope_rad=math.radians(slope_deg))
 
 
-def _branch_end(last: _Solved, target: float) -> str:
-    """Describe where and how the branch ended: a fold when a real multiplier nears +1."""
+def _branch_end(last: _Solved, target: float, why: str) -> str:
+    """Describe where and how the branch ended: a fold when a real multiplier nears +1.
+
+    ``why``: how the last (most halved) attempt failed (a fall, flight, a spurious gait ...).
+    """
     slope, lc = last.point.slope_deg, last.cycle
     lam = lc.multipliers.nontrivial
     real = lam.real[np.abs(lam.imag) < 1e-9]
     top = float(np.max(real)) if real.size else -math.inf
     kind = "fold" if top > FOLD_MULTIPLIER else "branch ends"
     return (f"{kind} between {slope:.4g} and {target:.4g} deg (largest real multiplier "
-            f"{top:.3g} at {slope:.4g} deg)")
+            f"{top:.3g} at {slope:.4g} deg; last attempt {why})")
 
 
 def _flips(points: Sequence[GaitPoint]) -> tuple[str, ...]:

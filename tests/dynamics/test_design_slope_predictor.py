@@ -114,3 +114,23 @@ def test_threads_give_the_serial_map_and_each_row_one_dg(start):
     p1 = sum(p.found for p in serial.points if p.branch == "period-1")
     p2 = sum(p.found for p in serial.points if p.branch == "period-2")
     assert serial.jacobian_calls == p1 + 2 * p2
+
+
+def test_the_branch_end_says_why():
+    """The bundled example's fitted foot walks up to −0.5°; past it the gait's step grows too
+    slow to be plausible (or the map fails): the event names the last, most halved attempt."""
+    from pathlib import Path
+
+    from dynamics import CompliantBiped
+    from footdesign import FootProfile
+
+    foot = FootProfile.from_csv(Path(__file__).parent / "data" / "foot_example_human.csv")
+    biped = CompliantBiped()
+    cycle = find_limit_cycle(biped, foot)
+    assert cycle.found, cycle.reason
+    smap = slope_map(biped, foot, cycle, settings=SlopeMapSettings(
+        slope_range_deg=(-3.0, -0.25), points=12, period_two=False))
+    assert smap.at(-0.5).found and not smap.at(-0.25).found
+    (end,) = smap.events
+    assert end.startswith("branch ends between -0.5 and -0.25 deg")
+    assert "last attempt at -0.4688 deg: " in end  # 3 halvings: −0.5 + 0.25 / 8
