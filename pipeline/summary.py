@@ -55,6 +55,10 @@ def input_rows(info: Any) -> list[Row]:
         kinds = ", ".join(f"{v} {k.replace('_', ' ')}" for k, v in suspect.items())
         where = f"{frames} frame{'s' if frames != 1 else ''}"
         rows.append(("suspect keypoints", f"{kinds} in {where}: treated as missing"))
+    shake_px = getattr(info, "camera_shake_px", 0.0)
+    if shake_px:
+        rows.append(("camera shake", f"{shake_px:.1f} px RMS per frame, shared by all "
+                                     "keypoints: taken out (a slow drift cannot be)"))
     if info.layout in NO_FEET_LAYOUTS:
         rows.append(("foot keypoints", f"none in {info.layout}: heel strike and toe-off "
                                        "estimated from the ankle only"))

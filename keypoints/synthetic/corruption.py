@@ -15,7 +15,7 @@ import numpy as np
 from keypoints.errors import ParameterError
 
 _SWAP_PARTS = ("Hip", "Knee", "Ankle", "Heel", "BigToe", "SmallToe")
-_FOOT_POINTS = ("LHeel", "LBigToe", "LSmallToe", "RHeel", "RBigToe", "RSmallToe")
+FOOT_POINTS = ("LHeel", "LBigToe", "LSmallToe", "RHeel", "RBigToe", "RSmallToe")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -51,7 +51,7 @@ class Jitter:
         else:
             nu = self.tail_dof
             unit = rng.standard_t(nu, shape) * np.sqrt((nu - 2) / nu)
-        scale = np.array([self.foot_factor if n in _FOOT_POINTS else 1.0 for n in names])
+        scale = np.array([self.foot_factor if n in FOOT_POINTS else 1.0 for n in names])
         return np.asarray(unit * self.sd_px * scale[:, None])
 
 

@@ -113,13 +113,16 @@ def human_foot(spec: FootSpec | None = None) -> Any:
     return FootProfile.from_table(table, kind="support")
 
 
-#: Named feet: the default human foot, a longer and a shorter one, one with a short heel.
+#: Named feet: the default human foot, a longer and a shorter one, one with a short heel, and
+#: the default scaled by 2/3 for a short walker (leg 0.65 m: a child or a small adult).
 FOOT_VARIANTS: dict[str, FootSpec] = {
     "human": FootSpec(),
     "human_long": FootSpec(length_m=0.29, heel_back_m=0.055, ankle_height_m=0.085),
     "human_short": FootSpec(length_m=0.22, heel_back_m=0.045, ankle_height_m=0.07,
                             sole_radius_m=0.5),
     "short_heel": FootSpec(heel_back_m=0.03, heel_radius_m=0.02, roll_start_deg=-25.0),
+    "small": FootSpec(length_m=0.173, ankle_height_m=0.053, heel_back_m=0.033,
+                      heel_radius_m=0.02, sole_radius_m=0.4, toe_radius_m=0.033),
 }
 
 

@@ -7,11 +7,13 @@ from typing import Any
 
 import numpy as np
 
+from keypoints.errors import ParameterError
 from keypoints.reading.layouts import get_layout
 from keypoints.synthetic.body import bystander_points, walker_points
 from keypoints.synthetic.camera import CameraSpec
 from keypoints.synthetic.corruption import Jitter, apply_swaps, corrupt, swap_mask
 from keypoints.synthetic.gait import Gait, GaitSpec, Motion
+from keypoints.synthetic.recording import blur_foot_confidence, in_picture, shake_offsets_px
 from keypoints.synthetic.rolling import circle_profile
 from keypoints.synthetic.sticking import stick_to_swing
 from keypoints.synthetic.truth import StanceTruth, Truth
@@ -67,6 +69,15 @@ class SequenceSpec:
         Add a person standing near the path.
     clip_to_image : bool
         Keypoints outside the picture are missing (as a pose estimator gives them).
+    shake_px, drift_px : float
+        Camera shake: every keypoint of every person moves by one per-frame global jitter of
+        this SD plus a slow drift of this peak (`keypoints.synthetic.recording`).
+    foot_confidence : (float, float) or None
+        The heel and toe points' confidence range (blurred feet: 0.1–0.4); None: 0.5–0.95 as
+        every point.
+    frame_step : int
+        Write every ``frame_step``-th frame only (OpenPose ``--frame_step``: the file index
+        jumps, the clock stays the video's).
     treadmill_m_s : float
         The ground moves backward at this speed (walking on a belt, or in place): the stance
         feet slide backward in the picture, so no rolling foot explains the ankle paths (a
@@ -99,9 +110,21 @@ class SequenceSpec:
     stick_m: float = 0.0
     bystander: bool = True
     clip_to_image: bool = False
+    shake_px: float = 0.0
+    drift_px: float = 0.0
+    foot_confidence: tuple[float, float] | None = None
+    frame_step: int = 1
     treadmill_m_s: float = 0.0
     layout: str = "BODY_25"
     seed: int = 0
+
+    def __post_init__(self) -> None:
+        """Check the recording's parameters."""
+        if self.frame_step < 1:
+            raise ParameterError(f"SequenceSpec.frame_step must be >= 1, got {self.frame_step}")
+        lo, hi = self.foot_confidence or (0.5, 0.95)
+        if not 0 < lo <= hi <= 1:
+            raise ParameterError("SequenceSpec.foot_confidence must be (lo, hi), 0 < lo <= hi <= 1")
 
     def foot_used(self) -> Any:
         """Return the foot used (the default circle as points)."""
@@ -139,14 +162,17 @@ class Sequence:
     Attributes
     ----------
     frame : ndarray of int, shape (n,)
+        The frames written (every ``frame_step``-th of the video's).
     people : list of ndarray, each (n_people, K, 3)
-        x_px, y_px, confidence per frame, 0 where missing, in written order.
+        x_px, y_px, confidence per written frame, 0 where missing, in written order.
     layout : str
     fps : float
     truth : Truth
-    walker_px : ndarray, shape (n, K, 2)
-        The walker's noise-free keypoints with their true labels.
-    walker_m : dict of str → ndarray (n, 3)
+    walker_px : ndarray, shape (N, K, 2)
+        The walker's noise-free keypoints with their true labels (as the shaken camera sees
+        them), at every video frame (N = n unless ``frame_step`` > 1), like the truth's
+        per-frame arrays.
+    walker_m : dict of str → ndarray (N, 3)
         The walker's 3-D keypoints (world frame, m) by name.
     """
 
@@ -240,6 +266,9 @@ def generate(spec: SequenceSpec) -> Sequence:
     world = _world(spec, gait, t, np.interp(t, clock, phase_clock))
     people, clean, swapped = _people(spec, world, t, rng)
     events = _events(spec, gait, clock, phase_clock, t)
+    if spec.clip_to_image:  # a stance cut by the border is not complete
+        names = get_layout(spec.layout).names
+        events = in_picture(events, spec.camera.inside(clean), names, _margin_frames(spec))
     cam = spec.camera
     truth = Truth(px_per_m=cam.px_per_m,
                   stances=[(e.leg, e.heel_strike_s, e.toe_off_s) for e in events],
@@ -248,8 +277,9 @@ def generate(spec: SequenceSpec) -> Sequence:
                   foot=spec.foot_used(), gait=gait, clock_s=clock, phase_s=phase_clock,
                   events=events, px_per_m_frame=_scale_per_frame(cam, world),
                   segments=_segments(spec, t))
-    return Sequence(frame=np.arange(len(t)), people=people, layout=spec.layout, fps=spec.fps,
-                    truth=truth, walker_px=clean, walker_m=world)
+    step = spec.frame_step
+    return Sequence(frame=np.arange(len(t))[::step], people=people[::step], layout=spec.layout,
+                    fps=spec.fps, truth=truth, walker_px=clean, walker_m=world)
 
 
 def _world(spec: SequenceSpec, gait: Gait, t: np.ndarray, phase: np.ndarray
@@ -271,13 +301,18 @@ def _people(spec: SequenceSpec, world: dict[str, np.ndarray], t: np.ndarray,
     """Return the people per frame as a pose estimator gives them, the clean walker, swaps."""
     cam, names = spec.camera, get_layout(spec.layout).names
     clean = cam.project(np.stack([world[name] for name in names], axis=1))
+    shake = shake_offsets_px(len(t), spec.fps, spec.shake_px, spec.drift_px, rng) if \
+        spec.shake_px or spec.drift_px else np.zeros((len(t), 2))
+    clean = clean + shake[:, None]
     stuck, _ = stick_to_swing(clean, names, world, spec.stick_m)
     walker, swapped = _swapped(spec, world, stuck, names, rng)
     jitter = Jitter(sd_px=spec.noise_px, foot_factor=spec.foot_noise_factor,
                     tail_dof=spec.noise_tail_dof)
     walker = corrupt(walker, names, jitter, spec.dropout, rng)
+    if spec.foot_confidence is not None:
+        blur_foot_confidence(walker, names, spec.foot_confidence, rng)
     others = [cam.project(np.stack([bystander_points(t, 0.8, -1.5)[name] for name in names],
-                                   axis=1))] if spec.bystander else []
+                                   axis=1)) + shake[:, None]] if spec.bystander else []
     others = [corrupt(p, names, Jitter(sd_px=spec.noise_px), 0.0, rng) for p in others]
     for p in [walker, *others] if spec.clip_to_image else []:
         p[~cam.inside(p[..., :2])] = 0.0  # outside the picture: not detected
@@ -294,12 +329,17 @@ def _events(spec: SequenceSpec, gait: Gait, clock: np.ndarray, phase_clock: np.n
     Complete: the heel strike and the toe-off at least ``EDGE_S`` (or 1.5 frames) inside the
     recording, so that the foot is seen in the air on both sides.
     """
-    margin = max(1.5 / spec.fps, EDGE_S)
+    margin = max(1.5 * spec.frame_step / spec.fps, EDGE_S)
     events = _forward_stances(gait, clock, phase_clock, (margin, t[-1] - margin), spec.fps)
     turns = [b for _, b in spec.warp.turns(spec.placed_segments())]
     return [replace(e, direction=spec.direction * (-1) ** sum(b < e.heel_strike_s
                                                                for b in turns))
             for e in events]
+
+
+def _margin_frames(spec: SequenceSpec) -> int:
+    """Frames around a stance that must be seen for it to be complete (``EDGE_S``, ≥ 2)."""
+    return max(2 * spec.frame_step, int(np.ceil(EDGE_S * spec.fps)))
 
 
 def _swapped(spec: SequenceSpec, world: dict[str, np.ndarray], clean: np.ndarray,

@@ -2,9 +2,10 @@
 
 Tracking, walker selection (`keypoints.tracking.tracking`) and fragment joining
 (`keypoints.tracking.fragments`), swap correction over the whole sequence
-(`keypoints.tracking.swaps`; upper and lower legs jointly), then Hampel outliers → NaN and gaps
-≤ ``max_gap_s`` interpolated (`keypoints.tracking.filtering`). No low-pass: that is `smooth_tracks`,
-whose cut-off then changes the trajectories without re-tracking.
+(`keypoints.tracking.swaps`; upper and lower legs jointly), a camera shake taken out
+(`keypoints.tracking.shake`: the per-frame offset all keypoints share), then Hampel outliers
+→ NaN and gaps ≤ ``max_gap_s`` interpolated (`keypoints.tracking.filtering`). No low-pass:
+that is `smooth_tracks`, whose cut-off then changes the trajectories without re-tracking.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from keypoints.reading.layouts import SWAP_CHAINS
 from keypoints.reading.reader import RawFrames
 from keypoints.tracking.filtering import fill_gaps, hampel
 from keypoints.tracking.fragments import merge_fragments
+from keypoints.tracking.shake import remove_shake
 from keypoints.tracking.swaps import correct_swaps
 from keypoints.tracking.tracking import Selection, assign_tracks, select_walker
 from keypoints.tracking.tracks import NO_FILTER, KeypointTracks, TrackInfo
@@ -109,8 +111,11 @@ def track_walker(raw: RawFrames, params: CleanParams | None = None) -> KeypointT
                                     params.partial_swap_prior_px2)
     n_swaps = int(swapped.sum())
     rate = raw.fps / raw.frame_step
+    shake_px = 0.0
+    if raw.source_kind == "openpose":  # 3-D markers: no camera
+        points[..., :2], shake_px = remove_shake(points[..., :2], rate)
     cleaned, filled, outliers = clean_xy(points[..., :2], rate, params)
-    info = _info(raw, sel, n_swaps, outliers)
+    info = replace(_info(raw, sel, n_swaps, outliers), camera_shake_px=shake_px)
     return KeypointTracks(frame=frame, t_s=frame / raw.fps, xy_px=cleaned,
                           xy_raw_px=points[..., :2], confidence=points[..., 2],
                           filled=filled, names=raw.layout.names, info=info)

@@ -6,6 +6,8 @@ windows and limits are given in seconds or Hz and converted here.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
@@ -34,7 +36,8 @@ def hampel(values: np.ndarray, window_s: float, sigmas: float, rate_hz: float
     Returns
     -------
     ndarray of bool, shape (n, m)
-        True at the outliers.
+        True at the outliers. A window cut by the recording's end uses at least the
+        column's median MAD (`_floored_mad`).
     """
     half = max(int(round(window_s * rate_hz / 2)), 1)
     flags = np.zeros(values.shape, dtype=bool)
@@ -43,11 +46,30 @@ def hampel(values: np.ndarray, window_s: float, sigmas: float, rate_hz: float
         padded = np.pad(cols, ((half, half), (0, 0)), constant_values=np.nan)
         windows = sliding_window_view(padded, 2 * half + 1, axis=0)  # (n, m, w)
         med = nanmedian_last_axis(windows)
-        mad = nanmedian_last_axis(np.abs(windows - med[..., None]))
+        mad = _floored_mad(nanmedian_last_axis(np.abs(windows - med[..., None])), half)
         with np.errstate(invalid="ignore"):
             flags[:, start:start + _HAMPEL_COLUMNS] = np.abs(cols - med) > sigmas * \
                 _MAD_TO_SD * mad
     return flags
+
+
+def _floored_mad(mad: np.ndarray, half: int) -> np.ndarray:
+    """Raise the MAD (n, m) of the ``half`` windows at each end to the column's median MAD.
+
+    A window cut by the recording's end holds as few as ``half + 1`` samples, whose MAD can
+    be ~0 (a planted foot's x): then any sample off their median would be an outlier (the last
+    frame's ankle x at 24 fps). The median is over the full windows; the others keep theirs.
+    """
+    n = len(mad)
+    if n <= 2 * half:
+        return mad
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # a column never seen
+        typical = np.nanmedian(mad[half:n - half], axis=0)
+    out = mad.copy()
+    for ends in (slice(0, half), slice(n - half, n)):
+        out[ends] = np.fmax(mad[ends], typical[None])
+    return out
 
 
 def fill_gaps(values: np.ndarray, max_gap: int) -> tuple[np.ndarray, np.ndarray]:

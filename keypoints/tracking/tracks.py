@@ -65,6 +65,9 @@ class TrackInfo:
         Pseudo-pixels per metre of a 3-D source; None for 2-D.
     source_notes : tuple of str
         How a 3-D source was mapped (markers, units, vertical, walking direction).
+    camera_shake_px : float
+        RMS (px) of the per-frame image offset shared by all keypoints that was taken out
+        (`keypoints.tracking.shake`); 0.0: no camera shake found.
     """
 
     layout: str
@@ -83,6 +86,7 @@ class TrackInfo:
     source_kind: str = "openpose"
     source_px_per_m: float | None = None
     source_notes: tuple[str, ...] = ()
+    camera_shake_px: float = 0.0
 
     @property
     def frames_skipped(self) -> int:

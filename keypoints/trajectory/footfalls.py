@@ -175,12 +175,14 @@ def _trim(members: list[tuple[int, int]], planted: np.ndarray) -> list[tuple[int
 
 
 def _footfall(members: list[tuple[int, int]], state: FootState, swing: int,
-              linked: tuple[int, int]) -> Footfall:
+              linked: list[tuple[int, int]]) -> Footfall:
     """Return the footfall of linked samples; frames without a member take the previous side.
 
-    ``linked`` is the [first, last] sample of the whole linked run (before trimming). Complete:
-    the run ends before the data does on both sides (the foot left, not the recording), and
-    both feet are seen for ``swing`` samples before heel strike and after toe-off.
+    ``linked`` is the whole linked run (before trimming). Complete: the foot left the floor
+    before the data ended on both sides (the run ends before the data does, or after the
+    toe-off the linked foot ended the data more than ``_SAME_M`` from where it left: it
+    swings low, not rests), and both feet are seen for ``swing`` samples before heel strike
+    and after toe-off.
     """
     start, stop = members[0][0], members[-1][0] + 1
     side = np.zeros(stop - start, dtype=int)
@@ -191,8 +193,10 @@ def _footfall(members: list[tuple[int, int]], state: FootState, swing: int,
     x = state.ankle_x_m[np.arange(start, stop), side]
     n = len(state.height_m)
     seen = np.isfinite(state.height_m).all(axis=1) & np.isfinite(state.ankle_x_m).all(axis=1)
-    first, last = linked
-    complete = 0 < first and last < n - 1 and start >= swing and stop + swing <= n \
+    first, last = linked[0][0], linked[-1][0]
+    left = last < n - 1 or abs(state.ankle_x_m[linked[-1]] - state.ankle_x_m[members[-1]]) \
+        > _SAME_M
+    complete = 0 < first and left and start >= swing and stop + swing <= n \
         and bool(seen[start - swing:start].all()) and bool(seen[stop:stop + swing].all())
     return Footfall(start=start, stop=stop, side=side, leg=leg, x_m=float(np.nanmedian(x)),
                     complete=complete)
@@ -252,8 +256,7 @@ def find_footfalls(state: FootState, *, contact_height_m: float, bridge_height_m
     for linked in _link(planted, near, state, gap, reappear):
         members = _trim(linked, planted)
         if members:
-            span = (linked[0][0], linked[-1][0])
-            fall = _refine(_footfall(members, state, swing, span), strict, window)
+            fall = _refine(_footfall(members, state, swing, linked), strict, window)
             if (fall.stop - fall.start - 1) / state.rate_hz >= min_stance_s:
                 out.append(fall)
     return _distinct(out)

@@ -39,7 +39,9 @@ def test_every_case_generates_complete_stances_on_both_legs(name: str) -> None:
     for e in truth.events:  # frames are the nearest to the event times
         assert abs(e.heel_strike_frame - e.heel_strike_s * seq.fps) <= 0.5
         assert abs(e.toe_off_frame - e.toe_off_s * seq.fps) <= 0.5
-    assert len(seq.people) == len(seq.frame) == len(truth.px_per_m_frame["L"])
+    assert len(seq.people) == len(seq.frame)
+    assert len(truth.px_per_m_frame["L"]) == len(seq.walker_px)  # every video frame
+    assert 1 <= len(seq.walker_px) - seq.frame[-1] <= case(name).frame_step
     camera = case(name).camera
     for e in truth.events:  # the stances are in the picture
         legs = [NAMES.index(e.leg + p) for p in ("Hip", "Knee", "Ankle", "Heel", "BigToe")]

@@ -1,0 +1,121 @@
+"""Stress table (issue 9): the stress cases × seeds through ``run-pipeline --until foot``.
+
+Run it as a script: ``python tests/benchmarks/bench_stress.py [--seeds 0 1 2 3] [--cases ...]``.
+Each case is written as OpenPose JSON (`keypoints.synthetic.cases`), run through the CLI in
+process (``--fps`` and ``--leg-length-m`` of the case, as a user who knows the camera and the
+subject would give them) and compared with its truth. One row per case and seed:
+
+- ``L t/f/m``, ``R t/f/m``: complete stances true / found / found matching a true one (same leg,
+  both events within 0.1 s) per leg;
+- ``hs``, ``to``: the largest |heel-strike| and |toe-off| error in frames over matched stances;
+- ``h mm``: stance ankle height RMS against the truth;
+- ``foot mm``: the fitted foot's length / ankle height (truth in the header line), ``ok``: the
+  plausibility verdict, then the exit code and the one-line error or the warnings' heads.
+
+Issue 9's targets: every complete stance found and none invented, events within one frame,
+heights ≤ 2 mm at 1.5–2 px (≤ 4 mm at 3 px).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import tempfile
+from pathlib import Path
+
+from typer.testing import CliRunner
+
+import keypoints as kp
+import keypoints.synthetic as ks
+from footdesign import FootFit
+from keypoints.synthetic.cases import case
+from keypoints.synthetic.compare import event_errors, height_rms_m
+from pipeline.cli import app
+
+STRESS_CASES = ("fps_24", "fps_25", "far", "close", "entering_leaving", "shake", "slow", "fast",
+                "short_walker", "blurred_feet", "frame_step_2", "long")
+
+
+def per_leg(traj: kp.StanceTrajectories | None, truth: ks.Truth) -> dict[str, tuple[int, ...]]:
+    """Per leg: (true, found, matched) complete stances (events within 0.1 s)."""
+    out = {}
+    for leg in ("L", "R"):
+        true = [(t0, t1) for lg, t0, t1 in truth.stances if lg == leg]
+        found = [s for s in (traj.stances if traj else []) if s.leg == leg]
+        matched = sum(any(abs(s.t_s[0] - t0) <= 0.1 and abs(s.t_s[-1] - t1) <= 0.1
+                          for t0, t1 in true) for s in found)
+        out[leg] = (len(true), len(found), matched)
+    return out
+
+
+def run_case(root: Path, name: str, seed: int) -> dict[str, object]:
+    """Write, run and compare one case; return its row."""
+    spec = case(name, seed)
+    sequence = ks.generate(spec)
+    folder = root / f"{name}_s{seed}"
+    ks.write_openpose(sequence, folder)
+    data = root / "data"
+    result = CliRunner().invoke(app, [str(folder), "--data-dir", str(data), "--until", "foot",
+                                      "-q", "--fps", str(spec.fps),
+                                      "--leg-length-m", str(spec.leg_length_m)])
+    row: dict[str, object] = {"case": name, "seed": seed, "exit": result.exit_code}
+    if result.exception is not None and not isinstance(result.exception, SystemExit):
+        row["error"] = f"TRACEBACK {type(result.exception).__name__}: {result.exception}"
+    elif result.exit_code:
+        row["error"] = result.output.strip().splitlines()[-1] if result.output.strip() else "?"
+    run = data / folder.name
+    traj = kp.StanceTrajectories.load(run / "trajectory") if (run / "trajectory").is_dir() \
+        else None
+    row["legs"] = per_leg(traj, sequence.truth)
+    if traj is not None and traj.stances:
+        hs, to = event_errors(traj, sequence.truth, spec.fps)
+        row["hs"], row["to"] = max(map(abs, hs), default=-1), max(map(abs, to), default=-1)
+        row["height_mm"] = 1e3 * height_rms_m(traj, sequence.truth)
+    if (run / "foot" / "fit.json").is_file():
+        info = FootFit.load(run / "foot").fit_json()
+        row["foot"] = (1e3 * info["foot_length_m"], 1e3 * info["ankle_height_m"])
+        row["plausible"] = info["plausible"]
+        row["warnings"] = [w.split(":")[0] for w in info["warnings"]]
+    return row
+
+
+def truth_foot(name: str) -> str:
+    """The true foot's length / ankle height (mm), from the truth file's numbers."""
+    sequence = ks.generate(case(name))
+    info = sequence.truth.to_json(sequence.fps)["foot"]
+    return f"{1e3 * info['foot_length_m']:.0f}/{1e3 * info['ankle_height_m']:.0f}"
+
+
+def format_row(row: dict[str, object]) -> str:
+    """One line of the table."""
+    legs = row["legs"]
+    assert isinstance(legs, dict)
+    cells = [f"{row['case']:<16} {row['seed']}", *("/".join(map(str, legs[k])) for k in "LR")]
+    cells.append(f"{row.get('hs', '-')}/{row.get('to', '-')}")
+    height = row.get("height_mm", math.nan)
+    cells.append(f"{height:5.2f}" if isinstance(height, float) else "  -  ")
+    foot = row.get("foot")
+    cells.append(f"{foot[0]:.0f}/{foot[1]:.0f}" if isinstance(foot, tuple) else "-")
+    cells.append(str(row.get("plausible", "-")))
+    cells.append(f"exit {row['exit']}")
+    cells.append(str(row.get("error", "; ".join(row.get("warnings", []) or []))))  # type: ignore[arg-type]
+    return " | ".join(cells)
+
+
+def main() -> None:
+    """Print the table for the chosen cases and seeds."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3])
+    parser.add_argument("--cases", nargs="+", default=list(STRESS_CASES))
+    args = parser.parse_args()
+    print("case           seed | L t/f/m | R t/f/m | hs/to fr | h mm | foot mm | plausible | "
+          "exit | error or warnings")
+    with tempfile.TemporaryDirectory(prefix="bench-stress-") as tmp:
+        for name in args.cases:
+            print(f"# {name}: true foot {truth_foot(name)} mm", flush=True)
+            for seed in args.seeds:
+                print(format_row(run_case(Path(tmp), name, seed)), flush=True)
+
+
+if __name__ == "__main__":
+    main()
