@@ -175,10 +175,16 @@ class TrajectoryParams(_FromDict):
     contact_height_m : float
         A foot is on the ground when its lowest contact keypoint is below this height.
     contact_speed_m_s : float
-        ... and that keypoint's horizontal speed is below this, or below
+        ... and that keypoint's horizontal speed is below this (or the lower
+        ``contact_speed_fraction`` bound), or below
     contact_speed_sigmas : float
         ... this many standard deviations of the speed noise (from the ankles' jitter),
         whichever is larger (real keypoints jitter by centimetres).
+    contact_speed_fraction : float or None
+        ... where this fraction of the walker's speed (the median of the pelvis's travel
+        over 0.5 s, m/s) is lower, it replaces ``contact_speed_m_s``: a slow walker's feet
+        land and lift off slower (at 0.6 m/s, 0.3 m/s is half the walk and put toe-offs 1–2
+        frames late; 0.26 leaves walks from 1.15 m/s up as they were). None: never.
     bridge_height_m : float
         Between two contacts, a foot that stays this low and that slow is still on the ground
         (rocker-like soles: mid-stance heel and toe both a few cm up).
@@ -222,6 +228,7 @@ class TrajectoryParams(_FromDict):
     contact_height_m: float = 0.02
     contact_speed_m_s: float = 0.3
     contact_speed_sigmas: float = 3.0
+    contact_speed_fraction: float | None = 0.26
     bridge_height_m: float = 0.08
     min_stance_s: float = 0.2
     min_walk_speed_legs: float = 0.25
@@ -237,7 +244,7 @@ class TrajectoryParams(_FromDict):
     def __post_init__(self) -> None:
         _positive(self, "robot_leg_length_m", "subject_leg_length_m", "px_per_m",
                   "still_speed_ratio", "contact_height_m", "contact_speed_m_s",
-                  "contact_speed_sigmas",
+                  "contact_speed_sigmas", "contact_speed_fraction",
                   "bridge_height_m", "min_stance_s", "min_walk_speed_legs", "min_stride_legs",
                   "footfall_ground_sigmas", "nonrigid_sigmas", "nonrigid_floor_m",
                   "unplanted_sigmas", "unplanted_floor_m")

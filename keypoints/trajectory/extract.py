@@ -44,6 +44,7 @@ from keypoints.trajectory.stance_build import build_stances, excluded_rows
 from keypoints.trajectory.trajectories import StanceTrajectories, TrajectoryInfo, mean_trajectory
 
 _BEARING_FRACTION = 0.2
+_WALK_HALF_S = 0.25  # walking speed over ±0.25 s (about a step)
 
 
 def _speed(xy: np.ndarray, rate_hz: float) -> np.ndarray:
@@ -109,21 +110,44 @@ def _state(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale, rate_hz
 
 
 def _footfalls(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale, rate_hz: float,
-               params: TrajectoryParams) -> list[Footfall]:
+               params: TrajectoryParams, *, walk_px_s: float) -> list[Footfall]:
     """Return every footfall of both feet (see `find_footfalls`).
 
     Footfalls are found with the speed a planted foot's points show in this clip (real
     keypoints wander: `ground_speed_noise_m_s`), their events placed with the speed white
     noise allows (`white_speed_noise_m_s`), each ``contact_speed_sigmas`` standard deviations
-    and at least ``contact_speed_m_s``.
+    and at least ``contact_speed_m_s``, or ``contact_speed_fraction`` × the walker's speed
+    when that is lower (a slow walk).
     """
     state = _state(legs, ground, scale, rate_hz)
     k = params.contact_speed_sigmas
-    strict = max(params.contact_speed_m_s, k * white_speed_noise_m_s(state))
+    strict = max(_contact_speed_m_s(params, walk_px_s / scale.px_per_m),
+                 k * white_speed_noise_m_s(state))
     loose = max(strict, k * ground_speed_noise_m_s(state, params.contact_height_m))
     return find_footfalls(state, contact_height_m=params.contact_height_m,
                           bridge_height_m=params.bridge_height_m, contact_speed_m_s=loose,
                           min_stance_s=params.min_stance_s, strict_speed_m_s=strict)
+
+
+def walking_speed_px_s(pelvis_px: np.ndarray, rate_hz: float) -> float:
+    """Return the walker's speed (px/s): the median of the pelvis's x travel over 0.5 s.
+
+    Over about a step, so that neither the keypoint noise (which a frame-to-frame speed
+    turns into a bias that grows with the frame rate) nor the speed's swing within the step
+    counts; standing and turning samples lower the median as they should.
+    """
+    k = max(int(round(_WALK_HALF_S * rate_hz)), 1)
+    x = pelvis_px[:, 0]
+    if len(x) <= 2 * k:
+        return float("nan")
+    return float(nanmedian(np.abs(x[2 * k:] - x[:-2 * k]))) * rate_hz / (2 * k)
+
+
+def _contact_speed_m_s(params: TrajectoryParams, walk_m_s: float) -> float:
+    """Return the contact speed: ``contact_speed_m_s``, at most the fraction of the walk's."""
+    if params.contact_speed_fraction is None or not np.isfinite(walk_m_s) or walk_m_s <= 0:
+        return params.contact_speed_m_s
+    return min(params.contact_speed_m_s, params.contact_speed_fraction * walk_m_s)
 
 
 def _stance_lengths(legs: dict[str, LegPoints], falls: list[Footfall]) -> list[float]:
@@ -150,29 +174,31 @@ def _motion(legs: dict[str, LegPoints], falls: list[Footfall], pelvis: np.ndarra
 
 
 def _relabelled(legs: dict[str, LegPoints], hip_speed: float, rate_hz: float,
-                params: TrajectoryParams) -> dict[str, LegPoints]:
+                params: TrajectoryParams, *, walk_px_s: float) -> dict[str, LegPoints]:
     """First pass: labels repaired from footfalls found with one shared ground offset."""
     ground = fit_ground(_still_points(legs, hip_speed, rate_hz, params.still_speed_ratio),
                         per_leg=False)
     loose = replace(params, contact_height_m=params.bridge_height_m, scale_per_leg=False)
-    falls = _footfalls(legs, ground, choose_scale(legs, None, loose), rate_hz, loose)
+    falls = _footfalls(legs, ground, choose_scale(legs, None, loose), rate_hz, loose,
+                       walk_px_s=walk_px_s)
     n = len(legs["L"].ankle)
     return swap_lower(legs, swap_mask(falls, alternate_legs(falls, rate_hz), n))
 
 
 def _geometry(legs: dict[str, LegPoints], hip_speed: float, rate_hz: float,
-              params: TrajectoryParams) -> tuple[GroundLine, Scale, list[Footfall]]:
+              params: TrajectoryParams, *, walk_px_s: float
+              ) -> tuple[GroundLine, Scale, list[Footfall]]:
     """Ground, scale and footfalls, refined once (see the module docstring)."""
     ground = fit_ground(_still_points(legs, hip_speed, rate_hz, params.still_speed_ratio),
                         params.scale_per_leg)
     scale = choose_scale(legs, None, params)
-    falls = _footfalls(legs, ground, scale, rate_hz, params)
+    falls = _footfalls(legs, ground, scale, rate_hz, params, walk_px_s=walk_px_s)
     if falls:
         ground = fit_ground(_bearing_points(legs, falls), params.scale_per_leg)
         lengths = _stance_lengths(legs, falls)
         scale = choose_scale(legs, {leg: [v for f, v in zip(falls, lengths, strict=True)
                                           if f.leg == leg] for leg in SIDES}, params)
-        falls = _footfalls(legs, ground, scale, rate_hz, params)
+        falls = _footfalls(legs, ground, scale, rate_hz, params, walk_px_s=walk_px_s)
     return ground, scale, falls
 
 
@@ -204,8 +230,9 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
     legs = {leg: leg_points(tracks, layout, leg) for leg in SIDES}
     pelvis = mid_hip(tracks, layout) * np.array([1.0, -1.0])
     hip_speed = float(nanmedian(_speed(pelvis, rate)))
-    legs = _relabelled(legs, hip_speed, rate, params)
-    ground, scale, falls = _geometry(legs, hip_speed, rate, params)
+    walk = walking_speed_px_s(pelvis, rate)
+    legs = _relabelled(legs, hip_speed, rate, params, walk_px_s=walk)
+    ground, scale, falls = _geometry(legs, hip_speed, rate, params, walk_px_s=walk)
     kinds = classify(falls, _motion(legs, falls, pelvis, ground=ground, scale=scale, rate_hz=rate),
                      leg_length_m=target_length(params)[0],
                      min_walk_speed_legs=params.min_walk_speed_legs,

@@ -31,6 +31,7 @@ from keypoints.trajectory.scale import segment_length_px, stance_px_per_m
 from keypoints.trajectory.trajectories import Stance
 
 _MIN_SEEN = 4
+_EDGE_S = 0.1  # the ankle and hip must be seen this close to the heel strike and toe-off
 _ROLLING = "rigid_rolling"
 
 
@@ -136,9 +137,19 @@ def _prepare(legs: dict[str, LegPoints], fall: Footfall, direction: int, *, grou
 
 
 def _seen(p: _Prepared) -> bool:
-    """Whether the ankle and hip are seen in enough samples to fuse."""
-    return all(int(np.isfinite(p.points[k]).all(axis=1).sum()) >= _MIN_SEEN
-               for k in ("ankle", "hip"))
+    """Whether the ankle and hip are seen in enough samples to fuse, and near both events.
+
+    Near: within ``_EDGE_S`` of the heel strike and of the toe-off; otherwise the fusion
+    would extrapolate them (a hip out of the picture for the last 5 of 16 samples, as the
+    walker leaves: leg angle 3.6° and heights 9 mm off at toe-off).
+    """
+    t = p.stance.t_s
+    first, last = t <= t[0] + _EDGE_S, t >= t[-1] - _EDGE_S
+    for k in ("ankle", "hip"):
+        seen = np.isfinite(p.points[k]).all(axis=1)
+        if int(seen.sum()) < _MIN_SEEN or not (seen & first).any() or not (seen & last).any():
+            return False
+    return True
 
 
 def _fuse(group: list[_Prepared]) -> list[FusedStance | None]:
@@ -188,8 +199,9 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
     """Return the stances (by heel strike), their event rows and the footfalls not usable.
 
     A forward footfall is not usable when its ankle or hip is seen in too few samples to fuse
-    (after the samples off the planted foot or breaking its rigidity were dropped): it is
-    returned, and reported as ``unseen`` in ``excluded_stances``.
+    (after the samples off the planted foot or breaking its rigidity were dropped), or not
+    within 0.1 s of its heel strike or toe-off (out of the picture: `_seen`): it is returned,
+    and reported as ``unseen`` in ``excluded_stances``.
 
     Each leg's stances are fused together (`fuse_stances`: one foot shape, one rolling line).
     Heights are above the sole: the keypoints sit above it by the same amount on both feet, so

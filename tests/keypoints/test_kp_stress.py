@@ -31,12 +31,12 @@ HEIGHT_M = {"fps_24": 0.002, "fps_25": 0.002, "far": 0.002 * 250 / 180, "close":
             "entering_leaving": 0.002, "shake": 0.002, "slow": 0.002, "fast": 0.002,
             "short_walker": 0.002, "blurred_feet": 0.004, "frame_step_2": 0.002,
             "long": 0.002}
-MISSED = {  # measured at this commit (seed 0)
-    ("shake", "events"): "2 frames (the slow drift left in moves the floor)",
-    ("slow", "events"): "2 frames: toe-off late (+1..+2), heel strike early (-1)",
-    ("fast", "events"): "2 frames: heel strike late (+1..+2)",
+MISSED = {  # measured at this commit (seed 0); the stances are met everywhere
+    ("fast", "events"): "2 frames: one heel strike +2, the others +1 (the 0.3 m/s contact "
+                        "speed at a 1.74 m/s walk)",
     ("close", "height"): "4.30 mm RMS",
-    ("shake", "height"): "4.08 mm RMS (the drift: a per-clip offset)",
+    ("shake", "events"): "2 frames: the first heel strike +2 (the drift left in)",
+    ("shake", "height"): "4.08 mm RMS (the slow drift stays: a per-clip offset)",
     ("short_walker", "height"): "2.29 mm RMS",
     ("blurred_feet", "height"): "7.35 mm RMS (seed 1: 2.84 mm; 6.3 mm with ordinary "
                                 "confidences: the 3 px foot noise)"}
@@ -143,3 +143,18 @@ def test_hampel_keeps_a_planted_foot_at_the_recording_end() -> None:
     assert not hampel(x, 0.2, 3.0, 24.0)[-1, 0]
     x[-1] = 130.0
     assert hampel(x, 0.2, 3.0, 24.0)[-1, 0]
+
+
+def test_a_stance_whose_hip_leaves_the_picture_is_left_out(tmp_path: Path) -> None:
+    """``long`` seed 3: the walker's right hip leaves the 4K picture for the last 5 of the last
+    stance's 16 samples; fused anyway, that stance had a leg angle 3.6° and heights 9 mm off at
+    toe-off and was one more stance than the truth's. It is now reported as ``unseen``."""
+    spec = case("long", seed=3)
+    seq = generate(spec)
+    write_openpose(seq, tmp_path)
+    tracks = kp.track_walker(kp.read_openpose(tmp_path, fps=spec.fps), kp.CleanParams())
+    traj = kp.extract_trajectories(tracks, kp.TrajectoryParams())
+    c = compare(traj, seq.truth, tolerance_s=0.1)
+    assert c.n_found == c.n_matched == c.n_true == 21
+    last = traj.info.excluded_stances[-1]
+    assert last["kind"] == "unseen" and last["leg"] == "R" and last["first_frame"] > 360
