@@ -241,18 +241,22 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
         if f is None:
             unseen.append(p.fall)
             continue
-        ankle = f.ankle_xy_m
         floor = floors[p.fall.leg] if floors is not None else sole
         lift = params.ankle_height_m if not legs["L"].has_feet else \
             (lines[p.fall.leg] - floor if f.method == _ROLLING else -sole)
-        stances.append(Stance(index=len(stances), leg=p.fall.leg, t_s=p.stance.t_s,
-                              x_m=ankle[:, 0] - ankle[0, 0], y_m=ankle[:, 1] + lift,
-                              leg_angle_rad=f.leg_angle_rad))
+        stances.append(_stance(p, f, len(stances), lift))
         zeni = _zeni(legs, p.fall, pelvis, ground, px_per_m=p.px_per_m, direction=p.direction)
         row = _event_row(p, f, len(stances) - 1, zeni, tracks)
         events.append({**row, "rolling_line_m": f.ground_m, "sole_offset_m": sole,
                        "leg_floor_m": floor if f.method == _ROLLING else sole})
     return tuple(stances), events, sorted(unseen, key=lambda fall: fall.start)
+
+
+def _stance(p: _Prepared, fused: FusedStance, index: int, lift_m: float) -> Stance:
+    """Return stance ``index`` of a prepared footfall ``p``: x from its first sample, y lifted."""
+    ankle = fused.ankle_xy_m
+    return Stance(index=index, leg=p.fall.leg, t_s=p.stance.t_s, x_m=ankle[:, 0] - ankle[0, 0],
+                  y_m=ankle[:, 1] + lift_m, leg_angle_rad=fused.leg_angle_rad)
 
 
 def _leg_floors_m(sole: float, by_leg: dict[str, list[FusedStance | None]]

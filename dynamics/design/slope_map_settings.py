@@ -1,0 +1,54 @@
+"""The grid and the continuation controls of :func:`dynamics.design.slope_map`."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from dynamics.analysis.newton import FloatArray
+
+
+@dataclass(frozen=True, kw_only=True)
+class SlopeMapSettings:
+    """The grid and the continuation of :func:`slope_map`.
+
+    Attributes
+    ----------
+    slope_range_deg : tuple of float
+        The slopes mapped (deg, negative downhill), either order.
+    points : int
+        Grid slopes over the range (≥ 2), the study slope added when inside it.
+    max_halvings : int
+        Times a failed continuation step is retried at half the spacing before the branch ends.
+    max_jump : float
+        Largest scaled distance between prediction and correction accepted.
+    period_two : bool
+        Look for the period-2 gait where the period-1 gait is flip-unstable.
+    friction_coefficient, friction_normal_fraction : float
+        μ and the loaded-stance threshold of the friction ratio (`dynamics.friction_report`).
+    """
+
+    slope_range_deg: tuple[float, float] = (-6.0, -0.25)
+    points: int = 24
+    max_halvings: int = 3
+    max_jump: float = 0.5
+    period_two: bool = True
+    friction_coefficient: float = 0.5
+    friction_normal_fraction: float = 0.05
+
+    def __post_init__(self) -> None:
+        lo, hi = sorted(self.slope_range_deg)
+        if not (math.isfinite(lo) and math.isfinite(hi) and -90 < lo < hi < 90):
+            raise ValueError("slope_range_deg must be two different finite slopes within ±90°")
+        if self.points < 2 or self.max_halvings < 0 or self.max_jump <= 0:
+            raise ValueError("need points >= 2, max_halvings >= 0, max_jump > 0")
+
+    def grid_deg(self, study_deg: float) -> FloatArray:
+        """Return the grid slopes, increasing, with the study slope added when inside the range."""
+        lo, hi = sorted(self.slope_range_deg)
+        grid = np.round(np.linspace(lo, hi, self.points), 9)
+        if lo <= study_deg <= hi:
+            grid = np.sort(np.append(grid[~np.isclose(grid, study_deg, atol=1e-9)], study_deg))
+        return grid
