@@ -34,27 +34,65 @@ morph_foot, Section
     foot morphing, the gait map on its section's free coordinates.
 """
 
-from dynamics.analysis.continuation import ContinuationResult, StepControl, continue_branch
-from dynamics.analysis.floquet import FloquetMultipliers, floquet_multipliers
-from dynamics.analysis.friction import FrictionReport, friction_report
-from dynamics.analysis.limit_cycle import LimitCycle, continue_limit_cycle, find_limit_cycle
-from dynamics.analysis.morph import morph_foot
-from dynamics.analysis.newton import FixedPointResult, NewtonSettings, solve_fixed_point
-from dynamics.analysis.period_two import PeriodTwo, PeriodTwoSettings, find_period_two
-from dynamics.analysis.search import SearchSettings
-from dynamics.analysis.section import Section
-from dynamics.analysis.study_artifact import GaitStudy
-from dynamics.analysis.study_runner import study_gait
-from dynamics.errors import DynamicsError
-from dynamics.model.consistent import consistent_state
-from dynamics.model.constraints import constraint_bias, constraint_jacobian, constraint_residual
-from dynamics.model.equations import equations_of_motion, mechanical_energy
-from dynamics.model.models import CompliantBiped, RigidWalker, Walker
-from dynamics.model.state import STATE_NAMES, GaitState
-from dynamics.simulation.impact import relabel
-from dynamics.simulation.results import REASONS, EnergyAudit, Event, History, StepResult
-from dynamics.simulation.simulate import Simulation, simulate
-from dynamics.simulation.step import free_indices, gait_map
+from typing import TYPE_CHECKING
+
+from footdesign.lazy import lazy_exports
+
+if TYPE_CHECKING:
+    from dynamics.analysis.continuation import ContinuationResult, StepControl, continue_branch
+    from dynamics.analysis.floquet import FloquetMultipliers, floquet_multipliers
+    from dynamics.analysis.friction import FrictionReport, friction_report
+    from dynamics.analysis.limit_cycle import LimitCycle, continue_limit_cycle, find_limit_cycle
+    from dynamics.analysis.morph import morph_foot
+    from dynamics.analysis.newton import FixedPointResult, NewtonSettings, solve_fixed_point
+    from dynamics.analysis.period_two import PeriodTwo, PeriodTwoSettings, find_period_two
+    from dynamics.analysis.search import SearchSettings
+    from dynamics.analysis.section import Section
+    from dynamics.analysis.study_artifact import GaitStudy
+    from dynamics.analysis.study_runner import study_gait
+    from dynamics.errors import DynamicsError
+    from dynamics.model.consistent import consistent_state
+    from dynamics.model.constraints import (
+        constraint_bias,
+        constraint_jacobian,
+        constraint_residual,
+    )
+    from dynamics.model.equations import equations_of_motion, mechanical_energy
+    from dynamics.model.models import CompliantBiped, RigidWalker, Walker
+    from dynamics.model.state import STATE_NAMES, GaitState
+    from dynamics.simulation.impact import relabel
+    from dynamics.simulation.results import REASONS, EnergyAudit, Event, History, StepResult
+    from dynamics.simulation.simulate import Simulation, simulate
+    from dynamics.simulation.step import free_indices, gait_map
+
+_EXPORTS = {
+    "dynamics.analysis.continuation": ("ContinuationResult", "StepControl", "continue_branch"),
+    "dynamics.analysis.floquet": ("FloquetMultipliers", "floquet_multipliers"),
+    "dynamics.analysis.friction": ("FrictionReport", "friction_report"),
+    "dynamics.analysis.limit_cycle": ("LimitCycle", "continue_limit_cycle", "find_limit_cycle"),
+    "dynamics.analysis.morph": ("morph_foot",),
+    "dynamics.analysis.newton": ("FixedPointResult", "NewtonSettings", "solve_fixed_point"),
+    "dynamics.analysis.period_two": ("PeriodTwo", "PeriodTwoSettings", "find_period_two"),
+    "dynamics.analysis.search": ("SearchSettings",),
+    "dynamics.analysis.section": ("Section",),
+    "dynamics.analysis.study_artifact": ("GaitStudy",),
+    "dynamics.analysis.study_runner": ("study_gait",),
+    "dynamics.errors": ("DynamicsError",),
+    "dynamics.model.consistent": ("consistent_state",),
+    "dynamics.model.constraints": (
+        "constraint_bias", "constraint_jacobian", "constraint_residual"
+    ),
+    "dynamics.model.equations": ("equations_of_motion", "mechanical_energy"),
+    "dynamics.model.models": ("CompliantBiped", "RigidWalker", "Walker"),
+    "dynamics.model.state": ("STATE_NAMES", "GaitState"),
+    "dynamics.simulation.impact": ("relabel",),
+    "dynamics.simulation.results": ("REASONS", "EnergyAudit", "Event", "History", "StepResult"),
+    "dynamics.simulation.simulate": ("Simulation", "simulate"),
+    "dynamics.simulation.step": ("free_indices", "gait_map"),
+}
+"""Where each public name lives: imported on first use (PEP 562), not with the package."""
+
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
     "REASONS",

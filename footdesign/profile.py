@@ -14,7 +14,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 
 from footdesign import polyline, shapes, spline
@@ -173,6 +172,8 @@ class FootProfile:
         InvalidProfileError, NonConvexProfileError
             The points are not a usable convex sole (the message names the file).
         """
+        import pandas as pd  # file IO only: importing the foundation stays light
+
         path = Path(path)
         try:
             frame = pd.read_csv(path)
@@ -190,6 +191,8 @@ class FootProfile:
 
     def to_csv(self, path: str | Path) -> None:
         """Write the profile's points to ``path`` with columns ``x_m, y_m`` (heel → toe)."""
+        import pandas as pd
+
         pd.DataFrame({"x_m": self.xy_m[:, 0], "y_m": self.xy_m[:, 1]}).to_csv(
             path, index=False, float_format="%.9g"
         )

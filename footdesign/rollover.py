@@ -9,13 +9,16 @@ ground x is x_C − h′(γ).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 
 from footdesign.errors import FootError
 from footdesign.profile import FootProfile
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 FloatArray = NDArray[np.float64]
 
@@ -67,6 +70,8 @@ class RolloverResult:
 
     def to_frame(self) -> pd.DataFrame:
         """Return the columns of ``foot/rollover.csv`` (DESIGN §7) as a table."""
+        import pandas as pd  # file IO only: importing the foundation stays light
+
         return pd.DataFrame({
             "gamma_rad": self.gamma_rad, "ankle_x_m": self.ankle_x_m,
             "ankle_y_m": self.ankle_y_m, "contact_x_m": self.contact_x_m,

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Mapping
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -37,16 +36,15 @@ from keypoints import (
     StanceTrajectories,
     TrajectoryParams,
     extract_trajectories,
-    is_marker_file,
     read_input,
     smooth_tracks,
     track_walker,
 )
-from pipeline.cache import combined_hash, file_fingerprint, file_sha256
 from pipeline.config import bind_table
 from pipeline.errors import ConfigError, PipelineError, user_error_types
 from pipeline.params import DesignParams, GaitParams
 from pipeline.runner import ProgressFn, Stage
+from pipeline.sources import StageInputs, file_sources, input_sources
 
 MapFn = Any
 """A ``map``-like callable (`pipeline.executor.JobRunner.map`)."""
@@ -54,7 +52,6 @@ MapFn = Any
 Inputs = Mapping[str, Any]
 """The artifacts of the stages a stage needs, by stage name (typed where they are read)."""
 
-STAGE_NAMES = ("keypoints", "trajectory", "foot", "gait", "design")
 DESIGN_PHASES = 2
 """The design stage's phases: the trade-off traced, the design re-checked."""
 GAIT_PHASES = 4
@@ -64,54 +61,6 @@ period-2 search, when it runs, with the bar already full); the slope map is the 
 # (the history: docs/ARCHITECTURE.md, "Stage versions").
 VERSIONS = {"keypoints": "3", "trajectory": "6", "foot": "4", "foot-given": "2", "gait": "8",
             "design": "3"}
-
-
-@dataclass(frozen=True, kw_only=True)
-class StageInputs:
-    """The user's inputs: a keypoint folder or TRC / C3D file, or a foot CSV; video; config."""
-
-    keypoint_dir: Path | None = None
-    foot_csv: Path | None = None
-    video: Path | None = None
-    config_path: Path | None = None
-
-
-def require_folder(folder: Path) -> None:
-    """Raise `PipelineError` unless ``folder`` is a folder (a file is named as one)."""
-    if not folder.is_dir():
-        kind = "is a file, not a folder" if folder.is_file() else "no such folder"
-        raise PipelineError(f"{folder}: {kind}")
-
-
-def require_file(path: Path, label: str) -> None:
-    """`PipelineError` unless ``path`` is a regular file (a folder or nothing is named as such)."""
-    if path.is_dir():
-        raise PipelineError(f"{label}{path}: is a folder, not a file")
-    if not path.is_file():
-        raise PipelineError(f"{label}{path}: no such file")
-
-
-def folder_sources(folder: Path, video: Path | None) -> dict[str, str]:
-    """Hash the OpenPose JSON files of a folder (names and contents) and the video's identity."""
-    require_folder(folder)
-    files = sorted(p for p in folder.iterdir() if p.suffix == ".json" and p.is_file())
-    hashes = {"openpose": combined_hash({p.name: file_sha256(p) for p in files})}
-    if video is not None:
-        hashes["video"] = file_fingerprint(video)
-    return hashes
-
-
-def input_sources(path: Path, video: Path | None) -> dict[str, str]:
-    """Hash the keypoints stage's input: a TRC / C3D file's bytes, or an OpenPose folder."""
-    if is_marker_file(path):
-        return file_sources(path, "markers")
-    return folder_sources(path, video)
-
-
-def file_sources(path: Path, label: str) -> dict[str, str]:
-    """Hash one input file; `PipelineError` when it does not exist."""
-    require_file(path, "")
-    return {label: file_sha256(path)}
 
 
 def bind_stage(

@@ -18,10 +18,9 @@ from pipeline.executor import default_workers, job_runner
 from pipeline.fastpath import cached_summary, run_fingerprint
 from pipeline.report import REPORT_NAME, write_report
 from pipeline.runner import RunResult, run_stages
-from pipeline.stages import (
+from pipeline.sources import (
     STAGE_NAMES,
     StageInputs,
-    build_stages,
     file_sources,
     input_sources,
     require_file,
@@ -182,6 +181,8 @@ def run_study(request: RunRequest, reporter: ConsoleReporter) -> StudyOutcome:
             return _answer_from_cache(run_dir, cached, reporter)
     if inputs.video is not None and inputs.keypoint_dir is not None:
         check_video_frames(inputs.video, inputs.keypoint_dir)
+    from pipeline.stages import build_stages  # the stage packages: only when a stage may run
+
     workers = request.workers if request.workers is not None else default_workers()
     with job_runner(workers, request.scheduler) as runner:
         stages = build_stages(inputs, tables, overrides, runner.map)

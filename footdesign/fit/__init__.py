@@ -5,11 +5,27 @@ Public API: :func:`fit_foot`, :class:`FitParams`, :class:`FootFit`, :class:`FitR
 the joint robust fit of every stance with its :class:`FitUncertainty` and plausibility.
 """
 
-from footdesign.fit.bootstrap import FitUncertainty
-from footdesign.fit.core import fit_foot
-from footdesign.fit.params import AnklePath, FitParams, MeasuredPath
-from footdesign.fit.result import FitReport, FootFit
-from footdesign.fit.stances import fit_foot_stances
+from typing import TYPE_CHECKING
+
+from footdesign.lazy import lazy_exports
+
+if TYPE_CHECKING:
+    from footdesign.fit.bootstrap import FitUncertainty
+    from footdesign.fit.core import fit_foot
+    from footdesign.fit.params import AnklePath, FitParams, MeasuredPath
+    from footdesign.fit.result import FitReport, FootFit
+    from footdesign.fit.stances import fit_foot_stances
+
+_EXPORTS = {
+    "footdesign.fit.bootstrap": ("FitUncertainty",),
+    "footdesign.fit.core": ("fit_foot",),
+    "footdesign.fit.params": ("AnklePath", "FitParams", "MeasuredPath"),
+    "footdesign.fit.result": ("FitReport", "FootFit"),
+    "footdesign.fit.stances": ("fit_foot_stances",),
+}
+"""Where each public name lives: imported on first use (PEP 562), not with the package."""
+
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = ["AnklePath", "FitParams", "FitReport", "FitUncertainty", "FootFit", "MeasuredPath",
            "fit_foot", "fit_foot_stances"]

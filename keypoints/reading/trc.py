@@ -12,7 +12,6 @@ import math
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 from keypoints.errors import MarkerFileError
 from keypoints.reading.markers import MarkerData, unit_scale
@@ -60,6 +59,8 @@ def _rows(body: str, columns: int, frames: int, source: str) -> np.ndarray:
                                and len(lines[-1].split("\t")) < columns):
         raise MarkerFileError(f"{source}: truncated TRC file ({len(lines)} of {frames} frames, "
                               "the last one perhaps cut)")
+    import pandas as pd  # only when a TRC file is read: the cached run's checks do not need it
+
     try:
         table = pd.read_csv(io.StringIO("\n".join(lines)), sep="\t", header=None,
                             dtype=np.float64, na_values=["", "nan", "NaN"])

@@ -13,7 +13,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import medfilt
 
 from keypoints.trajectory.footfalls import _SPEED_BASE_S, Footfall, FootState
 
@@ -51,7 +50,8 @@ def running_median(values: np.ndarray, half: int) -> np.ndarray:
         edges = np.diff(np.concatenate([[0], seen.astype(np.int8), [0]]))
         for a, b in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1), strict=True):
             if b - a >= width:
-                out[a + half:b - half, j] = medfilt(flat[a:b, j], width)[half:-half]
+                windows = np.lib.stride_tricks.sliding_window_view(flat[a:b, j], width)
+                out[a + half:b - half, j] = np.median(windows, axis=-1)
     return out.reshape(values.shape)
 
 

@@ -1,0 +1,75 @@
+"""What a run imports: the CLI and a fully cached run stay clear of the heavy libraries.
+
+The packages export their public names lazily (`footdesign.lazy`); these tests check that
+every public name still resolves to the object its module defines, and, in a fresh
+interpreter, which heavy libraries ``import pipeline.cli`` loads (none).
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import subprocess
+import sys
+
+import pytest
+
+HEAVY = ("matplotlib", "scipy", "pandas", "numba", "dask", "distributed", "trimesh", "ezdxf",
+         "c3d", "cv2", "dynamics.simulation", "footdesign.fit.core", "pipeline.stages")
+"""Modules a fully cached run does not need (each costs 0.1–0.8 s to import)."""
+
+PACKAGES = ("footdesign", "footdesign.fit", "keypoints", "dynamics")
+
+
+def loaded_after(code: str) -> list[str]:
+    """Return the HEAVY modules a fresh interpreter holds after running ``code``."""
+    probe = (f"{code}\nimport json, sys\n"
+             f"print(json.dumps(sorted(m for m in {list(HEAVY)!r} if m in sys.modules)))")
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                         check=True, timeout=120)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def test_importing_the_cli_loads_no_heavy_library():
+    assert loaded_after("import pipeline.cli") == []
+
+
+def test_importing_a_package_loads_none_of_its_modules():
+    assert loaded_after("import dynamics, footdesign, keypoints; dynamics.DynamicsError") == []
+
+
+@pytest.mark.parametrize("package", PACKAGES)
+def test_every_public_name_resolves_to_its_module_object(package):
+    pkg = importlib.import_module(package)
+    table = pkg._EXPORTS
+    named = [name for names in table.values() for name in names]
+    eager = set(pkg.__all__) - set(named)  # imported with the package (footdesign.rollover)
+    assert set(named) <= set(pkg.__all__)
+    assert len(set(named)) == len(named)
+    assert all(name in vars(pkg) for name in eager)
+    for module, names in table.items():
+        for name in names:
+            assert getattr(pkg, name) is getattr(importlib.import_module(module), name)
+    assert set(pkg.__all__) <= set(dir(pkg))
+
+
+def test_an_unknown_name_is_an_attribute_error():
+    import footdesign
+
+    with pytest.raises(AttributeError, match="no_such_name"):
+        _ = footdesign.no_such_name
+    with pytest.raises(ImportError):
+        exec("from dynamics import no_such_name", {})
+
+
+def test_a_submodule_is_reachable_as_an_attribute():
+    import footdesign
+
+    assert footdesign.shapes is importlib.import_module("footdesign.shapes")
+
+
+def test_a_name_shared_with_its_module_stays_the_function():
+    importlib.import_module("footdesign.rollover")
+    from footdesign import rollover
+
+    assert callable(rollover) and rollover.__name__ == "rollover"
