@@ -20,6 +20,7 @@ import numpy as np
 
 from dynamics.analysis.friction import FrictionReport, friction_report
 from dynamics.analysis.limit_cycle import LimitCycle, find_limit_cycle
+from dynamics.analysis.linear_tail import LINEAR_TOL, LinearTail
 from dynamics.analysis.newton import FloatArray
 from dynamics.analysis.period_two import find_period_two
 from dynamics.analysis.search import SearchSettings
@@ -50,11 +51,15 @@ class Walk:
         ``step, t_s, leg_angle_rad, leg_rate_rad_s`` of physical leg 0, decimated.
     failure : str
         Empty, or ``"step k: reason"`` for the step that failed.
+    linear_steps : int
+        How many of the steps were taken from the monodromy next to the fixed point
+        (`dynamics.analysis.linear_tail`), not integrated.
     """
 
     states: FloatArray
     portrait: FloatArray
     failure: str
+    linear_steps: int = 0
 
 
 def study_gait(
@@ -72,6 +77,7 @@ def study_gait(
     cycle: LimitCycle | None = None,
     settings: SearchSettings | None = None,
     progress: Callable[[str], None] | None = None,
+    linear_tol: float | None = LINEAR_TOL,
 ) -> GaitStudy:
     """Study the passive gait of ``walker`` on ``foot`` (Sec. IV.B–C, Figs. 6–7).
 
@@ -93,6 +99,10 @@ def study_gait(
         Tolerances of the search and of every simulated step.
     progress : callable, optional
         Called with a one-line message after each stage.
+    linear_tol : float or None
+        Steps of a walk within this scaled distance of the fixed point are taken from its
+        exact DG (`dynamics.analysis.linear_tail`: within Newton's tolerance of the integrated
+        ones, measured 1e-8 of the scale); None integrates every step.
 
     Returns
     -------
@@ -106,7 +116,8 @@ def study_gait(
     if not lc.found:
         return _not_found(lc, friction_coefficient)
     section = Section(walker, foot, opts.rtol)
-    walks = [walk(section, start, n_steps) for start in
+    tail = _tail(section, lc, linear_tol)
+    walks = [walk(section, start, n_steps, tail=tail) for start in
              _starts(section, lc.state, n_starts, perturbation, seed)]
     converged = sum(_converged(section, lc.state, w) for w in walks)
     say(f"perturbed starts: {converged} of {n_starts} converged over {n_steps} steps")
@@ -116,6 +127,14 @@ def study_gait(
     limp = _period_two(section, lc, opts, say) if period_two else {}
     return _found(lc, walks, converged, rep, forces=forces, impulse_ratio=impulse_ratio,
                   period_two=limp)
+
+
+def _tail(section: Section, lc: LimitCycle, tol: float | None) -> LinearTail | None:
+    """Return the linearised steps next to the fixed point (None: not asked for, no DG)."""
+    matrix = lc.multipliers.matrix
+    if tol is None or matrix is None or np.shape(matrix) != (len(section.free),) * 2:
+        return None
+    return LinearTail(section, lc.state, np.asarray(matrix, dtype=float), tol)
 
 
 def _friction(section: Section, state: FloatArray, n_steps: int, mu_fraction: tuple[float, float]
@@ -174,7 +193,8 @@ def _search_record(lc: LimitCycle, walks: list[Walk]) -> dict[str, object]:
             "attempts": list(lc.attempts), "iterations": lc.iterations,
             "map_calls": lc.map_calls, "jacobian_calls": lc.jacobian_calls,
             "jacobian": lc.jacobian, "seconds": lc.seconds, "fd_step": lc.fd_step,
-            "start_failures": [w.failure for w in walks]}
+            "start_failures": [w.failure for w in walks],
+            "linear_steps": [w.linear_steps for w in walks]}
 
 
 def _starts(
@@ -190,29 +210,38 @@ def _starts(
     return out
 
 
-def walk(section: Section, state: FloatArray, n_steps: int) -> Walk:
+def walk(section: Section, state: FloatArray, n_steps: int, *,
+         tail: LinearTail | None = None) -> Walk:
     """Walk up to ``n_steps`` steps from ``state`` (12,), stopping at the first failure.
 
     Memory is flat in the steps: only the start state of each step (12 floats) and
     :data:`PORTRAIT_SAMPLES_PER_STEP` rows of physical leg 0's phase portrait are kept.
+    With ``tail``, a step next to the fixed point is its linearisation (`LinearTail`), with
+    the fixed point's own step as its portrait.
 
     Returns
     -------
     Walk
         ``states`` (k + 1, 12), ``portrait`` (m, 4) = step, t_s, leg_angle_rad,
-        leg_rate_rad_s, and ``failure`` ("" or "step k: reason").
+        leg_rate_rad_s, ``failure`` ("" or "step k: reason") and ``linear_steps``.
     """
-    states, portrait, t0, failure = [state], [], 0.0, ""
+    states, portrait, t0, failure, linear = [state], [], 0.0, "", 0
     for k in range(n_steps):
-        res = section.step(states[-1], record=True)
-        if not res.ok or res.history is None:
-            failure = f"step {k}: {res.reason}"
-            break
-        portrait.append(_portrait_rows(res.history, k, t0))
-        t0 += res.step_period_s
-        states.append(np.asarray(res.next_state, dtype=float))
+        near = None if tail is None else tail.step(states[-1])
+        if near is not None:
+            nxt, history, period_s = near
+            linear += 1
+        else:
+            res = section.step(states[-1], record=True)
+            if not res.ok or res.history is None:
+                failure = f"step {k}: {res.reason}"
+                break
+            nxt, history, period_s = res.next_state, res.history, res.step_period_s
+        portrait.append(_portrait_rows(history, k, t0))
+        t0 += period_s
+        states.append(np.asarray(nxt, dtype=float))
     rows = np.vstack(portrait) if portrait else np.empty((0, 4))
-    return Walk(np.array(states), rows, failure)
+    return Walk(np.array(states), rows, failure, linear)
 
 
 def _portrait_rows(history: History, step: int, t0: float) -> FloatArray:
