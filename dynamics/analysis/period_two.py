@@ -145,7 +145,8 @@ def _flip_vector(section: Section, jac: FloatArray) -> FloatArray | None:
 
 def find_period_two(section: Section, fixed_state: FloatArray, *,
                     settings: SearchSettings | None = None,
-                    period_two: PeriodTwoSettings | None = None) -> PeriodTwo:
+                    period_two: PeriodTwoSettings | None = None,
+                    jacobian: FloatArray | None = None) -> PeriodTwo:
     """Look for a period-2 gait near a flip-unstable period-1 fixed point (module docstring).
 
     Parameters
@@ -158,6 +159,9 @@ def find_period_two(section: Section, fixed_state: FloatArray, *,
         Newton tolerances and the Floquet step (as for the period-1 search).
     period_two : PeriodTwoSettings, optional
         Starts and the separation threshold.
+    jacobian : ndarray, shape (n, n), optional
+        DG at the fixed point when the caller has it (`LimitCycle.multipliers.matrix`): the
+        flip direction then costs no map call (else n + 1 forward differences, or one DG step).
 
     Returns
     -------
@@ -166,7 +170,8 @@ def find_period_two(section: Section, fixed_state: FloatArray, *,
     """
     opts, p2 = settings or SearchSettings(), period_two or PeriodTwoSettings()
     z0 = section.restrict(fixed_state)
-    flip = flip_direction(section, z0, opts)
+    flip = (flip_direction(section, z0, opts) if jacobian is None
+            else _flip_vector(section, np.asarray(jacobian, dtype=float)))
     if flip is None:
         return PeriodTwo(False, "the period-1 gait has no real multiplier below -1")
     tried: list[str] = []
@@ -190,11 +195,12 @@ def period_two_newton(section: Section, start: FloatArray, opts: SearchSettings,
         tried.append(f"no convergence ({res.reason})")
         return None
     z1 = res.x
-    z2 = section(z1)
+    first = plausibility(section, z1, opts)  # its step also gives z2 = G(z1)
+    z2 = section.restrict(first[1].next_state) if first[1].ok else None
     if z2 is None or np.max(np.abs(z2 - z1) / section.scale) < p2.min_separation:
         tried.append("back on the period-1 gait")
         return None
-    checks = [plausibility(section, z, opts) for z in (z1, z2)]
+    checks = [first, plausibility(section, z2, opts)]
     verdict = next((v for v, _ in checks if v), "")
     multipliers = None if verdict else period_two_multipliers(
         section, z1, z2, opts.floquet_step(), exact=opts.exact_floquet)

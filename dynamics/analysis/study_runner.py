@@ -151,7 +151,7 @@ def _period_two(section: Section, lc: LimitCycle, opts: SearchSettings,
     """Return the period-2 search's record when ``lc`` is flip-unstable, else {}."""
     if not lc.multipliers.has_flip:
         return {}
-    found = find_period_two(section, lc.state, settings=opts)
+    found = find_period_two(section, lc.state, settings=opts, jacobian=lc.multipliers.matrix)
     say(f"period-2 gait: {'found' if found.found else 'not found'}"
         + (f", max |multiplier| {found.multipliers.max_abs:.3g}" if found.found else ""))
     return found.record()
