@@ -6,25 +6,31 @@ artifacts out of a `RunResult` (loading cached ones on demand).
 
 from __future__ import annotations
 
+import json
 import shutil
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from matplotlib.figure import Figure
-
-from pipeline.cache import canonical_json, file_fingerprint, sha256_text
-from pipeline.figures.fig4_stance import StanceWindow, figure_stance, select_frames
-from pipeline.figures.fig5_foot import figure_foot
-from pipeline.figures.fig6_convergence import figure_convergence
-from pipeline.figures.fig7_forces import figure_forces
-from pipeline.figures.fig_design import figure_design
-from pipeline.figures.fig_slope_map import figure_slope_map
-from pipeline.figures.style import save_png
-from pipeline.figures.video_frames import read_frames
-from pipeline.runner import RunResult
+from pipeline.cache import (
+    MANIFEST_NAME,
+    canonical_json,
+    combined_hash,
+    file_fingerprint,
+    read_manifest_file,
+    sha256_text,
+)
+from pipeline.runner import RunResult, StageRecord
 from pipeline.stages import smoothed_tracks
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from pipeline.figures.fig4_stance import StanceWindow
+
+# The figure modules (matplotlib, OpenCV for Fig. 4's frames) are imported where a figure is
+# drawn: a run whose figures are all unchanged copies them without importing matplotlib.
 
 
 @dataclass(frozen=True)
@@ -43,6 +49,8 @@ class FigureSpec:
 
 def middle_stance(trajectories: Any) -> StanceWindow:
     """Return the stance drawn in Fig. 4: the middle one of the sequence."""
+    from pipeline.figures.fig4_stance import StanceWindow
+
     stance = trajectories.stances[len(trajectories.stances) // 2]
     return StanceWindow(stance.leg, float(stance.t_s[0]), float(stance.t_s[-1]))
 
@@ -55,6 +63,9 @@ def stance_tracks(result: RunResult) -> Any:
 
 def draw_fig4(result: RunResult, video: Path | None) -> Figure:
     """Fig. 4 from the keypoints and trajectory artifacts (over the video when given)."""
+    from pipeline.figures.fig4_stance import figure_stance, select_frames
+    from pipeline.figures.video_frames import read_frames
+
     tracks = stance_tracks(result)
     window = middle_stance(result.artifact("trajectory"))
     backgrounds = None
@@ -65,8 +76,38 @@ def draw_fig4(result: RunResult, video: Path | None) -> Figure:
 
 def draw_fig5(result: RunResult, _: Path | None) -> Figure:
     """Fig. 5 from the foot artifact, with the stances' spread when the trajectory ran."""
+    from pipeline.figures.fig5_foot import figure_foot
+
     spread = result.artifact("trajectory").mean if result.has("trajectory") else None
     return figure_foot(result.artifact("foot"), spread)
+
+
+def draw_fig6(result: RunResult, _: Path | None) -> Figure:
+    """Fig. 6 from the gait artifact."""
+    from pipeline.figures.fig6_convergence import figure_convergence
+
+    return figure_convergence(result.artifact("gait"))
+
+
+def draw_fig7(result: RunResult, _: Path | None) -> Figure:
+    """Fig. 7 from the gait artifact."""
+    from pipeline.figures.fig7_forces import figure_forces
+
+    return figure_forces(result.artifact("gait"))
+
+
+def draw_slope_map(result: RunResult, _: Path | None) -> Figure:
+    """Draw the slope map from the gait artifact (a message figure without one)."""
+    from pipeline.figures.fig_slope_map import figure_slope_map
+
+    return figure_slope_map(getattr(result.artifact("gait"), "slope_map", None))
+
+
+def draw_design(result: RunResult, _: Path | None) -> Figure:
+    """Draw the design figure from the design and foot artifacts."""
+    from pipeline.figures.fig_design import figure_design
+
+    return figure_design(result.artifact("design"), result.artifact("foot").profile)
 
 
 def figure_specs() -> list[FigureSpec]:
@@ -92,21 +133,21 @@ def figure_specs() -> list[FigureSpec]:
             "fig6_convergence.png",
             "Fig. 6. Leg 0's angle against its rate over the steps from each perturbed start.",
             ("gait",),
-            lambda r, _: figure_convergence(r.artifact("gait")),
+            draw_fig6,
         ),
         FigureSpec(
             "fig7_forces.png",
             "Fig. 7. Ground reaction forces of one foot over five "
             "steps and the friction ratio against μ.",
             ("gait",),
-            lambda r, _: figure_forces(r.artifact("gait")),
+            draw_fig7,
         ),
         FigureSpec(
             "slope_map.png",
             "Slope map. Largest Floquet multiplier and step length of the gait against the "
             "floor slope; stable slopes shaded, the study slope marked.",
             ("gait",),
-            lambda r, _: figure_slope_map(getattr(r.artifact("gait"), "slope_map", None)),
+            draw_slope_map,
         ),
         FigureSpec(
             "design.png",
@@ -114,23 +155,53 @@ def figure_specs() -> list[FigureSpec]:
             "measured one. (c) The trade-off between path error and stability (max |λ|), the "
             "design starred.",
             ("foot", "design"),
-            lambda r, _: figure_design(r.artifact("design"), r.artifact("foot").profile),
+            draw_design,
         ),
     ]
 
 
-FIGURES_VERSION = "1"
-"""Part of every figure's key: bump it when a figure's drawing changes."""
+FIGURES_VERSION = "2"
+"""Part of every figure's key: bump it when a figure's drawing changes (2: content hashes)."""
+
+TIMING_KEYS = frozenset({"seconds"})
+"""JSON keys that time a computation (``gait.json`` ``search.seconds``, ``slope_map.seconds``):
+they differ between two runs of the same computation and no figure draws them."""
 
 
 def figure_key(result: RunResult, spec: FigureSpec, video: Path | None) -> str:
-    """Return one figure's cache key: its stages' output hashes (and the video for Fig. 4)."""
+    """Return one figure's cache key: its stages' content hashes (and the video for Fig. 4)."""
     payload = {"version": FIGURES_VERSION, "figure": spec.filename,
-               "stages": {name: result.records[name].output_hash
+               "stages": {name: content_hash(result.records[name])
                           for name in (*spec.needs, *spec.optional) if result.has(name)},
                "video": None if video is None or "keypoints" not in spec.needs
                else file_fingerprint(video)}
     return sha256_text(canonical_json(payload))
+
+
+def content_hash(record: StageRecord) -> str:
+    """Return a stage's output hash with the timings left out of its JSON files.
+
+    A ``--force``d stage that computes the same numbers again differs from its previous
+    output only in how long it took; its figures are then copied, not redrawn. Falls back to
+    the recorded output hash when the folder's manifest is not that record's.
+    """
+    manifest = read_manifest_file(record.folder / MANIFEST_NAME)
+    if manifest is None or manifest.get("output_hash") != record.output_hash:
+        return record.output_hash
+    files = dict(manifest["files"])
+    for name in (n for n in files if n.endswith(".json")):
+        text = (record.folder / name).read_text(encoding="utf-8")
+        files[name] = sha256_text(canonical_json(_without_timings(json.loads(text))))
+    return combined_hash(files)
+
+
+def _without_timings(value: Any) -> Any:
+    """Return a parsed JSON value without its `TIMING_KEYS` (at any depth)."""
+    if isinstance(value, dict):
+        return {k: _without_timings(v) for k, v in value.items() if k not in TIMING_KEYS}
+    if isinstance(value, list):
+        return [_without_timings(v) for v in value]
+    return value
 
 
 def render_figures(result: RunResult, folder: Path, *, video: Path | None,
@@ -159,6 +230,8 @@ def render_figures(result: RunResult, folder: Path, *, video: Path | None,
         if old.get(spec.filename) == key:
             shutil.copyfile(result.run_dir / spec.filename, folder / spec.filename)
         else:
+            from pipeline.figures.style import save_png
+
             save_png(spec.draw(result, video), folder / spec.filename)
         written.append((spec.filename, spec.caption))
         keys[spec.filename] = key

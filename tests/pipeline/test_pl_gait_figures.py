@@ -68,3 +68,39 @@ def test_previous_figures_lists_only_intact_files_with_a_key(tmp_path):
     assert previous_figures(tmp_path) == {"a.png": "ka"}
     (tmp_path / REPORT_MANIFEST).unlink()
     assert previous_figures(tmp_path) == {}
+
+
+def _stage_folder(run_dir: Path, gait_json: dict) -> StageRecord:
+    """A committed gait folder (gait.json + a CSV, its manifest) and its record."""
+    from pipeline.cache import MANIFEST_NAME, combined_hash, directory_hashes
+
+    folder = run_dir / "gait"
+    folder.mkdir(exist_ok=True)
+    (folder / "gait.json").write_text(json.dumps(gait_json), "utf-8")
+    (folder / "steps.csv").write_text("start,step\n0,0\n", "utf-8")
+    hashes = directory_hashes(folder)
+    manifest = {"files": hashes, "output_hash": combined_hash(hashes)}
+    (folder / MANIFEST_NAME).write_text(json.dumps(manifest), "utf-8")
+    return StageRecord("gait", folder, "computed", "key", manifest["output_hash"], 0.0)
+
+
+def test_a_rerun_that_differs_only_in_its_timings_keeps_its_figures(tmp_path, drawn):
+    # --force gait computes the same numbers again; gait.json's "seconds" differ, and no figure
+    # draws them: the gait figure is copied (before, every forced run redrew Figs. 6, 7 and the
+    # slope map, ≈ 1 s)
+    gait = {"found": True, "search": {"seconds": 0.62, "map_calls": 49},
+            "slope_map": {"seconds": 11.0, "events": []}}
+    first = _stage_folder(tmp_path, gait)
+    foot = StageRecord("foot", tmp_path / "foot", "cached", "key", "f1", 0.0)
+    result = RunResult(run_dir=tmp_path, stages={}, records={"foot": foot, "gait": first})
+    _, keys = _render(tmp_path, result, None)
+    again = _stage_folder(tmp_path, gait | {"search": {"seconds": 0.74, "map_calls": 49},
+                                            "slope_map": {"seconds": 13.8, "events": []}})
+    assert again.output_hash != first.output_hash
+    result.records["gait"] = again
+    _, keys2 = _render(tmp_path, result, keys)
+    assert keys2 == keys and drawn == ["foot.png", "gait.png"]
+    changed = _stage_folder(tmp_path, gait | {"search": {"seconds": 0.74, "map_calls": 50}})
+    result.records["gait"] = changed
+    _, keys3 = _render(tmp_path, result, keys2)
+    assert keys3["gait.png"] != keys["gait.png"] and drawn[-1] == "gait.png" and len(drawn) == 3

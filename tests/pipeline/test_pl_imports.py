@@ -73,3 +73,12 @@ def test_a_name_shared_with_its_module_stays_the_function():
     from footdesign import rollover
 
     assert callable(rollover) and rollover.__name__ == "rollover"
+
+
+def test_the_figure_registry_imports_matplotlib_only_to_draw():
+    # a --force gait run whose figures are unchanged copies them (registry.content_hash)
+    probe = ("import sys, pipeline.figures.registry\n"
+             "print(sorted(m for m in ('matplotlib', 'cv2') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                         check=True, timeout=120)
+    assert out.stdout.strip() == "[]"
