@@ -6,6 +6,13 @@ figures drawn), then again (fully cached), and reports wall-clock seconds and th
 memory of the child processes. Targets (issue 6): cold ≤ 20 s (stretch 5 s), cached ≤ 1 s,
 peak memory ≤ 500 MB.
 
+``--force-gait`` (issue 11) times, back to back and ``--repeat`` times each, ``python -c "import
+pipeline.cli"``, the fully cached run and ``run-pipeline --force gait`` on one populated folder,
+with the gait stage's breakdown from its own files: ``manifest.json`` ``timings.compute_s``,
+``gait.json`` ``search.seconds`` and ``slope_map.seconds`` (the study is the rest of the compute).
+Medians are printed (the 2-core reference machine is shared: compare runs made back to back).
+Target (issue 11): ``--force gait`` ≤ 3 s, stretch ≤ 1 s.
+
 With pytest (``pytest tests/benchmarks/bench_pipeline.py -p no:cacheprovider``) the same two runs
 are timed with pytest-benchmark.
 """
@@ -13,8 +20,10 @@ are timed with pytest-benchmark.
 from __future__ import annotations
 
 import argparse
+import json
 import resource
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -48,11 +57,52 @@ def measure(repeat: int) -> list[dict[str, float]]:
     return rows
 
 
+def wall_s(*args: str) -> float:
+    """Return the wall-clock seconds of one fresh ``python`` process running ``args``."""
+    start = time.perf_counter()
+    subprocess.run([sys.executable, *args], check=True)
+    return time.perf_counter() - start
+
+
+def gait_breakdown(run_dir: Path) -> dict[str, float]:
+    """The gait stage's compute, search and slope-map seconds, from its manifest and gait.json."""
+    manifest = json.loads((run_dir / "gait" / "manifest.json").read_text(encoding="utf-8"))
+    gait = json.loads((run_dir / "gait" / "gait.json").read_text(encoding="utf-8"))
+    compute = float(manifest["timings"]["compute_s"])
+    search = float(gait["search"]["seconds"])
+    smap = float(gait.get("slope_map", {}).get("seconds", 0.0))
+    return {"gait_compute_s": compute, "search_s": search, "slope_map_s": smap,
+            "study_s": compute - search - smap}
+
+
+def measure_force_gait(repeat: int) -> dict[str, float]:
+    """Median seconds of the import, the cached run and ``--force gait`` (with its breakdown)."""
+    root = Path(tempfile.mkdtemp(prefix="bench-force-gait-"))
+    rows: list[dict[str, float]] = []
+    try:
+        run_once(root)  # populate (cold)
+        run_once(root)  # the run-level cache is written by a complete run
+        for _ in range(repeat):
+            row = {"import_cli_s": wall_s("-c", "import pipeline.cli"),
+                   "cached_s": run_once(root)[0], "force_gait_s": run_once(root, "--force",
+                                                                            "gait")[0]}
+            rows.append(row | gait_breakdown(root / "example"))
+    finally:
+        shutil.rmtree(root, ignore_errors=True)
+    return {key: statistics.median(r[key] for r in rows) for key in rows[0]}
+
+
 def main() -> None:
     """Print the numbers of each repetition and the best."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
-    rows = measure(parser.parse_args().repeat)
+    parser.add_argument("--force-gait", action="store_true", help="time --force gait (issue 11)")
+    args = parser.parse_args()
+    if args.force_gait:
+        medians = measure_force_gait(args.repeat)
+        print(", ".join(f"{key} {value:.2f}" for key, value in medians.items()))
+        return
+    rows = measure(args.repeat)
     for i, row in enumerate(rows):
         print(
             f"run {i}: cold {row['cold_s']:.2f} s, cached {row['cached_s']:.2f} s, "
@@ -73,6 +123,12 @@ def test_bench_pipeline_cold(benchmark, tmp_path):
 def test_bench_pipeline_cached(benchmark, tmp_path):
     run_once(tmp_path)
     benchmark.pedantic(lambda: run_once(tmp_path), rounds=5, iterations=1)
+
+
+def test_bench_pipeline_force_gait(benchmark, tmp_path):
+    run_once(tmp_path)
+    benchmark.pedantic(lambda: run_once(tmp_path, "--force", "gait"), rounds=3, iterations=1)
+    benchmark.extra_info.update(gait_breakdown(tmp_path / "example"))
 
 
 if __name__ == "__main__":
