@@ -59,8 +59,8 @@ GAIT_PHASES = 4
 period-2 search, when it runs, with the bar already full); the slope map is the fourth."""
 # Each stage's version is part of its cache key: bump it when its output changes
 # (the history: docs/ARCHITECTURE.md, "Stage versions").
-VERSIONS = {"keypoints": "3", "trajectory": "6", "foot": "4", "foot-given": "2", "gait": "8",
-            "design": "3"}
+VERSIONS = {"keypoints": "3", "trajectory": "6", "foot": "4", "foot-given": "2", "gait": "9",
+            "design": "4"}
 
 
 def bind_stage(
