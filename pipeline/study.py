@@ -174,9 +174,9 @@ def run_study(request: RunRequest, reporter: ConsoleReporter) -> StudyOutcome:
     inputs, overrides = study_inputs(request, tables)
     run_dir = request.data_dir / run_name(request)
     fingerprint = None
-    if request.force is None and request.until is None:
+    if request.until is None:  # a complete run, forced or not, leaves the request's files
         fingerprint = run_fingerprint(fingerprint_payload(inputs, tables, overrides, request))
-        cached = cached_summary(run_dir, fingerprint)
+        cached = None if request.force is not None else cached_summary(run_dir, fingerprint)
         if cached is not None:
             return _answer_from_cache(run_dir, cached, reporter)
     if inputs.video is not None and inputs.keypoint_dir is not None:

@@ -9,7 +9,8 @@ peak memory ≤ 500 MB.
 ``--force-gait`` (issue 11) times, back to back and ``--repeat`` times each, ``python -c "import
 pipeline.cli"``, the fully cached run and ``run-pipeline --force gait`` on one populated folder,
 with the gait stage's breakdown from its own files: ``manifest.json`` ``timings.compute_s``,
-``gait.json`` ``search.seconds`` and ``slope_map.seconds`` (the study is the rest of the compute).
+``gait.json`` ``search.seconds`` and ``slope_map.seconds``; the run minus the gait stage's
+compute is the process start, imports, artifact IO and the report.
 Medians are printed (the 2-core reference machine is shared: compare runs made back to back).
 Target (issue 11): ``--force gait`` ≤ 3 s, stretch ≤ 1 s.
 
@@ -65,14 +66,16 @@ def wall_s(*args: str) -> float:
 
 
 def gait_breakdown(run_dir: Path) -> dict[str, float]:
-    """The gait stage's compute, search and slope-map seconds, from its manifest and gait.json."""
+    """The gait stage's compute and search seconds and its slope map's job seconds.
+
+    From ``gait/manifest.json`` and ``gait.json``; ``slope_map_jobs_s`` adds up the map's jobs
+    (its two directions run side by side with two workers: not a wall time).
+    """
     manifest = json.loads((run_dir / "gait" / "manifest.json").read_text(encoding="utf-8"))
     gait = json.loads((run_dir / "gait" / "gait.json").read_text(encoding="utf-8"))
-    compute = float(manifest["timings"]["compute_s"])
-    search = float(gait["search"]["seconds"])
-    smap = float(gait.get("slope_map", {}).get("seconds", 0.0))
-    return {"gait_compute_s": compute, "search_s": search, "slope_map_s": smap,
-            "study_s": compute - search - smap}
+    return {"gait_compute_s": float(manifest["timings"]["compute_s"]),
+            "search_s": float(gait["search"]["seconds"]),
+            "slope_map_jobs_s": float(gait.get("slope_map", {}).get("seconds", 0.0))}
 
 
 def measure_force_gait(repeat: int) -> dict[str, float]:
@@ -86,7 +89,8 @@ def measure_force_gait(repeat: int) -> dict[str, float]:
             row = {"import_cli_s": wall_s("-c", "import pipeline.cli"),
                    "cached_s": run_once(root)[0], "force_gait_s": run_once(root, "--force",
                                                                             "gait")[0]}
-            rows.append(row | gait_breakdown(root / "example"))
+            row |= gait_breakdown(root / "example")
+            rows.append(row | {"outside_gait_s": row["force_gait_s"] - row["gait_compute_s"]})
     finally:
         shutil.rmtree(root, ignore_errors=True)
     return {key: statistics.median(r[key] for r in rows) for key in rows[0]}

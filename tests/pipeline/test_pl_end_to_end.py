@@ -344,6 +344,21 @@ def test_force_reruns_the_stage_and_keeps_the_others(private_run):
     assert (data_dir / "example" / "foot" / "manifest.json").read_text() == before
 
 
+def test_a_run_after_a_forced_one_is_answered_from_the_run_cache(private_run, monkeypatch):
+    data_dir, config = private_run
+    result = invoke(data_dir, config, "--force", "gait")
+    assert result.exit_code == 0, result.output
+    assert json.loads((data_dir / "example" / "report.json").read_text())["fingerprint"]
+
+    def no_stages(*_args, **_kwargs):
+        raise AssertionError("the stages were built: the run-level cache missed")
+
+    monkeypatch.setattr(pipeline.stages, "build_stages", no_stages)
+    again = invoke(data_dir, config, "--verbose")
+    assert again.exit_code == 0, again.output
+    assert "report: cached" in again.stderr
+
+
 def test_until_writes_no_report(tmp_path, fast_config):
     result = invoke(tmp_path / "data", fast_config, "--until", "trajectory", "--name", "part")
     assert result.exit_code == 0, result.output
