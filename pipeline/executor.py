@@ -7,8 +7,12 @@ pipeline passes `JobRunner.map`. Results never depend on the number of workers: 
 pure function of its item, and the results come back in the items' order.
 
 ``workers == 1`` and no scheduler runs the jobs in this process, one after another. ``workers >
-1`` starts a `concurrent.futures.ProcessPoolExecutor` (``spawn`` start method: no state is
-inherited from the parent, so a job sees exactly what a fresh process sees). ``scheduler`` is the
+1`` starts a `concurrent.futures.ProcessPoolExecutor` at the first map of two jobs or more
+(``spawn`` start method: no state is inherited from the parent, so a job sees exactly what a
+fresh process sees; a run that maps nothing, e.g. a cached one, starts no process).
+`JobRunner.thread_map` runs jobs that release the GIL (the slope map's two directions: the
+integrator is compiled ``nogil``) in up to ``workers`` threads of this process instead: no
+spawn, no re-import. ``scheduler`` is the
 address of a Dask ``distributed`` scheduler (``tcp://host:8786``) or a `distributed.Client`-like
 object, and the jobs are sent there.
 """
@@ -18,7 +22,7 @@ from __future__ import annotations
 import multiprocessing
 import os
 from collections.abc import Callable, Iterable, Iterator
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any, TypeVar
@@ -79,9 +83,6 @@ class JobRunner:
         if self.scheduler is not None:
             self._client = connect_dask(self.scheduler, self.connect_timeout_s)
             self._own_client = isinstance(self.scheduler, str)
-        elif self.workers > 1:
-            context = multiprocessing.get_context("spawn")
-            self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=context)
         return self
 
     def __exit__(self, *exc: object) -> None:
@@ -99,9 +100,23 @@ class JobRunner:
         if self._client is not None:
             futures = self._client.map(fn, batch, pure=False)
             return list(self._client.gather(futures))
-        if self._pool is not None and len(batch) > 1:
+        if self.workers > 1 and len(batch) > 1:
+            if self._pool is None:
+                context = multiprocessing.get_context("spawn")
+                self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=context)
             return list(self._pool.map(fn, batch))
         return [fn(item) for item in batch]
+
+    def thread_map(self, fn: Callable[[T], R], items: Iterable[T]) -> list[R]:
+        """Return ``[fn(item) for item in items]`` from up to ``workers`` threads of this process.
+
+        For jobs that release the GIL; in turn with one worker. Same results as `map`.
+        """
+        batch = list(items)
+        if self.workers == 1 or len(batch) < 2:
+            return [fn(item) for item in batch]
+        with ThreadPoolExecutor(max_workers=min(self.workers, len(batch))) as pool:
+            return list(pool.map(fn, batch))
 
 
 def connect_dask(scheduler: Any, timeout_s: float = 10.0) -> Any:

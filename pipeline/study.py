@@ -18,10 +18,9 @@ from pipeline.executor import default_workers, job_runner
 from pipeline.fastpath import cached_summary, run_fingerprint
 from pipeline.report import REPORT_NAME, write_report
 from pipeline.runner import RunResult, run_stages
-from pipeline.stages import (
+from pipeline.sources import (
     STAGE_NAMES,
     StageInputs,
-    build_stages,
     file_sources,
     input_sources,
     require_file,
@@ -175,16 +174,18 @@ def run_study(request: RunRequest, reporter: ConsoleReporter) -> StudyOutcome:
     inputs, overrides = study_inputs(request, tables)
     run_dir = request.data_dir / run_name(request)
     fingerprint = None
-    if request.force is None and request.until is None:
+    if request.until is None:  # a complete run, forced or not, leaves the request's files
         fingerprint = run_fingerprint(fingerprint_payload(inputs, tables, overrides, request))
-        cached = cached_summary(run_dir, fingerprint)
+        cached = None if request.force is not None else cached_summary(run_dir, fingerprint)
         if cached is not None:
             return _answer_from_cache(run_dir, cached, reporter)
     if inputs.video is not None and inputs.keypoint_dir is not None:
         check_video_frames(inputs.video, inputs.keypoint_dir)
+    from pipeline.stages import build_stages  # the stage packages: only when a stage may run
+
     workers = request.workers if request.workers is not None else default_workers()
     with job_runner(workers, request.scheduler) as runner:
-        stages = build_stages(inputs, tables, overrides, runner.map)
+        stages = build_stages(inputs, tables, overrides, runner.map, runner.thread_map)
         prepare_run_dir(request.data_dir, run_dir.name)
         if request.strict and inputs.foot_csv is None and request.until not in (
             "keypoints", "trajectory", "foot"

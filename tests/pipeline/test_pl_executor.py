@@ -26,6 +26,26 @@ def test_in_process_and_pool_agree_in_order():
         assert pool.description == "2 worker processes"
 
 
+def test_threads_give_the_same_list_and_no_process_starts_before_a_map():
+    import threading
+
+    names: set[str] = set()
+
+    def work(n: int) -> float:
+        names.add(threading.current_thread().name)
+        return _work(n)
+
+    with job_runner(workers=2) as runner:
+        assert runner._pool is None  # nothing mapped yet: no process spawned (a cached run)
+        assert runner.thread_map(work, ITEMS) == EXPECTED
+        # in pool threads, never this one, and still no process
+        assert runner._pool is None and threading.current_thread().name not in names
+    names.clear()
+    with job_runner(workers=1) as serial:
+        assert serial.thread_map(work, ITEMS) == EXPECTED
+        assert names == {threading.current_thread().name}  # one worker: in turn, here
+
+
 def test_dask_local_cluster_gives_the_same_list():
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(
