@@ -72,6 +72,12 @@ _CHANGES: dict[str, dict[str, Any]] = {
         ("stand", 1.0), ("walk", 3.5), ("stand", 0.8), ("back", 1.6)))},
     "turning": {"motion": Motion.human(), "warp": Warp(segments=(
         ("walk", 2.8), ("turn", 1.6), ("walk", 2.8)))},
+    # There and back with the legs at their own depths, a yawed camera and jitter: after the
+    # turn the near leg is the far one and the walker walks the other way across the yaw.
+    "turning_depth": {"motion": Motion.human(), "leg_depth_m": 0.1,
+                      "camera": CameraSpec(px_per_m=_PX_PER_M, yaw_rad=np.radians(6.0)),
+                      "warp": Warp(segments=(("walk", 2.8), ("turn", 1.6), ("walk", 2.8))),
+                      **_mediapipe(1.5)},
     "treadmill": {"motion": Motion.human(), "treadmill_m_s": 1.15},
     # Issue 9's stress conditions (tests/benchmarks/bench_stress.py runs them end to end).
     "fps_24": {"fps": 24.0},

@@ -2,8 +2,9 @@
 
 Each frame's people are assigned to the open tracks by `scipy.optimize.linear_sum_assignment`
 on the distance between a person's centre and the track's predicted centre (constant velocity),
-gated at a fraction of the person's height. The walker is the track that travels furthest along
-the image x axis (ties: the longest).
+gated at a fraction of the person's height. The walker is the track whose x covers the widest
+span of the picture (ties: the longest): the range of its centre's x after a running median,
+not the net travel, so that a walk there and back (net travel ≈ 0) is still a walk.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from keypoints.errors import NoWalkerError
 from keypoints.nanstats import nanmax, nanmedian, nanmedian_last_axis, nanmin
 
 _INFEASIBLE = 1e12
+_TRAVEL_MEDIAN_S = 0.5  # running median of a track's x before its range: about a step
 
 
 @dataclass
@@ -153,15 +155,19 @@ class Selection:
 
 def select_walker(points: np.ndarray, track_of: np.ndarray, person_file: np.ndarray,
                   fps: float, min_travel_heights: float) -> Selection:
-    """Pick the track that travels furthest along x (ties: the longest).
+    """Pick the track whose x spans the widest range (ties: the longest).
 
-    Travel is the distance between the median centres of the track's first and last fifth, so
-    a stray detection at an end does not count. `NoWalkerError` if no track travels at least
-    ``min_travel_heights`` of its median height.
+    Travel is the range (max − min) of the track's centre x after a running median over
+    `_TRAVEL_MEDIAN_S` (`travel_range_px`): a walk there and back travels its whole span
+    although it ends where it started, while keypoint jitter, a stray detection or a
+    bystander swaying in place add next to nothing. `NoWalkerError` if no track travels at
+    least ``min_travel_heights`` of its median height.
     """
     centre, height = person_centres(points)
+    half = max(int(round(0.5 * _TRAVEL_MEDIAN_S * fps)), 1)
     stats = [_track_stats(centre[track_of == k, 0], height[track_of == k],
-                          person_file[track_of == k]) for k in range(int(track_of.max()) + 1)]
+                          person_file[track_of == k], half)
+             for k in range(int(track_of.max()) + 1)]
     order = sorted(range(len(stats)), key=lambda k: (stats[k][0], stats[k][1]), reverse=True)
     best = order[0]
     travel, files, body = stats[best]
@@ -176,11 +182,26 @@ def select_walker(points: np.ndarray, track_of: np.ndarray, person_file: np.ndar
     return Selection(track=best, reason=reason, n_tracks=len(stats))
 
 
-def _track_stats(x: np.ndarray, height: np.ndarray, files: np.ndarray
+def travel_range_px(x_px: np.ndarray, half: int) -> float:
+    """Return the range (px) of x after a (2·half + 1)-sample running median, 0 if unseen.
+
+    Parameters
+    ----------
+    x_px : ndarray, shape (n,)
+        A track's centre x in frame order, NaN where unseen (dropped before the median).
+    half : int
+        Half-width of the running median in samples (shortened to fit a short track).
+    """
+    x = x_px[np.isfinite(x_px)]
+    if len(x) < 2:
+        return 0.0
+    half = min(half, (len(x) - 1) // 2)
+    if half >= 1:
+        x = np.median(np.lib.stride_tricks.sliding_window_view(x, 2 * half + 1), axis=-1)
+    return float(x.max() - x.min())
+
+
+def _track_stats(x: np.ndarray, height: np.ndarray, files: np.ndarray, half: int
                  ) -> tuple[float, int, float]:
     """Return (travel px, number of frames, median height px) of one track."""
-    n = len(x)
-    fifth = max(n // 5, 1)
-    travel = abs(float(nanmedian(x[-fifth:]) - nanmedian(x[:fifth]))) if n > 1 else 0.0
-    return (travel if np.isfinite(travel) else 0.0), len(np.unique(files)), \
-        float(nanmedian(height))
+    return travel_range_px(x, half), len(np.unique(files)), float(nanmedian(height))

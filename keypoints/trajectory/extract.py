@@ -36,7 +36,13 @@ from keypoints.trajectory.footfalls import (
     find_footfalls,
 )
 from keypoints.trajectory.ground import GroundLine, fit_ground, with_vertical
-from keypoints.trajectory.heading import FORWARD, FootfallMotion, classify, facing_sign
+from keypoints.trajectory.heading import (
+    FORWARD,
+    FootfallMotion,
+    classify,
+    facing_sign,
+    walking_direction,
+)
 from keypoints.trajectory.legs import LegPoints, leg_points, mid_hip
 from keypoints.trajectory.relabel import alternate_legs, swap_lower, swap_mask
 from keypoints.trajectory.scale import Scale, choose_scale, segment_length_px, target_length
@@ -158,7 +164,7 @@ def _stance_lengths(legs: dict[str, LegPoints], falls: list[Footfall]) -> list[f
 
 def _motion(legs: dict[str, LegPoints], falls: list[Footfall], pelvis: np.ndarray, *,
             ground: GroundLine, scale: Scale, rate_hz: float) -> list[FootfallMotion]:
-    """Facing, hip displacement and duration of each footfall (image-up frame)."""
+    """Facing, hip displacement (whole and by thirds) and duration of each footfall."""
     out = []
     names = legs["L"].contact_names
     for f in falls:
@@ -166,23 +172,39 @@ def _motion(legs: dict[str, LegPoints], falls: list[Footfall], pelvis: np.ndarra
         heel = feet[:, names.index("Heel"), 0] if "Heel" in names else np.full(len(feet), np.nan)
         toe = feet[:, names.index("BigToe"), 0] if "BigToe" in names else heel
         hip = ground.to_ground(pelvis[f.start:f.stop], None)[:, 0] / scale.px_per_m_by_leg[f.leg]
-        good = np.flatnonzero(np.isfinite(hip))
-        dx = float(hip[good[-1]] - hip[good[0]]) if good.size > 1 else 0.0
-        out.append(FootfallMotion(facing=facing_sign(heel, toe), hip_dx_m=dx,
-                                  duration_s=max(f.stop - f.start - 1, 1) / rate_hz))
+        edges = np.linspace(0, len(hip) - 1, 4).round().astype(int)
+        thirds = [_displacement(hip[a:b + 1]) for a, b in zip(edges[:-1], edges[1:], strict=True)]
+        out.append(FootfallMotion(facing=facing_sign(heel, toe),
+                                  hip_dx_m=np.nan_to_num(_displacement(hip)),
+                                  duration_s=max(f.stop - f.start - 1, 1) / rate_hz,
+                                  hip_dx_thirds_m=(thirds[0], thirds[1], thirds[2])))
     return out
 
 
-def _relabelled(legs: dict[str, LegPoints], hip_speed: float, rate_hz: float,
-                params: TrajectoryParams, *, walk_px_s: float) -> dict[str, LegPoints]:
-    """First pass: labels repaired from footfalls found with one shared ground offset."""
+def _displacement(x: np.ndarray) -> float:
+    """Return the last seen minus the first seen value of x (NaN if seen fewer than twice)."""
+    good = np.flatnonzero(np.isfinite(x))
+    return float(x[good[-1]] - x[good[0]]) if good.size > 1 else float("nan")
+
+
+def _relabelled(legs: dict[str, LegPoints], pelvis: np.ndarray, hip_speed: float,
+                rate_hz: float, params: TrajectoryParams, *, walk_px_s: float
+                ) -> dict[str, LegPoints]:
+    """First pass: labels repaired from footfalls found with one shared ground offset.
+
+    The feet alternate along each run of footfalls walked one way (`alternate_legs`, with
+    each footfall's `walking_direction`): not across a stop or a turn.
+    """
     ground = fit_ground(_still_points(legs, hip_speed, rate_hz, params.still_speed_ratio),
                         per_leg=False)
     loose = replace(params, contact_height_m=params.bridge_height_m, scale_per_leg=False)
-    falls = _footfalls(legs, ground, choose_scale(legs, None, loose), rate_hz, loose,
-                       walk_px_s=walk_px_s)
+    scale = choose_scale(legs, None, loose)
+    falls = _footfalls(legs, ground, scale, rate_hz, loose, walk_px_s=walk_px_s)
+    travel = [walking_direction(m, leg_length_m=target_length(params)[0],
+                                min_walk_speed_legs=params.min_walk_speed_legs)
+              for m in _motion(legs, falls, pelvis, ground=ground, scale=scale, rate_hz=rate_hz)]
     n = len(legs["L"].ankle)
-    return swap_lower(legs, swap_mask(falls, alternate_legs(falls, rate_hz), n))
+    return swap_lower(legs, swap_mask(falls, alternate_legs(falls, rate_hz, travel), n))
 
 
 def _geometry(legs: dict[str, LegPoints], hip_speed: float, rate_hz: float,
@@ -231,7 +253,7 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
     pelvis = mid_hip(tracks, layout) * np.array([1.0, -1.0])
     hip_speed = float(nanmedian(_speed(pelvis, rate)))
     walk = walking_speed_px_s(pelvis, rate)
-    legs = _relabelled(legs, hip_speed, rate, params, walk_px_s=walk)
+    legs = _relabelled(legs, pelvis, hip_speed, rate, params, walk_px_s=walk)
     ground, scale, falls = _geometry(legs, hip_speed, rate, params, walk_px_s=walk)
     kinds = classify(falls, _motion(legs, falls, pelvis, ground=ground, scale=scale, rate_hz=rate),
                      leg_length_m=target_length(params)[0],

@@ -3,7 +3,9 @@
 A real clip may hold standing, turning and walking backward. Hip motion alone misleads (walking
 backward moves the hip the other way while the body still faces the same side), so a footfall
 is *forward* when the foot points the way the hip travels (toes ahead of the heel along the
-travel), the hip moves at least ``min_walk_speed_legs`` leg lengths per second, and the same
+travel), the hip moves at least ``min_walk_speed_legs`` leg lengths per second over the whole
+footfall and over each of its thirds (a footfall that ends in a stop or a turn, its hip
+standing for its last third, is not a walking stance: the generator's ``turning``), and the same
 foot's neighbouring footfalls, where seen, lie at least ``min_stride_legs`` leg lengths away on
 the right sides (a shuffle before stopping is not a step). Without foot keypoints the facing
 is taken to be the travel.
@@ -31,11 +33,15 @@ class FootfallMotion:
     hip_dx_m : float
         Hip displacement along the ground line from heel strike to toe-off.
     duration_s : float
+    hip_dx_thirds_m : tuple of 3 float, optional
+        Hip displacement over each third of the footfall (NaN where the hip is seen in fewer
+        than two of its samples); None: not measured.
     """
 
     facing: int
     hip_dx_m: float
     duration_s: float
+    hip_dx_thirds_m: tuple[float, float, float] | None = None
 
 
 def _stride_ok(footfalls: list[Footfall], k: int, travel: int, min_stride_m: float) -> bool:
@@ -71,7 +77,8 @@ def classify(footfalls: list[Footfall], motion: list[FootfallMotion], *, leg_len
         facing = m.facing or travel
         if not f.complete:
             kind = "incomplete"
-        elif abs(m.hip_dx_m) / m.duration_s < min_walk_speed_legs * leg_length_m:
+        elif not walking_direction(m, leg_length_m=leg_length_m,
+                                   min_walk_speed_legs=min_walk_speed_legs):
             kind = "standing"
         elif facing != travel:
             kind = "backward"
@@ -81,6 +88,22 @@ def classify(footfalls: list[Footfall], motion: list[FootfallMotion], *, leg_len
             kind = FORWARD
         out.append((kind, travel))
     return out
+
+
+def walking_direction(motion: FootfallMotion, *, leg_length_m: float,
+                      min_walk_speed_legs: float) -> int:
+    """Return the hip's travel direction along image x (±1), 0 below walking speed.
+
+    Walking speed is ``min_walk_speed_legs`` × ``leg_length_m`` per second over the footfall
+    and, where measured, over each third of it, in the same direction.
+    """
+    speed = min_walk_speed_legs * leg_length_m
+    travel = 1 if motion.hip_dx_m >= 0 else -1
+    thirds = np.asarray(motion.hip_dx_thirds_m if motion.hip_dx_thirds_m is not None else [])
+    thirds = travel * thirds[np.isfinite(thirds)] / (motion.duration_s / 3.0)
+    if abs(motion.hip_dx_m) / motion.duration_s < speed or np.any(thirds < speed):
+        return 0
+    return travel
 
 
 def facing_sign(heel_x: np.ndarray, toe_x: np.ndarray) -> int:

@@ -3,11 +3,16 @@
 A first pass finds footfalls with one ground offset for both feet and a loose height (the
 bridge height: the far foot sits a few cm above the near foot's line while labels are still
 mixed). Along a chain of footfalls that follow each other (the next starts before the previous
-ends, or within ``_CHAIN_GAP_S``), the feet alternate: the chain's legs are the alternation
-that agrees best with the estimator's labels (sample-weighted). Inside each footfall the foot
-on the ground is known, so in every frame covered the knee, ankle and foot keypoints are
-swapped where the labels say otherwise (the hips are left: in a side view they nearly
-coincide, and estimators swap the lower legs).
+ends, or within ``_CHAIN_GAP_S``) while the walker walks one way, the feet alternate: the
+chain's legs are the alternation that agrees best with the estimator's labels
+(sample-weighted). Feet alternate only while walking: standing, shuffling and turning may put
+the same foot down twice (a pivot, a foot that slides round with the body), so a footfall
+whose hip does not walk, or walks the other way, ends the chain and a footfall without
+walking keeps the leg its labels vote for. A chain carried through a turn put the legs of
+every stance after it on the wrong side (the generator's ``turning``: heights 52 mm off).
+Inside each footfall the foot on the ground is known, so in every frame covered the knee,
+ankle and foot keypoints are swapped where the labels say otherwise (the hips are left: in a
+side view they nearly coincide, and estimators swap the lower legs).
 """
 
 from __future__ import annotations
@@ -23,22 +28,40 @@ _CHAIN_GAP_S = 0.3
 _LOWER = ("knee", "ankle", "contacts", "contacts_raw")
 
 
-def _chains(falls: list[Footfall], rate_hz: float) -> list[list[int]]:
-    """Split footfalls (in order of heel strike) into chains of consecutive steps."""
+def _chains(falls: list[Footfall], rate_hz: float, travel: list[int]) -> list[list[int]]:
+    """Split footfalls (in order of heel strike) into chains of consecutive walking steps.
+
+    ``travel`` is each footfall's walking direction (±1, 0 when the hip does not walk): a
+    chain holds footfalls of one direction, and a footfall without walking is a chain alone.
+    """
     chains: list[list[int]] = []
     gap = int(round(_CHAIN_GAP_S * rate_hz))
     for k, f in enumerate(falls):
-        if chains and f.start <= max(falls[j].stop for j in chains[-1]) + gap:
-            chains[-1].append(k)
+        last = chains[-1] if chains else []
+        if (last and travel[k] != 0 and travel[last[-1]] == travel[k]
+                and f.start <= max(falls[j].stop for j in last) + gap):
+            last.append(k)
         else:
             chains.append([k])
     return chains
 
 
-def alternate_legs(falls: list[Footfall], rate_hz: float) -> list[str]:
-    """Return each footfall's leg: alternating along each chain, in the labels' best phase."""
+def alternate_legs(falls: list[Footfall], rate_hz: float, travel: list[int] | None = None
+                   ) -> list[str]:
+    """Return each footfall's leg: alternating along each chain, in the labels' best phase.
+
+    Parameters
+    ----------
+    falls : list of Footfall
+        In order of heel strike.
+    rate_hz : float
+        Sample rate of the track.
+    travel : list of int, optional
+        Per footfall the hip's walking direction along image x (±1) or 0 when it does not walk
+        (see the module docstring); default: all one way.
+    """
     legs = [f.leg for f in falls]
-    for chain in _chains(falls, rate_hz):
+    for chain in _chains(falls, rate_hz, travel if travel is not None else [1] * len(falls)):
         votes = [float(np.sum(falls[k].side == 1) - np.sum(falls[k].side == 0)) for k in chain]
         # phase 0: even positions R; agreement = Σ ± votes
         score = sum(v if i % 2 == 0 else -v for i, v in enumerate(votes))
