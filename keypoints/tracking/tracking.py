@@ -190,12 +190,13 @@ def travel_range_px(x_px: np.ndarray, half: int) -> float:
     x_px : ndarray, shape (n,)
         A track's centre x in frame order, NaN where unseen (dropped before the median).
     half : int
-        Half-width of the running median in samples (shortened to fit a short track).
+        Half-width of the running median in samples, at most a tenth of the track's seen
+        samples (at least 1): a short clip's median must not eat its walk.
     """
     x = x_px[np.isfinite(x_px)]
     if len(x) < 2:
         return 0.0
-    half = min(half, (len(x) - 1) // 2)
+    half = min(half, max(len(x) // 10, 1), (len(x) - 1) // 2)
     if half >= 1:
         x = np.median(np.lib.stride_tricks.sliding_window_view(x, 2 * half + 1), axis=-1)
     return float(x.max() - x.min())

@@ -199,7 +199,7 @@ def _relabelled(legs: dict[str, LegPoints], pelvis: np.ndarray, hip_speed: float
                         per_leg=False)
     loose = replace(params, contact_height_m=params.bridge_height_m, scale_per_leg=False)
     scale = choose_scale(legs, None, loose)
-    falls = _footfalls(legs, ground, scale, rate_hz, loose, walk_px_s=walk_px_s)
+    falls = _whole(_footfalls(legs, ground, scale, rate_hz, loose, walk_px_s=walk_px_s))
     travel = [walking_direction(m, leg_length_m=target_length(params)[0],
                                 min_walk_speed_legs=params.min_walk_speed_legs)
               for m in _motion(legs, falls, pelvis, ground=ground, scale=scale, rate_hz=rate_hz)]
@@ -207,18 +207,28 @@ def _relabelled(legs: dict[str, LegPoints], pelvis: np.ndarray, hip_speed: float
     return swap_lower(legs, swap_mask(falls, alternate_legs(falls, rate_hz, travel), n))
 
 
+def _whole(falls: list[Footfall]) -> list[Footfall]:
+    """Return the footfalls that are not cut short by the data's edge (`Footfall.border`)."""
+    return [f for f in falls if not f.border]
+
+
 def _geometry(legs: dict[str, LegPoints], hip_speed: float, rate_hz: float,
               params: TrajectoryParams, *, walk_px_s: float
               ) -> tuple[GroundLine, Scale, list[Footfall]]:
-    """Ground, scale and footfalls, refined once (see the module docstring)."""
+    """Ground, scale and footfalls, refined once (see the module docstring).
+
+    The footfalls returned include the short ones cut by the data's edge (``border``); the
+    ground and the scale come from the others.
+    """
     ground = fit_ground(_still_points(legs, hip_speed, rate_hz, params.still_speed_ratio),
                         params.scale_per_leg)
     scale = choose_scale(legs, None, params)
     falls = _footfalls(legs, ground, scale, rate_hz, params, walk_px_s=walk_px_s)
-    if falls:
-        ground = fit_ground(_bearing_points(legs, falls), params.scale_per_leg)
-        lengths = _stance_lengths(legs, falls)
-        scale = choose_scale(legs, {leg: [v for f, v in zip(falls, lengths, strict=True)
+    if _whole(falls):
+        whole = _whole(falls)
+        ground = fit_ground(_bearing_points(legs, whole), params.scale_per_leg)
+        lengths = _stance_lengths(legs, whole)
+        scale = choose_scale(legs, {leg: [v for f, v in zip(whole, lengths, strict=True)
                                           if f.leg == leg] for leg in SIDES}, params)
         falls = _footfalls(legs, ground, scale, rate_hz, params, walk_px_s=walk_px_s)
     return ground, scale, falls
@@ -254,7 +264,8 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
     hip_speed = float(nanmedian(_speed(pelvis, rate)))
     walk = walking_speed_px_s(pelvis, rate)
     legs = _relabelled(legs, pelvis, hip_speed, rate, params, walk_px_s=walk)
-    ground, scale, falls = _geometry(legs, hip_speed, rate, params, walk_px_s=walk)
+    ground, scale, every = _geometry(legs, hip_speed, rate, params, walk_px_s=walk)
+    falls = _whole(every)
     kinds = classify(falls, _motion(legs, falls, pelvis, ground=ground, scale=scale, rate_hz=rate),
                      leg_length_m=target_length(params)[0],
                      min_walk_speed_legs=params.min_walk_speed_legs,
@@ -275,8 +286,9 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
     lost = {(u.leg, u.start, u.stop) for u in unseen}
     kinds = [("unseen", 0) if (f.leg, f.start, f.stop) in lost else k
              for f, k in zip(falls, kinds, strict=True)]
+    cut = [f for f in every if f.border]
     info = _info(tracks, ground=ground, scale=scale, stances=stances, events=events,
-                 excluded=excluded_rows(falls, kinds, tracks))
+                 excluded=excluded_rows(falls + cut, kinds + [("border", 0)] * len(cut), tracks))
     return StanceTrajectories(stances=stances, mean=mean_trajectory(stances, params.n_phase),
                               info=info)
 
@@ -291,7 +303,8 @@ def _info(tracks: KeypointTracks, *, ground: GroundLine, scale: Scale, stances: 
           events: list[dict[str, Any]], excluded: list[dict[str, Any]]) -> TrajectoryInfo:
     """Assemble ``trajectory.json``'s metadata."""
     directions = [e["direction"] for e in events]
-    main = max(set(directions), key=directions.count)
+    counts = {d: directions.count(d) for d in ("left_to_right", "right_to_left")}
+    main = max(dict.fromkeys(directions), key=directions.count)  # a tie: the first stance's
     sign = 1.0 if main == "left_to_right" else -1.0
     per_stance = [e["px_per_m"] for e in events]
     return TrajectoryInfo(
@@ -302,4 +315,5 @@ def _info(tracks: KeypointTracks, *, ground: GroundLine, scale: Scale, stances: 
         stance_count=len(stances), fps=tracks.info.fps,
         filter=f"none; within each stance: {events[0]['smoothing']}",
         stance_events=events, excluded_stances=excluded, vertical_tilt_rad=sign * ground.tilt_rad,
-        scale_spread=float((max(per_stance) - min(per_stance)) / np.median(per_stance)))
+        scale_spread=float((max(per_stance) - min(per_stance)) / np.median(per_stance)),
+        stances_by_direction=counts)

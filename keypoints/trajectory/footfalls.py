@@ -29,6 +29,7 @@ _LINK_M = 0.2
 _REFINE_S = 0.035
 _SAME_M = 0.05
 _ANCHOR_M = 0.25
+_BORDER_SAMPLES = 3  # a short footfall cut by the data's edge is reported from 3 samples
 SIDES = ("L", "R")
 
 
@@ -48,6 +49,10 @@ class Footfall:
         Median ankle x (ground frame, image direction) over the footfall.
     complete : bool
         Seen swing (the foot seen, not planted here) for ``min_swing_s`` before and after.
+    border : bool
+        Shorter than ``min_stance_s`` and cut by the edge of the seen data (a foot unseen
+        within ``min_swing_s`` of it, or the recording's end): a footfall the picture's edge
+        cut, reported and never used.
     """
 
     start: int
@@ -56,6 +61,7 @@ class Footfall:
     leg: str
     x_m: float
     complete: bool
+    border: bool = False
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -196,10 +202,13 @@ def _footfall(members: list[tuple[int, int]], state: FootState, swing: int,
     first, last = linked[0][0], linked[-1][0]
     left = last < n - 1 or abs(state.ankle_x_m[linked[-1]] - state.ankle_x_m[members[-1]]) \
         > _SAME_M
-    complete = 0 < first and left and start >= swing and stop + swing <= n \
+    inside = start >= swing and stop + swing <= n \
         and bool(seen[start - swing:start].all()) and bool(seen[stop:stop + swing].all())
-    return Footfall(start=start, stop=stop, side=side, leg=leg, x_m=float(np.nanmedian(x)),
-                    complete=complete)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # the ankle unseen throughout: NaN
+        x_median = float(np.nanmedian(x))
+    return Footfall(start=start, stop=stop, side=side, leg=leg, x_m=x_median,
+                    complete=0 < first and left and inside, border=not inside)
 
 
 def _refine(fall: Footfall, strict: np.ndarray, window: int) -> Footfall:
@@ -227,6 +236,9 @@ def find_footfalls(state: FootState, *, contact_height_m: float, bridge_height_m
                    contact_speed_m_s: float, min_stance_s: float, min_swing_s: float = 0.1,
                    strict_speed_m_s: float | None = None) -> list[Footfall]:
     """Return every footfall at least ``min_stance_s`` long, in order of heel strike.
+
+    And the shorter ones, of 3 samples or more, cut by the edge of the seen data (``border``:
+    a foot at the picture's edge or the recording's), to be reported, not used.
 
     Parameters
     ----------
@@ -258,8 +270,30 @@ def find_footfalls(state: FootState, *, contact_height_m: float, bridge_height_m
         if members:
             fall = _refine(_footfall(members, state, swing, linked), strict, window)
             if (fall.stop - fall.start - 1) / state.rate_hz >= min_stance_s:
-                out.append(fall)
-    return _distinct(out)
+                out.append(replace(fall, border=False))
+            elif fall.border and fall.stop - fall.start >= _BORDER_SAMPLES:
+                out.append(replace(fall, complete=False))
+    return _merge_border(_distinct(out))
+
+
+def _merge_border(falls: list[Footfall]) -> list[Footfall]:
+    """Merge the border footfalls of one leg that overlap in time into one, in start order.
+
+    A foot coming into the picture shows one keypoint after another: its ankle x unseen, every
+    planted sample starts a footfall of its own (``entering_leaving``: 6 for one foot).
+    """
+    out: list[Footfall] = []
+    for f in sorted(falls, key=lambda g: g.start):
+        k = next((i for i in range(len(out) - 1, -1, -1)
+                  if out[i].border and out[i].leg == f.leg), None)
+        if f.border and k is not None and f.start <= out[k].stop:
+            prev = out[k]
+            stop = max(prev.stop, f.stop)
+            out[k] = replace(prev, stop=stop, side=np.concatenate(
+                [prev.side, f.side[prev.stop - f.start:]])[:stop - prev.start])
+        else:
+            out.append(f)
+    return out
 
 
 def _distinct(falls: list[Footfall]) -> list[Footfall]:

@@ -114,7 +114,11 @@ class TrajectoryInfo:
     leg_length_px_by_leg : dict of str to float
         Median stance-leg (hip–ankle) length in px.
     direction : str
-        ``left_to_right`` or ``right_to_left`` (then mirrored so x is forward).
+        ``left_to_right`` or ``right_to_left``: the direction most stances used walk in (a
+        tie: the first stance's). Each stance is mirrored by its own direction (its
+        ``stance_events`` ``direction``) so x is forward; a clip walked there and back uses
+        the forward stances of both ways (`stances_by_direction`), and ``ground_slope_rad``
+        and ``vertical_tilt_rad`` are signed in this direction's frame.
     ground_slope_rad : float
         Ground line angle in the image removed by the rotation.
     ground_offset_px : dict of str to float
@@ -140,12 +144,16 @@ class TrajectoryInfo:
     excluded_stances : list of dict
         Footfalls left out: ``leg``, ``kind`` (``backward``, ``standing``, ``shuffle``,
         ``incomplete``; ``unseen``: walking forward, but its ankle or hip seen in too few
-        samples to fuse), ``first_frame``, ``last_frame``, in frame order.
+        samples to fuse; ``border``: shorter than a stance and cut by the edge of the seen
+        data, the picture's or the recording's), ``first_frame``, ``last_frame``, in frame
+        order.
     scale_spread : float
         (max − min) / median of the stances' px per m.
     vertical_tilt_rad : float
         Lean of the true vertical from the ground line's normal, taken out by a shear (the
         floor line's perspective tilt under a yawed camera; `with_vertical`).
+    stances_by_direction : dict of str to int
+        How many stances used walk ``left_to_right`` and ``right_to_left``.
     """
 
     px_per_m: float
@@ -163,6 +171,7 @@ class TrajectoryInfo:
     excluded_stances: list[dict[str, Any]] = field(default_factory=list)
     scale_spread: float = 0.0
     vertical_tilt_rad: float = 0.0
+    stances_by_direction: dict[str, int] = field(default_factory=dict)
 
 
 def mean_trajectory(stances: tuple[Stance, ...], n_phase: int) -> MeanTrajectory:

@@ -146,9 +146,8 @@ MISSED = {  # measured at this commit: the issue's targets not met yet. Heights:
     ("noise_1.5", 1, "height"): "2.70 mm RMS (sole +1.6 mm)",
     ("noise_2", 1, "height"): "3.36 mm RMS (sole +1.9 mm)",
     ("noise_2", 2, "height"): "2.42 mm RMS (sole +1.1 mm)",
-    ("noise_3", 2, "height"): "5.23 mm RMS (sole +3.9 mm), 6 of 7 stances found",
-    ("noise_3", 2, "angle"): "0.45° RMS, but 6 of 7 stances found (the footfalls miss one)",
-    ("noise_3", 2, "path"): "2.87 mm RMS, 6 of 7 stances found",
+    # noise_3 seed 2 (6 of 7 stances found, 5.23 mm) is met since a footfall whose foot moved
+    # off before the data ended counts as complete: 7 of 7, 3.61 mm, 0.42°, path 1.29 mm.
     # the mean path's height follows the sole: its misses are the same seeds'
     ("noise_2", 1, "path"): "1.93 mm RMS", ("noise_3", 1, "path"): "1.54 mm RMS",
     ("everything", 2, "path"): "3.03 mm RMS", ("everything_60fps", 1, "path"): "1.99 mm RMS",
