@@ -35,12 +35,13 @@ from keypoints.trajectory.footfalls import (
     FootState,
     find_footfalls,
 )
-from keypoints.trajectory.ground import GroundLine, fit_ground, with_vertical
+from keypoints.trajectory.ground import GroundLine, depth_side, fit_ground, with_vertical
 from keypoints.trajectory.heading import (
     FORWARD,
     FootfallMotion,
     classify,
     facing_sign,
+    frame_direction,
     walking_direction,
 )
 from keypoints.trajectory.legs import LegPoints, leg_points, mid_hip
@@ -59,14 +60,18 @@ def _speed(xy: np.ndarray, rate_hz: float) -> np.ndarray:
 
 
 def _still_points(legs: dict[str, LegPoints], hip_speed: float, rate_hz: float,
-                  ratio: float) -> dict[str, np.ndarray]:
-    """Return the contact keypoints moving slower than ``ratio`` × the hip speed, per leg."""
-    out = {}
+                  ratio: float, reverse: np.ndarray) -> dict[str, np.ndarray]:
+    """Return the contact keypoints moving slower than ``ratio`` × the hip speed, per depth side.
+
+    ``reverse`` (n,): the frames walked right → left (`depth_side`).
+    """
+    out: dict[str, list[np.ndarray]] = {leg: [] for leg in SIDES}
     for leg, pts in legs.items():
         with np.errstate(invalid="ignore"):
             still = _speed(pts.contacts, rate_hz) < ratio * hip_speed
-        out[leg] = pts.contacts_raw[still]
-    return out
+        for way, frames in ((1, ~reverse), (-1, reverse)):
+            out[depth_side(leg, way)].append(pts.contacts_raw[still & frames[:, None]])
+    return {leg: np.concatenate(v) for leg, v in out.items()}
 
 
 def _bearing_span(part: str, start: int, stop: int) -> slice:
@@ -91,32 +96,45 @@ def _assigned(legs: dict[str, LegPoints], fall: Footfall, name: str) -> np.ndarr
     return np.asarray(stack[fall.side, side_rows(fall)])
 
 
-def _bearing_points(legs: dict[str, LegPoints], falls: list[Footfall]) -> dict[str, np.ndarray]:
-    """Return the raw weight-bearing contact keypoints of every footfall, per majority leg."""
+def _bearing_points(legs: dict[str, LegPoints], falls: list[Footfall], reverse: np.ndarray
+                    ) -> dict[str, np.ndarray]:
+    """Return the raw weight-bearing contact keypoints of every footfall, per depth side.
+
+    The side of its majority leg in the way it walks (``reverse`` at its middle sample).
+    """
     chunks: dict[str, list[np.ndarray]] = {leg: [] for leg in SIDES}
     names = legs["L"].contact_names
     for f in falls:
         raw = _assigned(legs, f, "contacts_raw")
+        side = depth_side(f.leg, -1 if reverse[(f.start + f.stop) // 2] else 1)
         for j, part in enumerate(names):
-            chunks[f.leg].append(raw[_bearing_span(part, 0, f.stop - f.start), j])
+            chunks[side].append(raw[_bearing_span(part, 0, f.stop - f.start), j])
     return {leg: np.concatenate(c) if c else np.zeros((0, 2)) for leg, c in chunks.items()}
 
 
-def _state(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale, rate_hz: float
-           ) -> FootState:
+def _sided(ground: GroundLine, xy: np.ndarray, leg: str, reverse: np.ndarray) -> np.ndarray:
+    """Return a leg's image-up px (n, …, 2) in the ground frame of its depth side per frame."""
+    there = ground.to_ground(xy, depth_side(leg, 1))
+    back = ground.to_ground(xy, depth_side(leg, -1))
+    return np.where(reverse.reshape((-1,) + (1,) * (xy.ndim - 1)), back, there)
+
+
+def _state(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale, rate_hz: float,
+           reverse: np.ndarray) -> FootState:
     """Both labelled feet's contact points and ankle x in metres (3-sample median)."""
     contacts, xs = [], []
     for leg in SIDES:
         s = scale.px_per_m_by_leg[leg]
-        contacts.append(ground.to_ground(legs[leg].contacts, leg) / s)
-        xs.append(ground.to_ground(legs[leg].ankle, leg)[:, 0] / s)
+        contacts.append(_sided(ground, legs[leg].contacts, leg, reverse) / s)
+        xs.append(_sided(ground, legs[leg].ankle, leg, reverse)[:, 0] / s)
     half = median_half_width(rate_hz)
     return FootState(contact_xy_m=running_median(np.stack(contacts, axis=1), half),
                      ankle_x_m=running_median(np.column_stack(xs), half), rate_hz=rate_hz)
 
 
 def _footfalls(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale, rate_hz: float,
-               params: TrajectoryParams, *, walk_px_s: float) -> list[Footfall]:
+               params: TrajectoryParams, *, walk_px_s: float, reverse: np.ndarray
+               ) -> list[Footfall]:
     """Return every footfall of both feet (see `find_footfalls`).
 
     Footfalls are found with the speed a planted foot's points show in this clip (real
@@ -125,7 +143,7 @@ def _footfalls(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale, rat
     and at least ``contact_speed_m_s``, or ``contact_speed_fraction`` × the walker's speed
     when that is lower (a slow walk).
     """
-    state = _state(legs, ground, scale, rate_hz)
+    state = _state(legs, ground, scale, rate_hz, reverse)
     k = params.contact_speed_sigmas
     strict = max(_contact_speed_m_s(params, walk_px_s / scale.px_per_m),
                  k * white_speed_noise_m_s(state))
@@ -195,16 +213,31 @@ def _relabelled(legs: dict[str, LegPoints], pelvis: np.ndarray, hip_speed: float
     The feet alternate along each run of footfalls walked one way (`alternate_legs`, with
     each footfall's `walking_direction`): not across a stop or a turn.
     """
-    ground = fit_ground(_still_points(legs, hip_speed, rate_hz, params.still_speed_ratio),
-                        per_leg=False)
+    reverse = np.zeros(len(pelvis), dtype=bool)  # one offset: the sides do not matter
+    ground = fit_ground(_still_points(legs, hip_speed, rate_hz, params.still_speed_ratio,
+                                      reverse), per_leg=False)
     loose = replace(params, contact_height_m=params.bridge_height_m, scale_per_leg=False)
     scale = choose_scale(legs, None, loose)
-    falls = _whole(_footfalls(legs, ground, scale, rate_hz, loose, walk_px_s=walk_px_s))
+    falls = _whole(_footfalls(legs, ground, scale, rate_hz, loose, walk_px_s=walk_px_s,
+                              reverse=reverse))
     travel = [walking_direction(m, leg_length_m=target_length(params)[0],
                                 min_walk_speed_legs=params.min_walk_speed_legs)
               for m in _motion(legs, falls, pelvis, ground=ground, scale=scale, rate_hz=rate_hz)]
     n = len(legs["L"].ankle)
     return swap_lower(legs, swap_mask(falls, alternate_legs(falls, rate_hz, travel), n))
+
+
+def _facing_px(legs: dict[str, LegPoints]) -> np.ndarray | None:
+    """Return per frame the feet's mean toe − heel x (image px), None without foot points."""
+    names = legs["L"].contact_names
+    if "Heel" not in names or "BigToe" not in names:
+        return None
+    ahead = np.stack([legs[leg].contacts[:, names.index("BigToe"), 0]
+                      - legs[leg].contacts[:, names.index("Heel"), 0] for leg in SIDES])
+    seen = np.isfinite(ahead)
+    count = seen.sum(axis=0)
+    return np.where(count > 0, np.where(seen, ahead, 0.0).sum(axis=0) / np.maximum(count, 1),
+                    np.nan)
 
 
 def _whole(falls: list[Footfall]) -> list[Footfall]:
@@ -213,24 +246,27 @@ def _whole(falls: list[Footfall]) -> list[Footfall]:
 
 
 def _geometry(legs: dict[str, LegPoints], hip_speed: float, rate_hz: float,
-              params: TrajectoryParams, *, walk_px_s: float
+              params: TrajectoryParams, *, walk_px_s: float, reverse: np.ndarray
               ) -> tuple[GroundLine, Scale, list[Footfall]]:
     """Ground, scale and footfalls, refined once (see the module docstring).
 
-    The footfalls returned include the short ones cut by the data's edge (``border``); the
-    ground and the scale come from the others.
+    The ground's offsets are per depth side (``reverse``: the frames walked right → left,
+    `depth_side`). The footfalls returned include the short ones cut by the data's edge
+    (``border``); the ground and the scale come from the others.
     """
-    ground = fit_ground(_still_points(legs, hip_speed, rate_hz, params.still_speed_ratio),
-                        params.scale_per_leg)
+    ground = fit_ground(_still_points(legs, hip_speed, rate_hz, params.still_speed_ratio,
+                                      reverse), params.scale_per_leg)
     scale = choose_scale(legs, None, params)
-    falls = _footfalls(legs, ground, scale, rate_hz, params, walk_px_s=walk_px_s)
+    falls = _footfalls(legs, ground, scale, rate_hz, params, walk_px_s=walk_px_s,
+                       reverse=reverse)
     if _whole(falls):
         whole = _whole(falls)
-        ground = fit_ground(_bearing_points(legs, whole), params.scale_per_leg)
+        ground = fit_ground(_bearing_points(legs, whole, reverse), params.scale_per_leg)
         lengths = _stance_lengths(legs, whole)
         scale = choose_scale(legs, {leg: [v for f, v in zip(whole, lengths, strict=True)
                                           if f.leg == leg] for leg in SIDES}, params)
-        falls = _footfalls(legs, ground, scale, rate_hz, params, walk_px_s=walk_px_s)
+        falls = _footfalls(legs, ground, scale, rate_hz, params, walk_px_s=walk_px_s,
+                           reverse=reverse)
     return ground, scale, falls
 
 
@@ -264,7 +300,9 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
     hip_speed = float(nanmedian(_speed(pelvis, rate)))
     walk = walking_speed_px_s(pelvis, rate)
     legs = _relabelled(legs, pelvis, hip_speed, rate, params, walk_px_s=walk)
-    ground, scale, every = _geometry(legs, hip_speed, rate, params, walk_px_s=walk)
+    reverse = frame_direction(pelvis[:, 0], rate, walk, _facing_px(legs)) < 0
+    ground, scale, every = _geometry(legs, hip_speed, rate, params, walk_px_s=walk,
+                                     reverse=reverse)
     falls = _whole(every)
     kinds = classify(falls, _motion(legs, falls, pelvis, ground=ground, scale=scale, rate_hz=rate),
                      leg_length_m=target_length(params)[0],
@@ -311,7 +349,8 @@ def _info(tracks: KeypointTracks, *, ground: GroundLine, scale: Scale, stances: 
         px_per_m=scale.px_per_m, px_per_m_by_leg=scale.px_per_m_by_leg,
         scale_method=scale.method, leg_length_px_by_leg=scale.leg_length_px_by_leg,
         direction=main, ground_slope_rad=sign * ground.slope_rad,
-        ground_offset_px=ground.offset_px, ground_points=ground.n_points,
+        ground_offset_px={leg: ground.offset_px[depth_side(leg, int(sign))] for leg in SIDES},
+        ground_points=ground.n_points,
         stance_count=len(stances), fps=tracks.info.fps,
         filter=f"none; within each stance: {events[0]['smoothing']}",
         stance_events=events, excluded_stances=excluded, vertical_tilt_rad=sign * ground.tilt_rad,

@@ -3,9 +3,11 @@
 Image points are put in an *image-up* pixel frame, X = x_px, Y = −y_px. The ground is a line
 Y = a_leg + b·X fitted robustly through weight-bearing contact keypoints; the slope is shared by
 both legs, the offset may differ per leg (the feet are at different depths, so a horizontal
-camera sees their ground lines at different heights). Rotating by −atan(b) removes camera roll
-and floor tilt; each stance is then mirrored by its own walking direction
-(`keypoints.trajectory.stance_build`), so x points along its walk.
+camera sees their ground lines at different heights). The offsets are keyed by *depth side*
+(`depth_side`): the side leg L is on while walking left → right. After a turn the walker walks
+the other way and each leg is on the other side: the near leg is the far one. Rotating by
+−atan(b) removes camera roll and floor tilt; each stance is then mirrored by its own walking
+direction (`keypoints.trajectory.stance_build`), so x points along its walk.
 """
 
 from __future__ import annotations
@@ -18,6 +20,15 @@ from keypoints.errors import NoWalkerError
 from keypoints.nanstats import nanmedian
 
 LEGS = ("L", "R")
+
+
+def depth_side(leg: str, direction: int) -> str:
+    """Return the depth side (a `GroundLine.offset_px` key) of ``leg`` walking ``direction``.
+
+    ``leg`` itself walking left → right (+1), the other leg's key walking right → left: turned
+    round, the left leg is where the right one was.
+    """
+    return leg if direction > 0 else LEGS[1 - LEGS.index(leg)]
 _MAD_TO_SD = 1.4826
 
 
@@ -30,7 +41,8 @@ class GroundLine:
     slope_rad : float
         Ground angle in the image-up frame (camera roll / floor tilt).
     offset_px : dict of str to float
-        Intercept for legs ``"L"`` and ``"R"`` (equal unless fitted per leg), image-up px.
+        Intercept for depth sides ``"L"`` and ``"R"`` (`depth_side`; equal unless fitted per
+        leg), image-up px.
     n_points : int
         Contact samples used in the final fit.
     tilt_rad : float
@@ -44,7 +56,7 @@ class GroundLine:
     tilt_rad: float = 0.0
 
     def to_ground(self, xy_fu: np.ndarray, leg: str | None) -> np.ndarray:
-        """Rotate image-up px (…, 2) by −slope; y = 0 on the leg's ground line (px).
+        """Rotate image-up px (…, 2) by −slope; y = 0 on the depth side's ground line (px).
 
         x is then sheared by y · tan(tilt_rad), so a point straight above another has its x.
         ``leg=None`` uses the mean offset (for points of the body's mid-plane).

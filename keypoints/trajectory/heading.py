@@ -13,6 +13,7 @@ is taken to be the travel.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -104,6 +105,58 @@ def walking_direction(motion: FootfallMotion, *, leg_length_m: float,
     if abs(motion.hip_dx_m) / motion.duration_s < speed or np.any(thirds < speed):
         return 0
     return travel
+
+
+def frame_direction(x_px: np.ndarray, rate_hz: float, walk_px_s: float,
+                    facing_px: np.ndarray | None = None, half_s: float = 0.25) -> np.ndarray:
+    """Return per frame the way the walker faces along image x: +1 or −1, shape (n,).
+
+    With foot keypoints, the sign of the toe − heel x (``facing_px``) after a running median
+    over ±2·``half_s`` (over what is seen of it, shorter at the ends): walking backward the
+    walker still faces the same way and the legs keep their depth sides; only a turn swaps
+    them. Without, the sign of the hip's x travel over ±``half_s`` where it moves at least
+    half the walking speed ``walk_px_s``. Frames with neither (standing, unseen) take the
+    nearest known frame's (all +1 when none is known).
+
+    Parameters
+    ----------
+    x_px : ndarray, shape (n,)
+        The hip centre's x along the ground line (px, image direction), NaN where unseen.
+    rate_hz : float
+    walk_px_s : float
+        The walker's speed (`keypoints.trajectory.extract.walking_speed_px_s`; NaN: any travel).
+    facing_px : ndarray, shape (n,), optional
+        Toe x − heel x per frame (px, the feet's mean), NaN where unseen.
+    """
+    n, k = len(x_px), max(int(round(half_s * rate_hz)), 1)
+    if facing_px is not None and np.isfinite(facing_px).any():
+        padded = np.r_[np.full(2 * k, np.nan), facing_px, np.full(2 * k, np.nan)]
+        windows = np.lib.stride_tricks.sliding_window_view(padded, 4 * k + 1)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # a window with no foot seen: NaN
+            sign = np.sign(np.nanmedian(windows, axis=1))
+    else:
+        travel = np.zeros(n)
+        if n > 2 * k:
+            travel[k:n - k] = x_px[2 * k:] - x_px[:-2 * k]
+        bound = 0.5 * walk_px_s * 2 * k / rate_hz if np.isfinite(walk_px_s) else 0.0
+        with np.errstate(invalid="ignore"):
+            sign = np.where(np.abs(travel) > bound, np.sign(travel), 0.0)
+    sign = _nearest_filled(np.where(sign == 0, np.nan, sign))
+    return np.where(np.isfinite(sign), sign, 1.0).astype(int)
+
+
+def _nearest_filled(values: np.ndarray) -> np.ndarray:
+    """Return ``values`` (n,) with each NaN replaced by the nearest finite value (NaN if none)."""
+    known = np.flatnonzero(np.isfinite(values))
+    if not known.size:
+        return values
+    at = np.arange(len(values))
+    right = np.clip(np.searchsorted(known, at), 0, known.size - 1)
+    left = np.clip(right - 1, 0, known.size - 1)
+    nearest = np.where(np.abs(known[left] - at) <= np.abs(known[right] - at),
+                       known[left], known[right])
+    return np.asarray(values[nearest])
 
 
 def facing_sign(heel_x: np.ndarray, toe_x: np.ndarray) -> int:

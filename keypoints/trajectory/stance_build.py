@@ -19,7 +19,7 @@ from keypoints.params import TrajectoryParams
 from keypoints.tracking.tracks import KeypointTracks
 from keypoints.trajectory.events import median3, zeni_check
 from keypoints.trajectory.footfalls import SIDES, Footfall
-from keypoints.trajectory.ground import GroundLine
+from keypoints.trajectory.ground import GroundLine, depth_side
 from keypoints.trajectory.leg_floors import leg_floor_step_m
 from keypoints.trajectory.legs import PART_KEYS, LegPoints
 from keypoints.trajectory.local_ground import footfall_ground_m, lowered
@@ -100,8 +100,9 @@ def _zeni(legs: dict[str, LegPoints], fall: Footfall, pelvis: np.ndarray, ground
         return np.asarray(median3(ground.to_ground(xy, leg)[:, 0] * direction / px_per_m))
 
     contacts = legs[fall.leg].contacts
-    check = zeni_check(fall, fx(contacts[:, names.index("Heel")], fall.leg),
-                       fx(contacts[:, names.index("BigToe")], fall.leg), fx(pelvis, None))
+    side = depth_side(fall.leg, direction)
+    check = zeni_check(fall, fx(contacts[:, names.index("Heel")], side),
+                       fx(contacts[:, names.index("BigToe")], side), fx(pelvis, None))
     return {"zeni_heel_strike_offset_frames": check.heel_strike_frames,
             "zeni_toe_off_offset_frames": check.toe_off_frames}
 
@@ -119,13 +120,18 @@ class _Prepared:
     nonrigid_dropped: int = 0
     unplanted_dropped: int = 0
 
+    @property
+    def side(self) -> str:
+        """The footfall's depth side (`depth_side`): its ground frame and fusion group."""
+        return depth_side(self.fall.leg, self.direction)
+
 
 def _prepare(legs: dict[str, LegPoints], fall: Footfall, direction: int, *, ground: GroundLine,
              tracks: KeypointTracks, params: TrajectoryParams) -> _Prepared:
     """Convert one footfall with its own scale and direction."""
     px, fall = _stance_points(legs, fall)
     scale = stance_px_per_m(segment_length_px(px["hip"], px["knee"], px["ankle"]), params)
-    points = _to_metres(px, ground, fall.leg, scale, direction)
+    points = _to_metres(px, ground, depth_side(fall.leg, direction), scale, direction)
     floor = footfall_ground_m(points, params.footfall_ground_sigmas)
     points, unplanted = drop_unplanted(lowered(points, floor), params.unplanted_sigmas,
                                        params.unplanted_floor_m)
@@ -167,10 +173,13 @@ def _fuse(group: list[_Prepared]) -> list[FusedStance | None]:
 
 
 def _fuse_legs(prepared: list[_Prepared]) -> dict[int, FusedStance | None]:
-    """Fuse each leg's stances (`_fuse`), keyed by their position in ``prepared``."""
+    """Fuse each depth side's stances (`_fuse`), keyed by their position in ``prepared``.
+
+    A side's stances share one ground frame (`depth_side`: a leg's own while walking one way).
+    """
     fused: dict[int, FusedStance | None] = {}
     for leg in SIDES:
-        group = [i for i, p in enumerate(prepared) if p.fall.leg == leg]
+        group = [i for i, p in enumerate(prepared) if p.side == leg]
         fused.update(zip(group, _fuse([prepared[i] for i in group]), strict=True))
     return fused
 
@@ -231,7 +240,7 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
     fused = _fuse_legs(prepared)
     stances: list[Stance] = []
     events: list[dict[str, Any]] = []
-    by_leg = {leg: [f for i, f in fused.items() if prepared[i].fall.leg == leg] for leg in SIDES}
+    by_leg = {leg: [f for i, f in fused.items() if prepared[i].side == leg] for leg in SIDES}
     lines = {leg: _rolling_line_m(v) for leg, v in by_leg.items()}
     sole = float(np.mean([v for v in lines.values() if v < 0] or [0.0]))  # NaN: never rolled
     floors = _leg_floors_m(sole, by_leg)
@@ -241,9 +250,9 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
         if f is None:
             unseen.append(p.fall)
             continue
-        floor = floors[p.fall.leg] if floors is not None else sole
+        floor = floors[p.side] if floors is not None else sole
         lift = params.ankle_height_m if not legs["L"].has_feet else \
-            (lines[p.fall.leg] - floor if f.method == _ROLLING else -sole)
+            (lines[p.side] - floor if f.method == _ROLLING else -sole)
         stances.append(_stance(p, f, len(stances), lift))
         zeni = _zeni(legs, p.fall, pelvis, ground, px_per_m=p.px_per_m, direction=p.direction)
         row = _event_row(p, f, len(stances) - 1, zeni, tracks)

@@ -33,7 +33,7 @@ from keypoints.synthetic.compare import event_errors, height_rms_m
 from pipeline.cli import app
 
 STRESS_CASES = ("fps_24", "fps_25", "far", "close", "entering_leaving", "shake", "slow", "fast",
-                "short_walker", "blurred_feet", "frame_step_2", "long")
+                "short_walker", "blurred_feet", "frame_step_2", "long", "turning", "turning_depth")
 
 
 def per_leg(traj: kp.StanceTrajectories | None, truth: ks.Truth) -> dict[str, tuple[int, ...]]:

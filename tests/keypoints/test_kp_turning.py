@@ -12,7 +12,8 @@ import numpy as np
 
 from keypoints.tracking.tracking import select_walker, travel_range_px
 from keypoints.trajectory.footfalls import Footfall, FootState, find_footfalls
-from keypoints.trajectory.heading import FootfallMotion, walking_direction
+from keypoints.trajectory.ground import depth_side
+from keypoints.trajectory.heading import FootfallMotion, frame_direction, walking_direction
 from keypoints.trajectory.relabel import alternate_legs
 
 RATE = 30.0
@@ -121,3 +122,31 @@ def test_a_footfall_cut_by_the_data_edge_is_border() -> None:
     falls = find_footfalls(_state(h), contact_height_m=0.02, bridge_height_m=0.08,
                            contact_speed_m_s=0.3, min_stance_s=0.2)
     assert [(f.leg, f.start, f.border) for f in falls] == [("R", 1, True), ("L", 20, True)]
+
+
+def test_after_the_turn_each_leg_is_on_the_other_depth_side() -> None:
+    assert [depth_side(leg, 1) for leg in "LR"] == ["L", "R"]
+    assert [depth_side(leg, -1) for leg in "LR"] == ["R", "L"]
+
+
+def test_the_frames_of_a_stop_and_turn_take_the_nearest_walking_way() -> None:
+    """1 m/s there (250 px/s at 30 fps), 1 s still (±2 px jitter), 1 m/s back."""
+    walk = np.linspace(0.0, 250.0, 30)
+    x = np.r_[walk, 250.0 + RNG.normal(0.0, 2.0, 30), 250.0 - walk] + RNG.normal(0.0, 1.0, 90)
+    way = frame_direction(x, RATE, walk_px_s=250.0)
+    assert set(way[:30]) == {1} and set(way[60:]) == {-1}
+    assert set(way[30:45]) == {1} and set(way[46:60]) == {-1}  # the still second: split
+    assert set(frame_direction(np.full(20, 3.0), RATE, walk_px_s=float("nan"))) == {1}
+
+
+def test_walking_backward_keeps_the_way_the_walker_faces() -> None:
+    """The hip comes back, the toes still point to +x (40 px ahead of the heel, ±15 px): the
+    legs keep their depth sides. Turned round (toes to −x), they swap."""
+    walk = np.linspace(0.0, 250.0, 30)
+    x = np.r_[walk, 250.0 - walk]
+    facing = 40.0 + RNG.normal(0.0, 15.0, 60)
+    facing[[5, 40]] = -40.0  # two frames with the foot labels crossed
+    assert set(frame_direction(x, RATE, 250.0, facing)) == {1}
+    facing[30:] *= -1
+    way = frame_direction(x, RATE, 250.0, facing)
+    assert set(way[:28]) == {1} and set(way[32:]) == {-1}

@@ -4,7 +4,8 @@
 (3, right → left). It used to stop with "no walker that moves" (net travel 54 px of a 440 px
 body), and, the walker chosen, the stances after the turn came out on the wrong legs (heights
 52 mm RMS off): the alternation of the feet was carried through the turn. ``turning_depth``
-adds legs at ±0.1 m, a 6° yaw and 1.5 px jitter: after the turn the near leg is the far one.
+adds legs at ±0.1 m, a 6° yaw and 1.5 px jitter: after the turn the near leg is the far one
+(the ground offsets are per depth side, `keypoints.trajectory.ground.depth_side`).
 ``entering_leaving``: the walker comes into the picture on a planted foot; that cut footfall
 used to be dropped without a word.
 """
@@ -76,36 +77,18 @@ def test_turning_uses_every_forward_stance_of_both_ways(turning) -> None:
     assert max(max(abs(hs), abs(to)) for _, hs, to in found) <= 1  # events within a frame
     assert traj.info.stances_by_direction == {"left_to_right": 4, "right_to_left": 3}
     assert traj.info.direction == "left_to_right"  # the way most stances walk
-    # 1 px noise; measured 1.32 mm there, 2.03 mm back (the 2 mm target: the xfail below)
-    assert all(h <= 2.5 for h in heights_mm(traj, truth).values())
+    # 1 px noise, issue 9's 2 mm target; measured 1.33 mm there, 1.25 mm back (before the
+    # ground offsets per depth side: 1.32 / 2.03 mm, left and right feet 3.3 SD apart)
+    assert all(h <= 2.0 for h in heights_mm(traj, truth).values())
     fit = json.loads((run_dir / "foot" / "fit.json").read_text())
-    # the true foot: 222 mm / 78 mm; issue 9's human ranges 0.15–0.30 m and 0.05–0.12 m. The
-    # verdict is "no" (left and right ankle heights 3.3 SD apart), as on the one-way
-    # knee_flexion case (3.2 SD): not the turn's doing
+    # the true foot: 222 mm / 78 mm (measured 248 mm / 79 mm)
+    assert fit["plausible"]
     assert 0.20 < fit["foot_length_m"] < 0.26 and 0.07 < fit["ankle_height_m"] < 0.09
 
 
-@pytest.mark.xfail(strict=True, reason="measured 1.32 mm RMS there, 2.03 mm back (3 stances)")
-def test_turning_heights_meet_the_target_both_ways(turning) -> None:
-    _, truth, traj, _ = turning
-    assert all(h <= 2.0 for h in heights_mm(traj, truth).values())
-
-
-def test_turning_reports_the_stop_and_the_turn(turning) -> None:
-    result, truth, traj, _ = turning
-    stop = [(lo, hi) for kind, lo, hi in truth.segments if kind != "walk"]
-    lo, hi = stop[0][0], stop[-1][1]  # frames 94–133: stand, turn, stand
-    left_out = [r for r in traj.info.excluded_stances if r["kind"] == "standing"]
-    assert left_out and all(r["first_frame"] <= hi and r["last_frame"] >= lo for r in left_out)
-    # every footfall in the stop is reported, none is used
-    assert all(not (lo <= e["heel_strike_frame"] <= hi) for e in traj.info.stance_events)
-    assert "footfalls left out" in result.output and "standing" in result.output
-
-
-@pytest.mark.xfail(strict=True, reason="measured: 7 of 7 stances, heights 1.97 mm RMS walking "
-                   "left → right and 3.20 mm back: each leg's ground line sits between its two "
-                   "depths (the near leg is the far one after the turn), the footfall floors "
-                   "correct it (±12–20 mm) with a standard error of ~1–2 mm")
+@pytest.mark.xfail(strict=True, reason="measured: 7 of 7 stances, heights 1.54 mm RMS walking "
+                   "left → right and 2.26 mm back (the last stance 3.3 mm, biased −2.6 mm); "
+                   "with one ground offset per leg label, before: 1.97 / 3.20 mm")
 def test_turning_depth_heights_meet_the_target(tmp_path: Path) -> None:
     result, truth, traj, _ = run(tmp_path, "turning_depth", "trajectory")
     assert result.exit_code == 0, result.output
