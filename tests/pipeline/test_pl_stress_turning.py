@@ -81,9 +81,9 @@ def test_turning_uses_every_forward_stance_of_both_ways(turning) -> None:
     # ground offsets per depth side: 1.32 / 2.03 mm, left and right feet 3.3 SD apart)
     assert all(h <= 2.0 for h in heights_mm(traj, truth).values())
     fit = json.loads((run_dir / "foot" / "fit.json").read_text())
-    # the true foot: 222 mm / 78 mm (measured 248 mm / 79 mm)
+    # the true foot: 260 mm / 80 mm; measured 248 / 79 mm (seeds 1–3: 260/81, 237/80, 242/79)
     assert fit["plausible"]
-    assert 0.20 < fit["foot_length_m"] < 0.26 and 0.07 < fit["ankle_height_m"] < 0.09
+    assert abs(fit["foot_length_m"] - 0.26) < 0.03 and abs(fit["ankle_height_m"] - 0.08) < 0.005
 
 
 @pytest.mark.xfail(strict=True, reason="measured: 7 of 7 stances, heights 1.54 mm RMS walking "
