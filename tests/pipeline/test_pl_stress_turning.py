@@ -86,6 +86,18 @@ def test_turning_uses_every_forward_stance_of_both_ways(turning) -> None:
     assert abs(fit["foot_length_m"] - 0.26) < 0.03 and abs(fit["ankle_height_m"] - 0.08) < 0.005
 
 
+def test_turning_reports_the_stop_and_the_turn(turning) -> None:
+    result, truth, traj, _ = turning
+    stop = [(lo, hi) for kind, lo, hi in truth.segments if kind != "walk"]
+    lo, hi = stop[0][0], stop[-1][1]  # frames 94–133: stand, turn, stand
+    left_out = [r for r in traj.info.excluded_stances if r["kind"] == "standing"]
+    # measured: 73–103 (into the stop), 89–138, 122–154 (out of it)
+    assert len(left_out) == 3
+    assert all(r["first_frame"] <= hi and r["last_frame"] >= lo for r in left_out)
+    assert all(not (lo <= e["heel_strike_frame"] <= hi) for e in traj.info.stance_events)
+    assert "footfalls left out" in result.output and "3 standing (73" in result.output
+
+
 @pytest.mark.xfail(strict=True, reason="measured: 7 of 7 stances, heights 1.54 mm RMS walking "
                    "left → right and 2.26 mm back (the last stance 3.3 mm, biased −2.6 mm); "
                    "with one ground offset per leg label, before: 1.97 / 3.20 mm")
