@@ -78,9 +78,17 @@ def trajectory_rows(trajectories: Any) -> list[Row]:
         ),
         ("scale", f"{info.px_per_m:.1f} px/m ({info.scale_method}), "
                   f"spread {100 * getattr(info, 'scale_spread', 0.0):.1f} % over the stances"),
-        ("walking direction", info.direction.replace("_", " ")),
+        ("walking direction", _direction_text(info)),
         ("footfalls left out", _excluded_text(getattr(info, "excluded_stances", []))),
     ]
+
+
+def _direction_text(info: Any) -> str:
+    """Return the walking direction; for a walk there and back, each way with its stances."""
+    ways = getattr(info, "stances_by_direction", {}) or {}
+    if len(ways) < 2:
+        return str(info.direction).replace("_", " ")
+    return ", ".join(f"{way.replace('_', ' ')} ({n} stances)" for way, n in ways.items())
 
 
 def _excluded_text(rows: list[dict[str, Any]]) -> str:

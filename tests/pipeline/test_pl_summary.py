@@ -82,3 +82,21 @@ def test_an_unsettled_foot_fit_is_said_in_the_summary():
         "RMS 0.4 mm, max 0.9 mm; not converged in 50 iterations (last iterate)")
     report["converged"] = True
     assert dict(foot_rows(fit))["foot fit error"] == "RMS 0.4 mm, max 0.9 mm"
+
+
+def test_a_walk_there_and_back_names_both_ways_with_their_stances():
+    from pipeline.summary import trajectory_rows
+
+    stance = SimpleNamespace(leg="L", duration_s=0.6)
+
+    def direction_row(**info):
+        traj = SimpleNamespace(stances=[stance], info=SimpleNamespace(
+            px_per_m=300.0, scale_method="thigh + shank", **info))
+        return dict(trajectory_rows(traj))["walking direction"]
+
+    both = {"left_to_right": 4, "right_to_left": 3}
+    assert direction_row(direction="left_to_right", stances_by_direction=both) == \
+        "left to right (4 stances), right to left (3 stances)"
+    assert direction_row(direction="right_to_left",
+                         stances_by_direction={"right_to_left": 5}) == "right to left"
+    assert direction_row(direction="right_to_left") == "right to left"  # an older trajectory.json
