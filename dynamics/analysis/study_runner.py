@@ -100,33 +100,39 @@ def study_gait(
     progress : callable, optional
         Called with a one-line message after each stage.
     linear_tol : float or None
-        Steps of a walk within this scaled distance of the fixed point are taken from its
-        exact DG (`dynamics.analysis.linear_tail`: within Newton's tolerance of the integrated
-        ones, measured 1e-8 of the scale); None integrates every step.
+        Steps within this scaled distance of the fixed point come from its exact DG
+        (`dynamics.analysis.linear_tail`, measured 1e-8 of the scale); None: all integrated.
 
     Returns
     -------
     GaitStudy
         Also when no gait is found (``found`` False, with the reason).
     """
-    opts = settings or SearchSettings()
-    say = progress or (lambda _msg: None)
+    opts, say = settings or SearchSettings(), progress or (lambda _msg: None)
     lc = cycle if cycle is not None else find_limit_cycle(walker, foot, settings=opts)
     say(f"limit cycle: {'found' if lc.found else 'not found'} in {lc.seconds:.2f} s")
     if not lc.found:
         return _not_found(lc, friction_coefficient)
     section = Section(walker, foot, opts.rtol)
-    tail = _tail(section, lc, linear_tol)
-    walks = [walk(section, start, n_steps, tail=tail) for start in
-             _starts(section, lc.state, n_starts, perturbation, seed)]
+    walks = _perturbed_walks(section, lc, n_steps, (n_starts, perturbation, seed), linear_tol)
     converged = sum(_converged(section, lc.state, w) for w in walks)
     say(f"perturbed starts: {converged} of {n_starts} converged over {n_steps} steps")
-    rep, forces, impulse_ratio = _friction(section, lc.state, n_force_steps,
-                                           (friction_coefficient, friction_normal_fraction))
+    mu = (friction_coefficient, friction_normal_fraction)
+    rep, forces, impulse_ratio = _friction(section, lc.state, n_force_steps, mu)
     say(f"forces: max |F_T/F_N| = {rep.max_ratio:.3f} (mu = {friction_coefficient})")
-    limp = _period_two(section, lc, opts, say) if period_two else {}
     return _found(lc, walks, converged, rep, forces=forces, impulse_ratio=impulse_ratio,
-                  period_two=limp)
+                  period_two=_period_two(section, lc, opts, say) if period_two else {})
+
+
+def _perturbed_walks(section: Section, lc: LimitCycle, n_steps: int,
+                     starts: tuple[int, float, int], linear_tol: float | None) -> list[Walk]:
+    """Walk ``n_steps`` from each start off the fixed point.
+
+    ``starts``: how many, the perturbation (a fraction of `Section.scale`) and its seed.
+    """
+    tail = _tail(section, lc, linear_tol)
+    return [walk(section, start, n_steps, tail=tail)
+            for start in _starts(section, lc.state, *starts)]
 
 
 def _tail(section: Section, lc: LimitCycle, tol: float | None) -> LinearTail | None:

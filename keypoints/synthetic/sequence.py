@@ -3,156 +3,23 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from typing import Any
 
 import numpy as np
 
-from keypoints.errors import ParameterError
 from keypoints.reading.layouts import get_layout
 from keypoints.synthetic.body import bystander_points, walker_points
 from keypoints.synthetic.camera import CameraSpec
 from keypoints.synthetic.corruption import Jitter, apply_swaps, corrupt, swap_mask
-from keypoints.synthetic.gait import Gait, GaitSpec, Motion
+from keypoints.synthetic.gait import Gait
 from keypoints.synthetic.recording import blur_foot_confidence, in_picture, shake_offsets_px
-from keypoints.synthetic.rolling import circle_profile
+from keypoints.synthetic.sequence_spec import SequenceSpec
 from keypoints.synthetic.sticking import stick_to_swing
 from keypoints.synthetic.truth import StanceTruth, Truth
-from keypoints.synthetic.warp import Warp, turn_angle_rad
+from keypoints.synthetic.warp import turn_angle_rad
 
-_LEG_DEPTH_M = 0.09
 #: A complete stance starts and ends at least this long inside the recording (s).
 EDGE_S = 0.1
 _CROSSING_M = 0.12  # legs "cross" in a side view when the ankles are this close along x
-
-
-@dataclass(frozen=True, kw_only=True)
-class SequenceSpec:
-    """What to generate.
-
-    Parameters
-    ----------
-    duration_s, fps : float
-        Length and frame rate (a warp with segments sets its own length).
-    direction : int
-        +1 walks left → right in the image, −1 right → left.
-    foot : footdesign.FootProfile, ndarray (n, 2) or None
-        The foot, or its profile points in CS-2 heel → toe (dense); None: a 0.1 m circle
-        centred on the ankle.
-    leg_length_m, theta_start_rad, step_s : float
-        The gait (`GaitSpec`).
-    motion : Motion
-        Knees, double support, impact (`Motion.human()` for a person).
-    warp : Warp
-        Standing and backward segments, variable speed.
-    camera : CameraSpec
-    leg_depth_m : float
-        Each leg's lateral offset from the walking line (the near leg at +, the far at −).
-    noise_px : float
-        SD of the jitter on every coordinate.
-    foot_noise_factor, noise_tail_dof : float
-        The jitter on the foot points is this much larger; Student t tails (None: Gaussian).
-    dropout : float
-        Probability that a walker keypoint is missing (written ``0, 0, 0``).
-    frame_dropout : float
-        Probability that the walker is missing from a frame.
-    swap_rate : float
-        Probability per frame that a run of 1–3 frames with swapped leg labels starts.
-    lower_swaps : float
-        Fraction of those runs that swap only the feet (ankle, heel, toes).
-    swaps_at_crossing : bool
-        Start swap runs only where the legs cross (mid-swing), as side views do.
-    stick_m : float
-        At each crossing of the ankles, the stance foot's labels (ankle, heel, toes) sit on the
-        passing swing foot while the ankles are this close along the walk, then glide back over
-        3 frames (`keypoints.synthetic.sticking`, as MediaPipe on the shared real clip); 0: never.
-    bystander : bool
-        Add a person standing near the path.
-    clip_to_image : bool
-        Keypoints outside the picture are missing (as a pose estimator gives them).
-    shake_px, drift_px : float
-        Camera shake: every keypoint of every person moves by one per-frame global jitter of
-        this SD plus a slow drift of this peak (`keypoints.synthetic.recording`).
-    foot_confidence : (float, float) or None
-        The heel and toe points' confidence range (blurred feet: 0.1–0.4); None: 0.5–0.95 as
-        every point.
-    frame_step : int
-        Write every ``frame_step``-th frame only (OpenPose ``--frame_step``: the file index
-        jumps, the clock stays the video's).
-    treadmill_m_s : float
-        The ground moves backward at this speed (walking on a belt, or in place): the stance
-        feet slide backward in the picture, so no rolling foot explains the ankle paths (a
-        deliberately wrong input; the truth stays in the belt's frame).
-    layout : str
-        Keypoint layout written.
-    seed : int
-        Random seed (noise, dropouts, swaps, people order).
-    """
-
-    duration_s: float = 3.6
-    fps: float = 30.0
-    direction: int = 1
-    foot: Any = None
-    leg_length_m: float = 0.98
-    theta_start_rad: float = -0.3
-    step_s: float = 0.6
-    motion: Motion = Motion()
-    warp: Warp = Warp()
-    camera: CameraSpec = field(default_factory=CameraSpec)
-    leg_depth_m: float = _LEG_DEPTH_M
-    noise_px: float = 1.5
-    foot_noise_factor: float = 1.0
-    noise_tail_dof: float | None = None
-    dropout: float = 0.02
-    frame_dropout: float = 0.01
-    swap_rate: float = 0.03
-    lower_swaps: float = 0.0
-    swaps_at_crossing: bool = False
-    stick_m: float = 0.0
-    bystander: bool = True
-    clip_to_image: bool = False
-    shake_px: float = 0.0
-    drift_px: float = 0.0
-    foot_confidence: tuple[float, float] | None = None
-    frame_step: int = 1
-    treadmill_m_s: float = 0.0
-    layout: str = "BODY_25"
-    seed: int = 0
-
-    def __post_init__(self) -> None:
-        """Check the recording's parameters."""
-        if self.frame_step < 1:
-            raise ParameterError(f"SequenceSpec.frame_step must be >= 1, got {self.frame_step}")
-        lo, hi = self.foot_confidence or (0.5, 0.95)
-        if not 0 < lo <= hi <= 1:
-            raise ParameterError("SequenceSpec.foot_confidence must be (lo, hi), 0 < lo <= hi <= 1")
-
-    def foot_used(self) -> Any:
-        """Return the foot used (the default circle as points)."""
-        return circle_profile(0.1) if self.foot is None else self.foot
-
-    def gait_spec(self) -> GaitSpec:
-        """Return the walker's `GaitSpec`."""
-        return GaitSpec(foot=self.foot_used(), leg_length_m=self.leg_length_m,
-                        theta_start_rad=self.theta_start_rad, step_s=self.step_s,
-                        motion=self.motion)
-
-    def placed_segments(self) -> tuple[tuple[str, float], ...]:
-        """Return the warp's segments as placed (`Warp.placed`), or one walk."""
-        if not self.warp.segments:
-            return (("walk", self.duration_s),)
-        return self.warp.placed(self.duration_s, self._phase0(), self.step_s,
-                                self.motion.double_support_s)
-
-    def length_s(self) -> float:
-        """Return the clip's length: ``duration_s``, or the placed segments' total."""
-        return float(sum(d for _, d in self.placed_segments())) if self.warp.segments else \
-            self.duration_s
-
-    def _phase0(self) -> float:
-        """Gait time of the first frame: before a heel strike, or mid double support (stand)."""
-        if self.warp.segments and self.warp.segments[0][0] in ("stand", "turn"):
-            return 0.5 * self.motion.double_support_s - self.step_s
-        return -0.37 * self.step_s
 
 
 @dataclass(frozen=True)

@@ -23,6 +23,7 @@ from keypoints.nanstats import nanmedian
 from keypoints.params import TrajectoryParams
 from keypoints.reading.layouts import get_layout
 from keypoints.tracking.tracks import KeypointTracks
+from keypoints.trajectory.bearing import assigned, bearing_points, point_speed, still_points
 from keypoints.trajectory.events import (
     ground_speed_noise_m_s,
     median_half_width,
@@ -50,66 +51,7 @@ from keypoints.trajectory.scale import Scale, choose_scale, segment_length_px, t
 from keypoints.trajectory.stance_build import build_stances, excluded_rows
 from keypoints.trajectory.trajectories import StanceTrajectories, TrajectoryInfo, mean_trajectory
 
-_BEARING_FRACTION = 0.2
 _WALK_HALF_S = 0.25  # walking speed over ±0.25 s (about a step)
-
-
-def _speed(xy: np.ndarray, rate_hz: float) -> np.ndarray:
-    """Return |d xy / dt| along axis 0 (central differences), same shape minus the last axis."""
-    return np.asarray(np.linalg.norm(np.gradient(xy, axis=0), axis=-1) * rate_hz)
-
-
-def _still_points(legs: dict[str, LegPoints], hip_speed: float, rate_hz: float,
-                  ratio: float, reverse: np.ndarray) -> dict[str, np.ndarray]:
-    """Return the contact keypoints moving slower than ``ratio`` × the hip speed, per depth side.
-
-    ``reverse`` (n,): the frames walked right → left (`depth_side`).
-    """
-    out: dict[str, list[np.ndarray]] = {leg: [] for leg in SIDES}
-    for leg, pts in legs.items():
-        with np.errstate(invalid="ignore"):
-            still = _speed(pts.contacts, rate_hz) < ratio * hip_speed
-        for way, frames in ((1, ~reverse), (-1, reverse)):
-            out[depth_side(leg, way)].append(pts.contacts_raw[still & frames[:, None]])
-    return {leg: np.concatenate(v) for leg, v in out.items()}
-
-
-def _bearing_span(part: str, start: int, stop: int) -> slice:
-    """Return the samples of a stance where a contact keypoint bears weight.
-
-    The heel in the first fifth, the toes in the last fifth, the ankle (no foot points) always.
-    """
-    k = max(int(round(_BEARING_FRACTION * (stop - start))), 1)
-    if part == "Heel":
-        return slice(start, start + k)
-    return slice(start, stop) if part == "Ankle" else slice(stop - k, stop)
-
-
-def side_rows(fall: Footfall) -> np.ndarray:
-    """Return the sample indices (stop − start,) of a footfall."""
-    return np.arange(fall.start, fall.stop)
-
-
-def _assigned(legs: dict[str, LegPoints], fall: Footfall, name: str) -> np.ndarray:
-    """Return a footfall's ``name`` points (hip, knee, ankle, contacts_raw…), side per sample."""
-    stack = np.stack([getattr(legs[s], name) for s in SIDES])  # (2, n, ...)
-    return np.asarray(stack[fall.side, side_rows(fall)])
-
-
-def _bearing_points(legs: dict[str, LegPoints], falls: list[Footfall], reverse: np.ndarray
-                    ) -> dict[str, np.ndarray]:
-    """Return the raw weight-bearing contact keypoints of every footfall, per depth side.
-
-    The side of its majority leg in the way it walks (``reverse`` at its middle sample).
-    """
-    chunks: dict[str, list[np.ndarray]] = {leg: [] for leg in SIDES}
-    names = legs["L"].contact_names
-    for f in falls:
-        raw = _assigned(legs, f, "contacts_raw")
-        side = depth_side(f.leg, -1 if reverse[(f.start + f.stop) // 2] else 1)
-        for j, part in enumerate(names):
-            chunks[side].append(raw[_bearing_span(part, 0, f.stop - f.start), j])
-    return {leg: np.concatenate(c) if c else np.zeros((0, 2)) for leg, c in chunks.items()}
 
 
 def _sided(ground: GroundLine, xy: np.ndarray, leg: str, reverse: np.ndarray) -> np.ndarray:
@@ -176,8 +118,8 @@ def _contact_speed_m_s(params: TrajectoryParams, walk_m_s: float) -> float:
 
 def _stance_lengths(legs: dict[str, LegPoints], falls: list[Footfall]) -> list[float]:
     """Return each footfall's median thigh + shank length (px)."""
-    return [float(nanmedian(segment_length_px(_assigned(legs, f, "hip"), _assigned(legs, f, "knee"),
-                                              _assigned(legs, f, "ankle")))) for f in falls]
+    return [float(nanmedian(segment_length_px(assigned(legs, f, "hip"), assigned(legs, f, "knee"),
+                                              assigned(legs, f, "ankle")))) for f in falls]
 
 
 def _motion(legs: dict[str, LegPoints], falls: list[Footfall], pelvis: np.ndarray, *,
@@ -186,7 +128,7 @@ def _motion(legs: dict[str, LegPoints], falls: list[Footfall], pelvis: np.ndarra
     out = []
     names = legs["L"].contact_names
     for f in falls:
-        feet = _assigned(legs, f, "contacts")
+        feet = assigned(legs, f, "contacts")
         heel = feet[:, names.index("Heel"), 0] if "Heel" in names else np.full(len(feet), np.nan)
         toe = feet[:, names.index("BigToe"), 0] if "BigToe" in names else heel
         hip = ground.to_ground(pelvis[f.start:f.stop], None)[:, 0] / scale.px_per_m_by_leg[f.leg]
@@ -214,7 +156,7 @@ def _relabelled(legs: dict[str, LegPoints], pelvis: np.ndarray, hip_speed: float
     each footfall's `walking_direction`): not across a stop or a turn.
     """
     reverse = np.zeros(len(pelvis), dtype=bool)  # one offset: the sides do not matter
-    ground = fit_ground(_still_points(legs, hip_speed, rate_hz, params.still_speed_ratio,
+    ground = fit_ground(still_points(legs, hip_speed, rate_hz, params.still_speed_ratio,
                                       reverse), per_leg=False)
     loose = replace(params, contact_height_m=params.bridge_height_m, scale_per_leg=False)
     scale = choose_scale(legs, None, loose)
@@ -254,14 +196,14 @@ def _geometry(legs: dict[str, LegPoints], hip_speed: float, rate_hz: float,
     `depth_side`). The footfalls returned include the short ones cut by the data's edge
     (``border``); the ground and the scale come from the others.
     """
-    ground = fit_ground(_still_points(legs, hip_speed, rate_hz, params.still_speed_ratio,
+    ground = fit_ground(still_points(legs, hip_speed, rate_hz, params.still_speed_ratio,
                                       reverse), params.scale_per_leg)
     scale = choose_scale(legs, None, params)
     falls = _footfalls(legs, ground, scale, rate_hz, params, walk_px_s=walk_px_s,
                        reverse=reverse)
     if _whole(falls):
         whole = _whole(falls)
-        ground = fit_ground(_bearing_points(legs, whole, reverse), params.scale_per_leg)
+        ground = fit_ground(bearing_points(legs, whole, reverse), params.scale_per_leg)
         lengths = _stance_lengths(legs, whole)
         scale = choose_scale(legs, {leg: [v for f, v in zip(whole, lengths, strict=True)
                                           if f.leg == leg] for leg in SIDES}, params)
@@ -297,7 +239,7 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
     rate = tracks.rate_hz
     legs = {leg: leg_points(tracks, layout, leg) for leg in SIDES}
     pelvis = mid_hip(tracks, layout) * np.array([1.0, -1.0])
-    hip_speed = float(nanmedian(_speed(pelvis, rate)))
+    hip_speed = float(nanmedian(point_speed(pelvis, rate)))
     walk = walking_speed_px_s(pelvis, rate)
     legs = _relabelled(legs, pelvis, hip_speed, rate, params, walk_px_s=walk)
     reverse = frame_direction(pelvis[:, 0], rate, walk, _facing_px(legs)) < 0
