@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Mapping
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -231,18 +232,32 @@ def gait_stage(params: dict[str, Any], map_fn: MapFn = serial_map) -> Stage:
 
 def analyse_gait(foot: FootProfile, study: GaitParams, search: SearchSettings | None,
                  progress: ProgressFn, map_fn: MapFn = serial_map) -> GaitAnalysis:
-    """Study the gait of ``foot`` and map it over the slope (the ``gait/`` artifact)."""
+    """Study the gait of ``foot`` and map it over the slope (the ``gait/`` artifact).
+
+    The study (`dynamics.study_gait`: the perturbed walks, the forces, the period-2 search)
+    runs in a thread of its own beside the slope map, whose period-1 chains do not need it;
+    the slope map's period-2 rows wait for its period-2 record (`dynamics.design.slope_map`,
+    a `PeriodTwoSource`). The integrator releases the GIL, and each part is a pure function
+    of its inputs: the artifact is the one the parts give one after the other.
+    """
     walker = CompliantBiped(**study.biped_kwargs())
     phases = iter(range(1, GAIT_PHASES + 1))
     progress(0, GAIT_PHASES)
     cycle = find_limit_cycle(walker, foot, settings=search)
-    result = study_gait(
-        walker, foot, cycle=cycle, settings=search,
-        progress=lambda _message: progress(next(phases, GAIT_PHASES), GAIT_PHASES),
-        **study.study_kwargs(),
-    )  # fmt: skip
-    smap = slope_map(walker, foot, cycle, settings=slope_map_settings(study), search=search,
-                     map_fn=map_fn, period_two=result.period_two if study.period_two else None)
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        running = pool.submit(
+            study_gait, walker, foot, cycle=cycle, settings=search,
+            progress=lambda _message: progress(next(phases, GAIT_PHASES), GAIT_PHASES),
+            **study.study_kwargs(),
+        )  # fmt: skip
+
+        def period_two() -> tuple[dict[str, Any], Any]:
+            done = running.result()
+            return done.period_two, done.period_two_matrix
+
+        smap = slope_map(walker, foot, cycle, settings=slope_map_settings(study), search=search,
+                         map_fn=map_fn, period_two=period_two if study.period_two else None)
+        result = running.result()
     progress(GAIT_PHASES, GAIT_PHASES)
     return GaitAnalysis.of(result, smap)
 

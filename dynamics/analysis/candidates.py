@@ -49,6 +49,9 @@ class Candidate:
     refined : bool
         Whether ``multipliers`` come from the final DG (Richardson or exact); False for the
         forward-difference estimate that ranks the direct search's candidates (:func:`refine`).
+    step : StepResult or None
+        The recorded step from ``z`` that :func:`plausibility` took (in memory: the friction
+        ratio of a slope-map row starts from it instead of taking it again).
     """
 
     z: FloatArray
@@ -61,6 +64,7 @@ class Candidate:
     heel_strike_state: FloatArray = dataclasses.field(
         default_factory=lambda: np.full(12, np.nan))
     refined: bool = True
+    step: StepResult | None = dataclasses.field(default=None, compare=False, repr=False)
 
     def describe(self) -> str:
         """One-line summary: largest |multiplier|, step length and period."""
@@ -179,7 +183,7 @@ def candidate(section: Section, res: FixedPointResult, settings: SearchSettings,
         verdict = "the Floquet Jacobian fails"
     cand = None if fm is None else Candidate(res.x, fm, res.residual, res.noise,
                                              step.step_length_m, step.step_period_s, label,
-                                             step.heel_strike_state, not quick)
+                                             step.heel_strike_state, not quick, step)
     outcome = cand.describe() if cand is not None else f"rejected: {verdict}"
     log.add(f"{label}: Newton {res.reason} in {res.iterations} iterations; {outcome}", res)
     return cand, outcome

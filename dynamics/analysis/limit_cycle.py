@@ -34,6 +34,7 @@ from dynamics.analysis.section import Section
 from dynamics.errors import DynamicsError
 from dynamics.model.models import Walker
 from dynamics.model.state import PSI, STATE_NAMES, THETA, as_state
+from dynamics.simulation.step import StepResult
 from footdesign import FootProfile
 
 HEEL_STRIKE_KEYS = ("stance_angle_rad", "stance_rate_rad_s", "swing_angle_rad",
@@ -82,6 +83,9 @@ class LimitCycle:
         Of ``map_calls``, the steps that also integrated the variational equations (DG).
     jacobian : str
         How DG was computed: ``"exact"`` or ``"fd"`` (:attr:`SearchSettings.jacobian`).
+    step : StepResult or None
+        The recorded step from ``state`` (stance foot 0) that the plausibility check took, when
+        known (in memory only: the slope map's friction ratio starts from it).
     """
 
     found: bool
@@ -102,6 +106,7 @@ class LimitCycle:
     noise: float = math.nan
     jacobian_calls: int = 0
     jacobian: str = ""
+    step: StepResult | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         if self.state.shape != (12,):
@@ -226,6 +231,7 @@ def _finalise(section: Section, found: Candidate, opts: SearchSettings, log: Sea
         log.iterations, log.map_calls, tuple(log.lines),
         opts.floquet_step() if not opts.exact else math.nan, time.perf_counter() - t0,
         found.strategy, found.residual, found.noise, log.tally["jacobian calls"], opts.jacobian,
+        found.step,
     )
 
 

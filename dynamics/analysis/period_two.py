@@ -29,6 +29,7 @@ from dynamics.analysis.floquet import FloquetMultipliers, floquet_multipliers
 from dynamics.analysis.newton import FloatArray, solve_fixed_point
 from dynamics.analysis.search_settings import SearchSettings
 from dynamics.analysis.section import Section
+from dynamics.simulation.step import StepResult
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -74,6 +75,10 @@ class PeriodTwo:
         Of the two steps (NaN when not found).
     attempts : int
         Newton starts tried.
+    steps : tuple of StepResult
+        The two recorded steps z₁ → z₂ and z₂ → z₁ of the plausibility check (each with stance
+        foot 0; in memory only: a slope-map row's friction ratio comes from them); empty when
+        not found.
     """
 
     found: bool
@@ -83,6 +88,7 @@ class PeriodTwo:
     step_lengths_m: tuple[float, float] = (math.nan, math.nan)
     step_periods_s: tuple[float, float] = (math.nan, math.nan)
     attempts: int = 0
+    steps: tuple[StepResult, ...] = field(default=(), compare=False, repr=False)
 
     def __post_init__(self) -> None:
         if self.states.shape != (2, 12):
@@ -210,7 +216,8 @@ def period_two_newton(section: Section, start: FloatArray, opts: SearchSettings,
     steps = [step for _, step in checks]
     return PeriodTwo(True, "", np.stack([section.lift(z1), section.lift(z2)]), multipliers,
                      (steps[0].step_length_m, steps[1].step_length_m),
-                     (steps[0].step_period_s, steps[1].step_period_s), attempts=len(tried) + 1)
+                     (steps[0].step_period_s, steps[1].step_period_s), attempts=len(tried) + 1,
+                     steps=tuple(steps))
 
 
 def _twice(section: Section, z: FloatArray) -> FloatArray | None:

@@ -193,8 +193,9 @@ def morph_search(walker: Walker, foot: FootProfile, settings: SearchSettings,
         return log.section(walker, morph_foot(circle, foot, s), settings.rtol)
 
     cand = follow(make, c0.z, (0.0, 1.0), settings=settings, log=log, label="foot-morph")
-    return None if cand is None else dataclasses.replace(
-        cand, strategy=f"foot-morph continuation from the reference circle ({radius:.3f} m)")
+    return None if cand is None else dataclasses.replace(  # its step was on the morphed foot
+        cand, strategy=f"foot-morph continuation from the reference circle ({radius:.3f} m)",
+        step=None)
 
 
 def slope_search(walker: Walker, foot: FootProfile, settings: SearchSettings,

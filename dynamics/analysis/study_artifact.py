@@ -92,6 +92,10 @@ class GaitStudy:
         The period-2 search's JSON-ready record when the period-1 gait is flip-unstable
         (found, stable, multipliers, both steps' lengths and periods, or the reason); empty when
         it was not searched.
+    period_two_matrix : ndarray, shape (n, n), or None
+        D(G∘G) at the period-2 orbit's first state on the free coordinates, when the search
+        found one (in memory only, not a file: the slope map's period-2 continuation starts its
+        first Newton from it instead of forward differences).
     """
 
     found: bool
@@ -118,6 +122,7 @@ class GaitStudy:
     period_two: dict[str, Any] = field(default_factory=dict)
     slip_onset_normal_n: float = 0.0
     slip_onset_t_s: float = math.nan
+    period_two_matrix: FloatArray | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         _check_shape("fixed_point", self.fixed_point, (len(STATE_NAMES),))

@@ -120,8 +120,9 @@ def study_gait(
     mu = (friction_coefficient, friction_normal_fraction)
     rep, forces, impulse_ratio = _friction(section, lc.state, n_force_steps, mu)
     say(f"forces: max |F_T/F_N| = {rep.max_ratio:.3f} (mu = {friction_coefficient})")
+    record, matrix = _period_two(section, lc, opts, say) if period_two else ({}, None)
     return _found(lc, walks, converged, rep, forces=forces, impulse_ratio=impulse_ratio,
-                  period_two=_period_two(section, lc, opts, say) if period_two else {})
+                  period_two=record, period_two_matrix=matrix)
 
 
 def _perturbed_walks(section: Section, lc: LimitCycle, n_steps: int,
@@ -153,19 +154,22 @@ def _friction(section: Section, state: FloatArray, n_steps: int, mu_fraction: tu
 
 
 def _period_two(section: Section, lc: LimitCycle, opts: SearchSettings,
-                say: Callable[[str], None]) -> dict[str, object]:
-    """Return the period-2 search's record when ``lc`` is flip-unstable, else {}."""
+                say: Callable[[str], None]) -> tuple[dict[str, object], FloatArray | None]:
+    """Return the period-2 search's record and its D(G∘G) at the orbit's first state.
+
+    ({}, None) when ``lc`` is not flip-unstable; the matrix is None when no orbit was found.
+    """
     if not lc.multipliers.has_flip:
-        return {}
+        return {}, None
     found = find_period_two(section, lc.state, settings=opts, jacobian=lc.multipliers.matrix)
     say(f"period-2 gait: {'found' if found.found else 'not found'}"
         + (f", max |multiplier| {found.multipliers.max_abs:.3g}" if found.found else ""))
-    return found.record()
+    return found.record(), found.multipliers.matrix if found.found else None
 
 
 def _found(lc: LimitCycle, walks: list[Walk], converged: int, rep: FrictionReport, *,
-           forces: FloatArray, impulse_ratio: float, period_two: dict[str, object]
-           ) -> GaitStudy:
+           forces: FloatArray, impulse_ratio: float, period_two: dict[str, object],
+           period_two_matrix: FloatArray | None = None) -> GaitStudy:
     """Assemble the study of a found gait."""
     return GaitStudy(
         found=True, stable=lc.stable, reason="", fixed_point=lc.state,
@@ -178,6 +182,7 @@ def _found(lc: LimitCycle, walks: list[Walk], converged: int, rep: FrictionRepor
         converged=converged, starts=len(walks), steps=_steps_table(walks),
         portrait=_portrait_table(walks), forces=forces, search=_search_record(lc, walks),
         max_impulse_ratio=impulse_ratio, period_two=period_two,
+        period_two_matrix=period_two_matrix,
     )
 
 

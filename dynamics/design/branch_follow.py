@@ -12,7 +12,7 @@ import dataclasses
 import math
 import time
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from queue import Queue
@@ -58,6 +58,9 @@ class BranchJob:
     settings: SlopeMapSettings
     search: SearchSettings = field(default_factory=SearchSettings)
     period_two_trail: Trail = ()
+    deferred_trail: Callable[[], Trail] | None = None
+    """Returns the period-2 trail instead of ``period_two_trail`` when given: called by the
+    rows' thread before its first row, so the period-1 chain need not wait for it."""
 
 
 @dataclass(frozen=True)
@@ -121,7 +124,8 @@ def _rows_along(job: BranchJob, solved: Queue[tuple[float, LimitCycle] | None]
     """Return the rows of each solved slope from ``solved`` in order (until None), and events."""
     points: list[GaitPoint] = []
     events: list[str] = []
-    trail, flipped = job.period_two_trail, job.start.multipliers.has_flip
+    trail = job.period_two_trail if job.deferred_trail is None else job.deferred_trail()
+    flipped = job.start.multipliers.has_flip
     while (item := solved.get()) is not None:
         slope, lc = item
         rows = evaluate_row(_at_slope(job.walker, slope), job.foot, lc, job.settings, job.search,

@@ -187,4 +187,5 @@ def _checked(section: Section, search: SearchSettings, z1: FloatArray, z2: Float
     return PeriodTwo(True, "", np.stack([section.lift(z1), section.lift(z2)]),
                      multipliers,
                      (steps[0].step_length_m, steps[1].step_length_m),
-                     (steps[0].step_period_s, steps[1].step_period_s), attempts=1)
+                     (steps[0].step_period_s, steps[1].step_period_s), attempts=1,
+                     steps=tuple(steps))

@@ -26,7 +26,10 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from dynamics.analysis.limit_cycle import LimitCycle
+from dynamics.analysis.newton import FloatArray
 from dynamics.analysis.search_settings import SearchSettings
 from dynamics.analysis.section import Section
 from dynamics.design.branch_follow import (
@@ -39,7 +42,7 @@ from dynamics.design.branch_predictor import (
     BranchPoint,
     slope_tangent,
 )
-from dynamics.design.period_two_branch import period_two_from_record
+from dynamics.design.period_two_branch import Trail, period_two_from_record
 from dynamics.design.slope_map_settings import SlopeMapSettings
 from dynamics.design.walk_point import GaitPoint
 from dynamics.model.models import Walker
@@ -130,7 +133,7 @@ def slope_map(
     settings: SlopeMapSettings | None = None,
     search: SearchSettings | None = None,
     map_fn: MapFn = thread_map,
-    period_two: dict[str, Any] | None = None,
+    period_two: dict[str, Any] | PeriodTwoSource | None = None,
 ) -> SlopeMap:
     """Follow the period-1 gait ``cycle`` of ``walker`` on ``foot`` over the slope grid.
 
@@ -149,9 +152,13 @@ def slope_map(
     map_fn : callable, optional
         ``map``-like runner of the two directions (results do not depend on it): by default
         two threads (:func:`thread_map`), :func:`serial_map` in turn.
-    period_two : dict, optional
+    period_two : dict or callable, optional
         The study's own period-2 record at the study slope (``GaitStudy.period_two``; an empty
-        dict: not searched there): its row is taken from it instead of searching again.
+        dict: not searched there): its row is taken from it instead of searching again. Or a
+        `PeriodTwoSource` returning that record and its D(G∘G), called only where the
+        period-2 rows need it (the gait stage passes its study still running in another
+        thread: the period-1 chains start at once; ``map_fn`` must then run threads, or in
+        this process).
 
     Returns
     -------
@@ -166,17 +173,56 @@ def slope_map(
     down = tuple(s for s in reversed(grid) if s < study)
     up = tuple(s for s in grid if s > study)
     start = evaluate_row(walker, foot, cycle, opts, srch, trail=(), search_p2=period_two is None)
-    if period_two and opts.period_two:
-        mu = (opts.friction_coefficient, opts.friction_normal_fraction)
-        start.append(period_two_from_record(walker, foot, period_two, srch, mu))
     trail = tuple((study, r.state, r.floquet_matrix) for r in start
                   if r.branch == "period-2" and r.found)
+    source = None
+    if isinstance(period_two, dict):
+        source = _given(period_two)
+        trail = _study_trail(study, period_two, None) if opts.period_two else ()
+    elif period_two is not None:
+        source = period_two
+    deferred = None if isinstance(period_two, dict) or source is None or not opts.period_two \
+        else _DeferredTrail(study, source)
     tangent, spent = slope_tangent(Section(walker, foot, srch.rtol), cycle.state,
                                    cycle.multipliers.matrix)
     origin = BranchPoint(study, cycle.state, cycle.multipliers.matrix, tangent)
-    jobs = [BranchJob(walker, foot, cycle, origin, d, opts, srch, trail) for d in (down, up)]
+    jobs = [BranchJob(walker, foot, cycle, origin, d, opts, srch, trail, deferred)
+            for d in (down, up)]
     parts = [r for r in map_fn(follow_branch, jobs) if isinstance(r, BranchResult)]
+    if source is not None and opts.period_two and (record := source()[0]):
+        mu = (opts.friction_coefficient, opts.friction_normal_fraction)
+        start.append(period_two_from_record(walker, foot, record, srch, mu))
     return _assembled(study, start, parts, cycle, spent)
+
+
+PeriodTwoSource = Callable[[], tuple[dict[str, Any], FloatArray | None]]
+"""Returns the study's period-2 record at the study slope (``GaitStudy.period_two``) and D(G∘G)
+at its first state (``GaitStudy.period_two_matrix``, None when unknown); it may block until a
+study running in another thread has it."""
+
+
+def _given(record: dict[str, Any]) -> PeriodTwoSource:
+    """Return the source of a record already known (without its D(G∘G))."""
+    return lambda: (record, None)
+
+
+def _study_trail(study_deg: float, record: dict[str, Any], matrix: FloatArray | None) -> Trail:
+    """Return the period-2 trail that starts at the study slope (empty: no orbit there)."""
+    if not record.get("found"):
+        return ()
+    return ((study_deg, np.asarray(record["states"], dtype=float)[0], matrix),)
+
+
+@dataclass(frozen=True)
+class _DeferredTrail:
+    """The study slope's period-2 trail, read from a `PeriodTwoSource` when first needed."""
+
+    study_deg: float
+    source: PeriodTwoSource
+
+    def __call__(self) -> Trail:
+        """Wait for the source and return the trail (`_study_trail`)."""
+        return _study_trail(self.study_deg, *self.source())
 
 
 def _assembled(study_deg: float, start: Sequence[GaitPoint], parts: Sequence[BranchResult],

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -21,6 +22,7 @@ from dynamics.analysis.search_settings import SearchSettings
 from dynamics.analysis.section import Section
 from dynamics.model.models import Walker
 from dynamics.simulation.simulate import simulate
+from dynamics.simulation.step import StepResult, gait_map
 from footdesign import FootProfile
 
 BRANCHES = ("period-1", "period-2")
@@ -105,15 +107,51 @@ def min_real(multipliers: FloquetMultipliers) -> float:
 
 
 def friction_ratio(walker: Walker, foot: FootProfile, state: FloatArray, *, rtol: float,
-                   mu_fraction: tuple[float, float]) -> tuple[float, int]:
-    """Largest loaded-stance |F_T/F_N| over two steps from ``state``, and the map calls."""
-    sim = simulate(walker, foot, state, FRICTION_STEPS, record=True, rtol=rtol)
-    if not sim.ok or sim.history is None:
-        return math.nan, len(sim.steps)
-    rep = friction_report(np.asarray(sim.history.force_n, float), t_s=np.asarray(
-        sim.history.t_s, float), friction_coefficient=mu_fraction[0],
-        normal_fraction=mu_fraction[1])
-    return rep.max_ratio, len(sim.steps)
+                   mu_fraction: tuple[float, float], first: StepResult | None = None
+                   ) -> tuple[float, int]:
+    """Largest loaded-stance |F_T/F_N| over two steps from ``state``, and the map calls.
+
+    ``first``: the recorded step from ``state`` (stance foot 0) already taken, e.g. by the
+    plausibility check (`LimitCycle.step`): only the second step is integrated then, and the
+    forces are those of ``simulate(walker, foot, state, 2, record=True)`` bit for bit.
+    """
+    if first is None or first.history is None:
+        sim = simulate(walker, foot, state, FRICTION_STEPS, record=True, rtol=rtol)
+        if not sim.ok or sim.history is None:
+            return math.nan, len(sim.steps)
+        return _loaded_ratio(sim.history.t_s, sim.history.force_n, mu_fraction), len(sim.steps)
+    if not first.ok:
+        return math.nan, 0
+    second = gait_map(walker, foot, first.next_state, record=True, stance_foot=1, rtol=rtol)
+    return steps_friction_ratio((first, second), mu_fraction), 1
+
+
+def steps_friction_ratio(steps: Sequence[StepResult], mu_fraction: tuple[float, float]) -> float:
+    """Largest loaded-stance |F_T/F_N| over consecutive recorded steps (NaN if one failed).
+
+    Step k's stance foot is physical foot k mod 2, as in `dynamics.simulate`: a step recorded
+    with the other stance foot has its two feet's forces swapped back here.
+    """
+    if any(not s.ok or s.history is None for s in steps):
+        return math.nan
+    t_s, force_n, t0 = [], [], 0.0
+    for k, step in enumerate(steps):
+        assert step.history is not None
+        forces = np.asarray(step.history.force_n, dtype=float)
+        if step.history.first_stance_foot != k % 2:
+            forces = forces[:, ::-1, :]
+        t_s.append(np.asarray(step.history.t_s, dtype=float) + t0)
+        force_n.append(forces)
+        t0 += step.step_period_s
+    return _loaded_ratio(np.concatenate(t_s), np.concatenate(force_n), mu_fraction)
+
+
+def _loaded_ratio(t_s: FloatArray, force_n: FloatArray, mu_fraction: tuple[float, float]
+                  ) -> float:
+    """`dynamics.friction_report`'s largest ratio over the loaded stance of a force record."""
+    return friction_report(np.asarray(force_n, float), t_s=np.asarray(t_s, float),
+                           friction_coefficient=mu_fraction[0],
+                           normal_fraction=mu_fraction[1]).max_ratio
 
 
 def evaluate_cycle(walker: Walker, foot: FootProfile, lc: LimitCycle, *, search: SearchSettings,
@@ -125,7 +163,7 @@ def evaluate_cycle(walker: Walker, foot: FootProfile, lc: LimitCycle, *, search:
     """
     slope = round(math.degrees(walker.slope_rad), 9)
     ratio, calls = friction_ratio(walker, foot, lc.state, rtol=search.rtol,
-                                  mu_fraction=mu_fraction)
+                                  mu_fraction=mu_fraction, first=lc.step)
     return GaitPoint(slope, "period-1", True, lc.stable, lc.max_abs_multiplier,
                      min_real(lc.multipliers), lc.step_length_m, lc.step_period_s,
                      lc.speed_m_s, ratio, calls, lc.state)
@@ -143,8 +181,11 @@ def period_two_gait_point(section: Section, p2: PeriodTwo, search: SearchSetting
     if not p2.found:
         return dataclasses.replace(GaitPoint.missing(slope, "period-2"), map_calls=calls,
                                    jacobian_calls=jac)
-    ratio, more = friction_ratio(walker, foot, p2.states[0], rtol=search.rtol,
-                                 mu_fraction=mu_fraction)
+    if len(p2.steps) == FRICTION_STEPS:  # the plausibility check's two steps
+        ratio, more = steps_friction_ratio(p2.steps, mu_fraction), 0
+    else:
+        ratio, more = friction_ratio(walker, foot, p2.states[0], rtol=search.rtol,
+                                     mu_fraction=mu_fraction)
     lengths, periods = np.asarray(p2.step_lengths_m), np.asarray(p2.step_periods_s)
     return GaitPoint(slope, "period-2", True, p2.stable, p2.multipliers.max_abs,
                      min_real(p2.multipliers), float(lengths.mean()), float(periods.mean()),
