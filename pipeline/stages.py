@@ -12,22 +12,14 @@ import warnings
 from collections.abc import Mapping
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from dynamics import CompliantBiped, SearchSettings, find_limit_cycle, study_gait
-from dynamics.design import (
-    DesignSettings,
-    FootDesign,
-    GaitAnalysis,
-    ReferencePath,
-    SlopeMapSettings,
-    design_and_check,
-    serial_map,
-    slope_map,
-)
-from footdesign import FitParams, FootFit, FootProfile, PlausibilityParams, fit_foot_stances
+from dynamics.design import SlopeMapSettings, serial_map, slope_map
+from dynamics.design.gait_analysis import GaitAnalysis
+from footdesign import FitParams, FootProfile, PlausibilityParams
 from keypoints import (
     CleanParams,
     FilterParams,
@@ -36,16 +28,16 @@ from keypoints import (
     ReadParams,
     StanceTrajectories,
     TrajectoryParams,
-    extract_trajectories,
-    read_input,
-    smooth_tracks,
-    track_walker,
 )
 from pipeline.config import bind_table
 from pipeline.errors import ConfigError, PipelineError, user_error_types
 from pipeline.params import DesignParams, GaitParams
 from pipeline.runner import ProgressFn, Stage
 from pipeline.sources import StageInputs, file_sources, input_sources
+
+if TYPE_CHECKING:  # the earlier stages' and the design's computations: imported where they run
+    from dynamics.design import FootDesign, ReferencePath
+    from footdesign import FootFit
 
 MapFn = Any
 """A ``map``-like callable (`pipeline.executor.JobRunner.map`)."""
@@ -144,6 +136,8 @@ def keypoints_stage(folder: Path, video: Path | None, params: dict[str, Any]) ->
     """OpenPose folder or TRC / C3D file → the walker's cleaned track (`keypoints.track_walker`)."""
 
     def compute(_: Inputs, p: dict[str, Any], progress: ProgressFn) -> KeypointTracks:
+        from keypoints import read_input, track_walker
+
         raw = read_input(folder, p["read"], video=video, progress=progress)
         return track_walker(raw, p["clean"])
 
@@ -163,6 +157,8 @@ def trajectory_stage(params: dict[str, Any], where: str = "[trajectory]") -> Sta
     """
 
     def compute(inputs: Inputs, p: dict[str, Any], progress: ProgressFn) -> StanceTrajectories:
+        from keypoints import extract_trajectories
+
         tracks: KeypointTracks = inputs["keypoints"]
         smoothed_tracks(tracks, p["filter"], where)  # reject a bad filter table
         return extract_trajectories(tracks, p["stances"])
@@ -180,6 +176,8 @@ def smoothed_tracks(
     Its `keypoints.ParameterError` (the cut-off not below the Nyquist frequency) becomes a
     `ConfigError` prefixed with ``where``. Fig. 4 draws the track this returns.
     """
+    from keypoints import smooth_tracks
+
     try:
         return smooth_tracks(tracks, filter_params)
     except ParameterError as error:
@@ -194,23 +192,34 @@ def foot_stage(params: dict[str, Any]) -> Stage:
     """
 
     def compute(inputs: Inputs, p: dict[str, Any], progress: ProgressFn) -> FootFit:
+        from footdesign import fit_foot_stances
+
         trajectories: StanceTrajectories = inputs["trajectory"]
         return fit_foot_stances(trajectories.stances, p["fit"], plausibility=p["plausibility"])
 
-    return _stage("foot", params, compute, FootFit.load, needs=("trajectory",))
+    return _stage("foot", params, compute, load_foot_fit, needs=("trajectory",))
+
+
+def load_foot_fit(directory: Path) -> FootFit:
+    """Read the ``foot/`` artifact (`footdesign.FootFit.load`, imported on first use)."""
+    from footdesign import FootFit
+
+    return FootFit.load(directory)
 
 
 def given_foot_stage(path: Path) -> Stage:
     """``--foot FOOT.csv`` → the same ``foot/`` files for a foot the user designed."""
 
     def compute(_: Inputs, __: object, progress: ProgressFn) -> FootFit:
+        from footdesign import FootFit
+
         return FootFit.from_profile(FootProfile.from_csv(path), source=str(path))
 
     return _stage(
         "foot",
         {},
         compute,
-        FootFit.load,
+        load_foot_fit,
         version_of="foot-given",
         sources=lambda: file_sources(path, "foot_csv"),
     )
@@ -279,12 +288,21 @@ def design_stage(params: dict[str, Any], map_fn: MapFn) -> Stage:
         gait: GaitAnalysis = inputs["gait"]
         return run_design(foot, gait, p, map_fn, progress)
 
-    return _stage("design", params, compute, FootDesign.load, needs=("foot", "gait"))
+    return _stage("design", params, compute, load_foot_design, needs=("foot", "gait"))
+
+
+def load_foot_design(directory: Path) -> FootDesign:
+    """Read the ``design/`` artifact (`dynamics.design.FootDesign.load`, imported on first use)."""
+    from dynamics.design import FootDesign
+
+    return FootDesign.load(directory)
 
 
 def run_design(foot: FootFit, gait: GaitAnalysis, p: dict[str, Any], map_fn: MapFn,
                progress: ProgressFn) -> FootDesign:
     """Design from the fitted foot's gait (``p``: the design, study and search parts)."""
+    from dynamics.design import DesignSettings, design_and_check
+
     design: DesignParams = p["design"]
     study: GaitParams = p["study"]
     if not gait.found:
@@ -310,6 +328,8 @@ def run_design(foot: FootFit, gait: GaitAnalysis, p: dict[str, Any], map_fn: Map
 
 def reference_path(foot: FootFit, samples: int = 60) -> ReferencePath:
     """Return the measured mean path the design follows (a given foot: its own rolling path)."""
+    from dynamics.design import ReferencePath
+
     if foot.path is not None and foot.gamma_rad is not None:
         return ReferencePath(foot.path.x_m, foot.path.y_m, foot.gamma_rad)
     lo, hi = foot.roll_range_rad

@@ -29,9 +29,9 @@ from collections import Counter
 from typing import NamedTuple
 
 import numpy as np
-from scipy.optimize import brentq
 
 from dynamics.analysis.finite_differences import FloatArray
+from dynamics.analysis.scalar_root import brent_root
 from dynamics.analysis.section import Section
 from dynamics.model.models import CompliantBiped
 from dynamics.model.state import PSI, THETA
@@ -102,7 +102,7 @@ def _seed(section: Section, half_angle: float, omega: float, kappa: float) -> Fl
     def clearance(psi: float) -> float:
         return hip_y - length * math.cos(psi) - foot.support_scalar(-psi)[0]
 
-    psi = brentq(clearance, -1.3, 0.0) if clearance(-1.3) * clearance(0.0) < 0 else theta
+    psi = brent_root(clearance, -1.3, 0.0) if clearance(-1.3) * clearance(0.0) < 0 else theta
     full = np.zeros(12)
     full[[2, 3, 4, 5, 8, 10]] = theta, stance, psi, length, omega, kappa * omega
     if isinstance(w, CompliantBiped):

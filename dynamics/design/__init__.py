@@ -13,12 +13,13 @@ design_and_check, FootDesign
     artifact (``design/``).
 """
 
-from dynamics.design.checked import design_and_check, multiplier_check
-from dynamics.design.family import FootFamily
-from dynamics.design.gait_analysis import GaitAnalysis
-from dynamics.design.optimise import DesignSettings, DesignTrace, TradeoffPoint, design_foot
-from dynamics.design.path_error import PathError, ReferencePath, path_error
-from dynamics.design.result import FootDesign
+from typing import TYPE_CHECKING
+
+from dynamics.design.path_error import (  # eager: path_error and slope_map share their
+    PathError,  # modules' names (a submodule import would shadow a lazy name)
+    ReferencePath,
+    path_error,
+)
 from dynamics.design.slope_map import (
     SlopeMap,
     SlopeMapSettings,
@@ -27,6 +28,26 @@ from dynamics.design.slope_map import (
     thread_map,
 )
 from dynamics.design.walk_point import GaitPoint
+from footdesign.lazy import lazy_exports
+
+if TYPE_CHECKING:
+    from dynamics.design.checked import design_and_check, multiplier_check
+    from dynamics.design.family import FootFamily
+    from dynamics.design.gait_analysis import GaitAnalysis
+    from dynamics.design.optimise import DesignSettings, DesignTrace, TradeoffPoint, design_foot
+    from dynamics.design.result import FootDesign
+
+_EXPORTS = {
+    "dynamics.design.checked": ("design_and_check", "multiplier_check"),
+    "dynamics.design.family": ("FootFamily",),
+    "dynamics.design.gait_analysis": ("GaitAnalysis",),
+    "dynamics.design.optimise": ("DesignSettings", "DesignTrace", "TradeoffPoint", "design_foot"),
+    "dynamics.design.result": ("FootDesign",),
+}
+"""The design's names, imported on first use (PEP 562): the gait stage's slope map does not
+import the design's modules (the fit's and the exports' through `FootDesign`)."""
+
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
     "DesignSettings",

@@ -137,3 +137,63 @@ def test_bench_run_pipeline_force_gait(benchmark, tmp_path):
     wall = benchmark.pedantic(force_gait, rounds=1, iterations=1)
     benchmark.extra_info["wall_s"] = round(wall, 2)
     print(f"\nrun-pipeline --force gait: {wall:.2f} s wall")
+
+
+TIMELINE = (  # (module, attribute, label): the gait stage's parts, timed where they are called
+    ("pipeline.stages", "find_limit_cycle", "search"),
+    ("pipeline.stages", "study_gait", "study (its own thread)"),
+    ("dynamics.analysis.study_runner", "_perturbed_walks", "  walks, 100 steps x 4 starts"),
+    ("dynamics.analysis.study_runner", "_friction", "  forces, 5 steps"),
+    ("dynamics.analysis.study_runner", "_period_two", "  period-2 search"),
+    ("pipeline.stages", "slope_map", "slope map"),
+    ("dynamics.design.branch_follow", "_period_one_chain", "  period-1 chain"),
+    ("dynamics.design.branch_follow", "_rows_along", "  rows (friction, period-2)"),
+    ("pipeline.runner", "commit_directory", "writes (save, hashes, manifest)"),
+    ("pipeline.study", "write_report", "report and figures"),
+)
+
+
+def test_bench_force_gait_timeline(benchmark, tmp_path, monkeypatch):
+    """``run-pipeline --force gait`` in this process: each part's wall span and thread CPU.
+
+    The imports are not in it (this process has them): ``test_bench_run_pipeline_force_gait``
+    times the whole command. Printed as start, end, wall, CPU of the thread that ran it.
+    """
+    import importlib
+    import threading
+
+    from pipeline.cli import app
+
+    spans = []
+    origin = [time.perf_counter()]
+
+    def timed(fn, label):
+        def run(*args, **kwargs):
+            start, cpu = time.perf_counter(), time.thread_time()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                t0 = origin[0]
+                spans.append((start - t0, time.perf_counter() - t0, time.thread_time() - cpu,
+                              label, threading.current_thread().name))
+        return run
+
+    subprocess.run([sys.executable, "-c", "from pipeline.cli import app; app()",
+                    "--data-dir", str(tmp_path)], check=True, capture_output=True)
+    for module, name, label in TIMELINE:
+        owner = importlib.import_module(module)
+        monkeypatch.setattr(owner, name, timed(getattr(owner, name), label))
+
+    def force_gait():
+        origin[0] = time.perf_counter()
+        with pytest.raises(SystemExit) as done:
+            app(["--data-dir", str(tmp_path), "--force", "gait", "--quiet"])
+        assert done.value.code in (0, None)
+        return time.perf_counter() - origin[0]
+
+    wall = benchmark.pedantic(force_gait, rounds=1, iterations=1)
+    benchmark.extra_info["wall_s"] = round(wall, 2)
+    print(f"\n--force gait in process: {wall:.2f} s wall")
+    for start, end, cpu, label, thread in sorted(spans):
+        print(f"{start:6.2f} {end:6.2f} {end - start:6.2f} s wall {cpu:6.2f} s CPU  {label}"
+              f"  [{thread}]")

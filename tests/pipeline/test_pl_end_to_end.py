@@ -11,6 +11,8 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
+import footdesign
+import keypoints
 import pipeline.stages
 from dynamics import GaitStudy
 from footdesign import FootFit, FootProfile
@@ -187,9 +189,10 @@ def test_second_run_does_no_work(study, monkeypatch):
 
         monkeypatch.setattr(owner, name, recorded)
 
-    for name in ("read_input", "track_walker", "extract_trajectories", "fit_foot_stances",
-                 "study_gait"):
-        spy(pipeline.stages, name)
+    for owner, names in ((keypoints, ("read_input", "track_walker", "extract_trajectories")),
+                         (footdesign, ("fit_foot_stances",)), (pipeline.stages, ("study_gait",))):
+        for name in names:  # the stages import the first four where they run
+            spy(owner, name)
     for artifact in (KeypointTracks, StanceTrajectories, FootFit, GaitStudy):
         spy(artifact, "load")
     manifests = {s: (run_dir / s / "manifest.json").read_text() for s in STAGES}

@@ -24,7 +24,7 @@ import threading
 import numpy as np
 import pytest
 
-from dynamics import RigidWalker, consistent_state, find_limit_cycle, study_gait
+from dynamics import DynamicsError, RigidWalker, consistent_state, find_limit_cycle, study_gait
 from dynamics.analysis.section import Section
 from dynamics.design import SlopeMapSettings, slope_map
 from dynamics.design.walk_point import friction_ratio, steps_friction_ratio
@@ -107,3 +107,28 @@ def test_period_two_friction_from_its_two_recorded_steps(flipped):
     assert steps_friction_ratio(p2.steps, MU) == pytest.approx(fresh, rel=1e-9)
     swapped = steps_friction_ratio(p2.steps[::-1], MU)  # the other step first: another record
     assert math.isfinite(swapped)
+
+
+@pytest.mark.parametrize("f", [lambda x: math.cos(x) - x, lambda x: x ** 3 - 2 * x - 1,
+                               lambda x: (x - 0.3) ** 5, lambda x: math.atan(x - 0.1234),
+                               lambda x: math.sin(3 * x) + 0.2])
+def test_brent_root_is_scipys_brentq_bit_for_bit(f):
+    """The seeds' root finder (`dynamics.analysis.scalar_root`) returns brentq's very float."""
+    from scipy.optimize import brentq
+
+    from dynamics.analysis.scalar_root import brent_root
+
+    rng = np.random.default_rng(1)
+    compared = 0
+    for a, b in zip(-rng.uniform(0.5, 4.0, 60), rng.uniform(0.5, 4.0, 60), strict=True):
+        if f(a) * f(b) >= 0:
+            continue
+        try:
+            expected = brentq(f, a, b)
+        except RuntimeError:  # a flat root ((x - 0.3)^5): neither converges in 100 iterations
+            with pytest.raises(DynamicsError, match="no convergence"):
+                brent_root(f, a, b)
+        else:
+            assert brent_root(f, a, b) == expected
+        compared += 1
+    assert compared >= 10

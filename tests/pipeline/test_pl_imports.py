@@ -18,13 +18,17 @@ HEAVY = ("matplotlib", "scipy", "pandas", "numba", "dask", "distributed", "trime
          "c3d", "cv2", "dynamics.simulation", "footdesign.fit.core", "pipeline.stages")
 """Modules a fully cached run does not need (each costs 0.1–0.8 s to import)."""
 
-PACKAGES = ("footdesign", "footdesign.fit", "keypoints", "dynamics")
+PACKAGES = ("footdesign", "footdesign.fit", "keypoints", "dynamics", "dynamics.design")
+
+FITTING = ("scipy.optimize", "scipy.linalg", "scipy.interpolate", "footdesign.fit.joint",
+           "keypoints.trajectory.extract", "dynamics.design.result", "matplotlib")
+"""What the gait stage's own modules do not need (the earlier stages' and the design's fits)."""
 
 
-def loaded_after(code: str) -> list[str]:
-    """Return the HEAVY modules a fresh interpreter holds after running ``code``."""
+def loaded_after(code: str, modules: tuple[str, ...] = HEAVY) -> list[str]:
+    """Return the ``modules`` a fresh interpreter holds after running ``code``."""
     probe = (f"{code}\nimport json, sys\n"
-             f"print(json.dumps(sorted(m for m in {list(HEAVY)!r} if m in sys.modules)))")
+             f"print(json.dumps(sorted(m for m in {list(modules)!r} if m in sys.modules)))")
     out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
                          check=True, timeout=120)
     return json.loads(out.stdout.strip().splitlines()[-1])
@@ -32,6 +36,13 @@ def loaded_after(code: str) -> list[str]:
 
 def test_importing_the_cli_loads_no_heavy_library():
     assert loaded_after("import pipeline.cli") == []
+
+
+def test_the_gait_stage_imports_no_fitting_library():
+    """``--force gait``: the stages module, the search's seeds and the slope map (issue 11)."""
+    code = ("import pipeline.stages, dynamics.analysis.seeds, dynamics.design.slope_map; "
+            "from dynamics import find_limit_cycle, study_gait")
+    assert loaded_after(code, FITTING) == []
 
 
 def test_importing_a_package_loads_none_of_its_modules():
