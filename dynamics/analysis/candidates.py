@@ -84,19 +84,28 @@ def plausibility(section: Section, z: FloatArray, settings: SearchSettings
         Its recorded step.
     """
     res = section.step(section.lift(z), record=True)
+    return step_verdict(section, res, settings), res
+
+
+def step_verdict(section: Section, res: StepResult, settings: SearchSettings) -> str:
+    """Why a recorded step from a fixed point is not a plausible gait ("" when it is).
+
+    The checks of :func:`plausibility` on a step already taken (``record=True``; a step that
+    also integrated DG records the same phases, to the integrator's tolerance).
+    """
     if not res.ok or res.history is None:
-        return f"its step fails ({res.reason})", res
+        return f"its step fails ({res.reason})"
     w = section.walker
     period_max = settings.max_period * math.pi * math.sqrt(w.leg_length_m / w.gravity_m_s2)
     if res.step_period_s > period_max:
-        return f"spurious: step period {res.step_period_s:.3g} s > {period_max:.3g} s", res
+        return f"spurious: step period {res.step_period_s:.3g} s > {period_max:.3g} s"
     if not 0.05 * w.leg_length_m <= res.step_length_m <= 1.5 * w.leg_length_m:
-        return f"spurious: step length {res.step_length_m:.3g} m", res
+        return f"spurious: step length {res.step_length_m:.3g} m"
     rate = res.history.qdot[res.history.phase == "ssp", PSI]
     reversals = int(np.count_nonzero(np.diff(np.sign(rate[np.abs(rate) > 1e-9])) != 0))
     if reversals > MAX_SWING_REVERSALS:
-        return f"spurious: the swing leg reverses {reversals} times before heel strike", res
-    return "", res
+        return f"spurious: the swing leg reverses {reversals} times before heel strike"
+    return ""
 
 
 def polish(section: Section, z: FloatArray, settings: SearchSettings, *,

@@ -24,7 +24,8 @@ from typing import Any
 
 import numpy as np
 
-from dynamics.analysis.candidates import plausibility
+from dynamics.analysis.candidates import plausibility, step_verdict
+from dynamics.analysis.floquet import FloquetMultipliers, floquet_multipliers
 from dynamics.analysis.newton import FloatArray, solve_fixed_point
 from dynamics.analysis.period_two import (
     PeriodTwo,
@@ -37,6 +38,7 @@ from dynamics.analysis.section import Section
 from dynamics.design.branch_predictor import BranchPoint, predict_jacobian, predict_state
 from dynamics.design.walk_point import GaitPoint, friction_ratio, period_two_gait_point
 from dynamics.model.models import Walker
+from dynamics.simulation.step import StepResult
 from footdesign import FootProfile
 
 Trail = tuple[tuple[float, FloatArray, FloatArray | None], ...]
@@ -170,22 +172,44 @@ def _checked(section: Section, search: SearchSettings, z1: FloatArray, z2: Float
              ) -> PeriodTwo | None:
     """Return the orbit z₁ → z₂ → z₁ with its multipliers if both steps are plausible gaits.
 
-    The multipliers are those of the cold search (`period_two_multipliers`: Richardson DGs of
-    both steps). Cheaper differences were tried and rejected: on the example's orbits a forward
-    difference of G∘G at √rtol and a central one at the Floquet step agree with Richardson to
-    0.2 % where |λ| is large, but give 1.313 and 0.954 against 1.275 at −1° — where a row's
-    stability is decided — the map there is not smooth at the scale of those steps.
+    With exact multipliers (the default) each step is taken once, recorded and with its DG:
+    the plausibility check, the friction ratio (`PeriodTwo.steps`) and D(G∘G) = DG(z₂) DG(z₁)
+    come from those two steps (the DG the same bits as `Section.with_jacobian`'s; the
+    recorded lengths and periods within 1e-11 of a plain step's: two steps a row saved).
+    Otherwise the multipliers are the cold search's Richardson DGs
+    (`period_two_multipliers`). Cheaper differences were tried and rejected: on the
+    example's orbits a forward difference of G∘G at √rtol and a central one at the Floquet
+    step agree with Richardson to 0.2 % where |λ| is large, but give 1.313 and 0.954 against
+    1.275 at −1° — where a row's stability is decided — the map there is not smooth at the
+    scale of those steps.
     """
-    checks = [plausibility(section, z, search) for z in (z1, z2)]
-    if any(verdict for verdict, _ in checks):
-        return None
-    multipliers = period_two_multipliers(section, z1, z2, search.floquet_step(),
-                                         exact=search.exact_floquet)
+    if not search.exact_floquet:
+        checks = [plausibility(section, z, search) for z in (z1, z2)]
+        if any(verdict for verdict, _ in checks):
+            return None
+        multipliers = period_two_multipliers(section, z1, z2, search.floquet_step())
+        steps = [step for _, step in checks]
+    else:
+        steps = [section.step(section.lift(z), record=True, jacobian=True) for z in (z1, z2)]
+        if any(step_verdict(section, step, search) for step in steps):
+            return None
+        multipliers = _exact_multipliers(section, steps)
     if multipliers is None:
         return None
-    steps = [step for _, step in checks]
     return PeriodTwo(True, "", np.stack([section.lift(z1), section.lift(z2)]),
                      multipliers,
                      (steps[0].step_length_m, steps[1].step_length_m),
                      (steps[0].step_period_s, steps[1].step_period_s), attempts=1,
                      steps=tuple(steps))
+
+
+def _exact_multipliers(section: Section, steps: list[StepResult]) -> FloquetMultipliers | None:
+    """Eigenvalues of DG(z₂) DG(z₁) from the two steps' own DGs (None when one is not finite)."""
+    free = list(section.free)
+    jacs = [None if s.jacobian is None else np.asarray(s.jacobian[free], dtype=float)
+            for s in steps]
+    if any(j is None or not np.all(np.isfinite(j)) for j in jacs):
+        return None
+    j1, j2 = jacs
+    assert j1 is not None and j2 is not None
+    return floquet_multipliers(j2 @ j1, n_structural=section.n_structural)
