@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from collections import Counter
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -106,6 +107,26 @@ class Section:
         self.tally["jacobian calls"] += int(jacobian)
         return gait_map(self.walker, self.foot, state, rtol=self.rtol, record=record,
                         stance_foot=stance_foot, jacobian=jacobian)
+
+    def steps_in_threads(self, states: list[FloatArray], *, record: bool = False,
+                         jacobian: bool = False) -> list[StepResult]:
+        """:meth:`step` from each of ``states`` (stance foot 0), one thread each.
+
+        The integrator releases the GIL, so independent steps (the two DG steps of a period-2
+        orbit) run side by side; they are counted in ``tally`` here, in the caller's thread,
+        so the counts do not depend on the threads' timing.
+        """
+        self.tally["map calls"] += len(states)
+        self.tally["jacobian calls"] += len(states) * int(jacobian)
+
+        def one(state: FloatArray) -> StepResult:
+            return gait_map(self.walker, self.foot, state, rtol=self.rtol, record=record,
+                            jacobian=jacobian)
+
+        if len(states) < 2:
+            return [one(s) for s in states]
+        with ThreadPoolExecutor(max_workers=len(states)) as pool:
+            return list(pool.map(one, states))
 
     def with_jacobian(self, z: FloatArray) -> tuple[FloatArray, FloatArray] | None:
         """G(z) and DG(z) (n, n) on the free coordinates from one step; None when it fails.

@@ -172,10 +172,12 @@ def _checked(section: Section, search: SearchSettings, z1: FloatArray, z2: Float
              ) -> PeriodTwo | None:
     """Return the orbit z₁ → z₂ → z₁ with its multipliers if both steps are plausible gaits.
 
-    With exact multipliers (the default) each step is taken once, recorded and with its DG:
-    the plausibility check, the friction ratio (`PeriodTwo.steps`) and D(G∘G) = DG(z₂) DG(z₁)
-    come from those two steps (the DG the same bits as `Section.with_jacobian`'s; the
-    recorded lengths and periods within 1e-11 of a plain step's: two steps a row saved).
+    With exact multipliers (the default) each step is taken once, recorded and with its DG,
+    the two side by side (`Section.steps_in_threads`: the row's critical path, the slope map's
+    down direction waits on these rows): the plausibility check, the friction ratio
+    (`PeriodTwo.steps`) and D(G∘G) = DG(z₂) DG(z₁) come from those two steps (the DG the same
+    bits as `Section.with_jacobian`'s; the recorded lengths and periods within 1e-11 of a
+    plain step's: two steps a row saved).
     Otherwise the multipliers are the cold search's Richardson DGs
     (`period_two_multipliers`). Cheaper differences were tried and rejected: on the
     example's orbits a forward difference of G∘G at √rtol and a central one at the Floquet
@@ -190,7 +192,8 @@ def _checked(section: Section, search: SearchSettings, z1: FloatArray, z2: Float
         multipliers = period_two_multipliers(section, z1, z2, search.floquet_step())
         steps = [step for _, step in checks]
     else:
-        steps = [section.step(section.lift(z), record=True, jacobian=True) for z in (z1, z2)]
+        steps = section.steps_in_threads([section.lift(z) for z in (z1, z2)], record=True,
+                                         jacobian=True)
         if any(step_verdict(section, step, search) for step in steps):
             return None
         multipliers = _exact_multipliers(section, steps)
