@@ -248,10 +248,14 @@ def period_two_multipliers(section: Section, z1: FloatArray, z2: FloatArray,
                            step: float, *, exact: bool = False) -> FloquetMultipliers | None:
     """Eigenvalues of DG(z₂) DG(z₁), the multipliers of the orbit z₁ → z₂ → z₁ (None on failure).
 
-    DG by Richardson central differences at relative ``step``, or ``exact`` (one step each).
+    DG by Richardson central differences at relative ``step``, or ``exact`` (one step each,
+    the two side by side: `Section.with_jacobians`).
     """
-    j1 = _jacobian(section, z1, step, exact=exact)
-    j2 = _jacobian(section, z2, step, exact=exact)
+    if exact:
+        pair = section.with_jacobians([z1, z2])
+        j1, j2 = (None if p is None else p[1] for p in pair)
+    else:
+        j1, j2 = (_jacobian(section, z, step, exact=False) for z in (z1, z2))
     if j1 is None or j2 is None:
         return None
     return floquet_multipliers(j2 @ j1, n_structural=section.n_structural)

@@ -138,9 +138,15 @@ class Section:
         example's fitted foot DG is then within 1e-7 of Richardson differences at rtol 1e-9;
         a control on the state alone left 5e-3).
         """
-        self.tally["map calls"] += 1
-        self.tally["jacobian calls"] += 1
-        res = gait_map(self.walker, self.foot, self.lift(z), rtol=self.rtol, jacobian=True)
+        return self.with_jacobians([z])[0]
+
+    def with_jacobians(self, zs: list[FloatArray]) -> list[tuple[FloatArray, FloatArray] | None]:
+        """:meth:`with_jacobian` at each of ``zs``, the steps side by side (`steps_in_threads`)."""
+        steps = self.steps_in_threads([self.lift(z) for z in zs], jacobian=True)
+        return [self.free_jacobian(res) for res in steps]
+
+    def free_jacobian(self, res: StepResult) -> tuple[FloatArray, FloatArray] | None:
+        """G and DG on the free coordinates of a step with DG; None (counted) when it failed."""
         if not res.ok or res.jacobian is None:
             self.failures[res.reason or "unknown"] += 1
             return None

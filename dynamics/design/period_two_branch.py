@@ -208,11 +208,7 @@ def _checked(section: Section, search: SearchSettings, z1: FloatArray, z2: Float
 
 def _exact_multipliers(section: Section, steps: list[StepResult]) -> FloquetMultipliers | None:
     """Eigenvalues of DG(z₂) DG(z₁) from the two steps' own DGs (None when one is not finite)."""
-    free = list(section.free)
-    jacs = [None if s.jacobian is None else np.asarray(s.jacobian[free], dtype=float)
-            for s in steps]
-    if any(j is None or not np.all(np.isfinite(j)) for j in jacs):
+    pair = [section.free_jacobian(s) for s in steps]
+    if pair[0] is None or pair[1] is None:
         return None
-    j1, j2 = jacs
-    assert j1 is not None and j2 is not None
-    return floquet_multipliers(j2 @ j1, n_structural=section.n_structural)
+    return floquet_multipliers(pair[1][1] @ pair[0][1], n_structural=section.n_structural)
