@@ -16,7 +16,11 @@ example's fitted foot; ``foot_example.csv``: the earlier example's), each test r
 * the whole gait analysis of the gait stage (`pipeline.stages.analyse_gait`: search, 100-step
   study from 4 starts, friction, period-2, slope map), with the ``map_fn`` the stage passes;
 * ``run-pipeline --force gait`` on the bundled example, wall time of the whole command (import,
-  stages, report and figures), after one full run into a temporary folder.
+  stages, report and figures), after one full run into a temporary folder;
+* the same in this process with each part timed where it is called (search, the study and its
+  walks, forces and period-2 search in their own thread, the slope map's chains and rows,
+  writes, report): start, end, wall and the CPU of the thread that ran it (docs/ARCHITECTURE.md,
+  "The gait stage outside the integrator").
 
 No assertion on time: only that the gait is found.
 """
