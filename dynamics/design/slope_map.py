@@ -173,16 +173,7 @@ def slope_map(
     down = tuple(s for s in reversed(grid) if s < study)
     up = tuple(s for s in grid if s > study)
     start = evaluate_row(walker, foot, cycle, opts, srch, trail=(), search_p2=period_two is None)
-    trail = tuple((study, r.state, r.floquet_matrix) for r in start
-                  if r.branch == "period-2" and r.found)
-    source = None
-    if isinstance(period_two, dict):
-        source = _given(period_two)
-        trail = _study_trail(study, period_two, None) if opts.period_two else ()
-    elif period_two is not None:
-        source = period_two
-    deferred = None if isinstance(period_two, dict) or source is None or not opts.period_two \
-        else _DeferredTrail(study, source)
+    source, trail, deferred = _period_two_start(study, start, period_two, opts.period_two)
     tangent, spent = slope_tangent(Section(walker, foot, srch.rtol), cycle.state,
                                    cycle.multipliers.matrix)
     origin = BranchPoint(study, cycle.state, cycle.multipliers.matrix, tangent)
@@ -199,6 +190,23 @@ PeriodTwoSource = Callable[[], tuple[dict[str, Any], FloatArray | None]]
 """Returns the study's period-2 record at the study slope (``GaitStudy.period_two``) and D(G∘G)
 at its first state (``GaitStudy.period_two_matrix``, None when unknown); it may block until a
 study running in another thread has it."""
+
+
+def _period_two_start(study_deg: float, start: Sequence[GaitPoint],
+                      period_two: dict[str, Any] | PeriodTwoSource | None, wanted: bool
+                      ) -> tuple[PeriodTwoSource | None, Trail, _DeferredTrail | None]:
+    """Where the period-2 branch starts: the study's record (its source), or the map's own row.
+
+    Returns the record's source (None: the map searched the study slope's row itself, in
+    ``start``), the trail known now, and the trail to read from the source in the rows'
+    threads (None unless ``period_two`` is a `PeriodTwoSource` and period-2 rows are wanted).
+    """
+    if period_two is None:
+        return None, tuple((study_deg, r.state, r.floquet_matrix) for r in start
+                           if r.branch == "period-2" and r.found), None
+    if isinstance(period_two, dict):
+        return _given(period_two), _study_trail(study_deg, period_two, None) if wanted else (), None
+    return period_two, (), _DeferredTrail(study_deg, period_two) if wanted else None
 
 
 def _given(record: dict[str, Any]) -> PeriodTwoSource:
