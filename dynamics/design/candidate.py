@@ -89,6 +89,6 @@ def evaluate(job: CandidateJob) -> CandidateResult:
     ratio, calls = math.nan, 0
     if job.mu_fraction is not None:
         ratio, calls = friction_ratio(job.walker, foot, lc.state, rtol=job.search.rtol,
-                                      mu_fraction=job.mu_fraction)
+                                      mu_fraction=job.mu_fraction, first=lc.step)
     return CandidateResult(job.theta, True, lc.max_abs_multiplier, lc.state, ratio,
                            lc.map_calls + calls)
