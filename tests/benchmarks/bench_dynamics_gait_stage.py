@@ -12,7 +12,8 @@ example's fitted foot; ``foot_example.csv``: the earlier example's), each test r
 * the limit cycle at the next slope of the slope map: from the neighbour's fixed point alone, and
   with its DG as Newton's starting Jacobian (what the slope map does);
 * the slope map (24 slopes, both branches, in this process): in two threads (the default,
-  `dynamics.design.thread_map`) and serially;
+  `dynamics.design.thread_map`) and serially, given the study's period-2 record and D(G∘G) as
+  the gait stage gives them (a `PeriodTwoSource`);
 * the whole gait analysis of the gait stage (`pipeline.stages.analyse_gait`: search, 100-step
   study from 4 starts, friction, period-2, slope map), with the ``map_fn`` the stage passes;
 * ``run-pipeline --force gait`` on the bundled example, wall time of the whole command (import,
@@ -97,7 +98,8 @@ def test_bench_slope_map(benchmark, cycles, runner):
     t0 = time.perf_counter()
     smap, cpu = benchmark.pedantic(_cpu, args=(slope_map, BIPED, foot, cycles[name]),
                                    kwargs={"settings": SlopeMapSettings(), "map_fn": runner,
-                                           "period_two": study.period_two},
+                                           "period_two": lambda: (study.period_two,
+                                                                  study.period_two_matrix)},
                                    rounds=1, iterations=1)
     wall = time.perf_counter() - t0
     benchmark.extra_info["wall_s"] = round(wall, 2)
