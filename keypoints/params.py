@@ -169,6 +169,9 @@ class TrajectoryParams(_FromDict):
         An explicit scale; overrides both leg lengths.
     scale_per_leg : bool
         Scale (and ground offset) each leg on its own: the legs are at different depths.
+    ground_bend : bool
+        Let the ground line bend (a wide-angle lens, a curving walk) where the contact points
+        show it beyond their scatter (`keypoints.trajectory.ground`).
     still_speed_ratio : float
         Ground fit: a foot keypoint is still when its speed is below this fraction of the
         walker's median hip speed.
@@ -224,6 +227,7 @@ class TrajectoryParams(_FromDict):
     subject_leg_length_m: float | None = None
     px_per_m: float | None = None
     scale_per_leg: bool = True
+    ground_bend: bool = True
     still_speed_ratio: float = 0.15
     contact_height_m: float = 0.02
     contact_speed_m_s: float = 0.3

@@ -1,8 +1,9 @@
 """Read an OpenPose JSON folder into arrays (DESIGN §6).
 
-One file per frame, ``<video>_<12-digit index>_keypoints.json``; the index comes from the name,
-so gaps from ``--frame_step`` stay gaps. Missing keypoints (``0, 0, 0``) and low-confidence ones
-become NaN here, once.
+One file per frame, ``<video>_<12-digit index>_keypoints.json`` (the index zero-padded or
+not, as converters write it; the video part may be absent); the index comes from the name,
+so gaps from ``--frame_step`` or absent files stay gaps. Missing keypoints (``0, 0, 0``) and
+low-confidence ones become NaN here, once.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from keypoints.reading.framerate import resolve_fps
 from keypoints.reading.layouts import Layout, detect_layout, get_layout
 from keypoints.reading.suspect import SuspectCounts, flag_suspect, warn_suspect
 
-_NAME = re.compile(r"^(?P<stem>.*)_(?P<index>\d{12})_keypoints\.json$")
+_NAME = re.compile(r"^(?:(?P<stem>.*)_)?(?P<index>\d+)_keypoints\.json$")
 _KEYS = ("pose_keypoints_2d", "pose_keypoints", "body_parts")
 _PROGRESS_EVERY = 100
 
@@ -87,7 +88,7 @@ def list_frame_files(folder: Path) -> tuple[list[Path], np.ndarray]:
     Parameters
     ----------
     folder : Path
-        Folder of ``<video>_<12-digit index>_keypoints.json`` files.
+        Folder of ``<video>_<index>_keypoints.json`` files.
 
     Returns
     -------
@@ -98,20 +99,24 @@ def list_frame_files(folder: Path) -> tuple[list[Path], np.ndarray]:
     Raises
     ------
     InputFolderError
-        Not a folder, no OpenPose-named file in it, or the frames of several videos.
+        Not a folder, no OpenPose-named file in it, the frames of several videos, or two
+        files of one frame (``v_7_`` and ``v_000000000007_``).
     """
     if not folder.is_dir():
         kind = "is a file, not a folder" if folder.is_file() else "keypoint folder not found"
         raise InputFolderError(f"{folder}: {kind}")
-    matches = [(m.group("stem"), int(m.group("index")), e.path) for e in os.scandir(folder)
-               if e.is_file() and (m := _NAME.match(e.name))]
+    matches = [(m.group("stem") or "", int(m.group("index")), e.path)
+               for e in os.scandir(folder) if e.is_file() and (m := _NAME.match(e.name))]
     if not matches:
-        kind = "is empty" if not any(folder.iterdir()) else "has no *_<12 digits>_keypoints.json"
+        kind = "is empty" if not any(folder.iterdir()) else "has no *_<frame>_keypoints.json"
         raise InputFolderError(f"{folder}: folder {kind}")
     stems = sorted({m[0] for m in matches})
     if len(stems) > 1:
         raise InputFolderError(f"{folder}: frames of several videos ({', '.join(stems[:3])})")
     matches.sort(key=lambda m: m[1])
+    twice = [a[1] for a, b in zip(matches, matches[1:], strict=False) if a[1] == b[1]]
+    if twice:
+        raise InputFolderError(f"{folder}: two files for frame {twice[0]} (padded and not?)")
     return [Path(m[2]) for m in matches], np.array([m[1] for m in matches], dtype=np.int64)
 
 

@@ -1,4 +1,8 @@
-"""Pinhole camera (OpenCV `cv2.projectPoints`) with yaw, roll, distance and height."""
+"""Pinhole camera (OpenCV `cv2.projectPoints`) with yaw, roll, distance, height, distortion.
+
+Barrel distortion is a wide action camera's: radial k1 < 0, so straight lines bow across the
+picture.
+"""
 
 from __future__ import annotations
 
@@ -23,6 +27,10 @@ class CameraSpec:
         Rotation about the camera's vertical axis and about its optical axis.
     image_size_px : tuple of int
         (width, height); the principal point is the centre.
+    k1 : float
+        Radial distortion (OpenCV's first coefficient, on normalised coordinates x/z, y/z):
+        a wide action camera has k1 ≈ −0.2. Where the radial map folds back
+        (r² ≥ 1 / (3 |k1|), beyond the picture of a real lens) points are NaN.
     """
 
     distance_m: float = 6.0
@@ -31,6 +39,7 @@ class CameraSpec:
     yaw_rad: float = 0.0
     roll_rad: float = 0.0
     image_size_px: tuple[int, int] = (1920, 1080)
+    k1: float = 0.0
 
     def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Return (rvec, tvec, camera matrix) for `cv2.projectPoints`."""
@@ -55,10 +64,15 @@ class CameraSpec:
 
         rvec, tvec, matrix = self.matrices()
         flat = points_m.reshape(-1, 3).astype(np.float64)
-        image, _ = cv2.projectPoints(flat, rvec, tvec, matrix, None)
-        depth = (cv2.Rodrigues(rvec)[0] @ flat.T).T[:, 2] + tvec[2]
+        dist = np.array([self.k1, 0.0, 0.0, 0.0]) if self.k1 else None
+        image, _ = cv2.projectPoints(flat, rvec, tvec, matrix, dist)
+        cam = (cv2.Rodrigues(rvec)[0] @ flat.T).T + tvec.ravel()
         image = image.reshape(-1, 2)
-        image[depth <= 0] = np.nan
+        image[cam[:, 2] <= 0] = np.nan
+        if self.k1 < 0:  # beyond the fold the radial map turns back into the picture
+            with np.errstate(invalid="ignore", divide="ignore"):
+                r2 = (cam[:, 0] ** 2 + cam[:, 1] ** 2) / cam[:, 2] ** 2
+            image[~(r2 < 1.0 / (3.0 * abs(self.k1)))] = np.nan
         return image.reshape(*points_m.shape[:-1], 2)
 
     def aim_x_m(self) -> float:

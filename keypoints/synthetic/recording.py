@@ -84,3 +84,63 @@ def in_picture(events: list[StanceTruth], inside: np.ndarray, names: tuple[str, 
                 inside[a:e.toe_off_frame + margin_frames + 1][:, foot].all():
             out.append(e)
     return out
+
+
+def events_seen(events: list[StanceTruth], seen: np.ndarray, names: tuple[str, ...],
+                margin_frames: int, absent: tuple[str, ...] = ()) -> list[StanceTruth]:
+    """Keep the stances whose feet are seen around both events.
+
+    Each foot (its ankle and one of heel, toes; the ``absent`` ones not asked for) in every
+    frame within ``margin_frames`` of the heel strike and of the toe-off: a stance whose heel
+    strike falls in a run of absent files or behind a passer cannot be timed, and telling a
+    foot in the air from one on the floor needs the other foot too (the analysis asks the
+    same: `keypoints.trajectory.footfalls`). A stance seen at its
+    events but hidden in between is complete (its path has a hole).
+
+    Parameters
+    ----------
+    events : list of StanceTruth
+    seen : ndarray of bool, shape (n, K)
+        Whether each walker keypoint is seen (written and not hidden) in each video frame.
+    names : tuple of str
+        The K keypoint names.
+    margin_frames : int
+    absent : tuple of str
+        Points the pose estimator never gives (``"SmallToe"``), not asked for.
+    """
+    feet = [[names.index(side + p) for p in _LEG_PARTS[3:]
+             if side + p in names and p not in absent] for side in "LR"]
+    ankles = [names.index(side + "Ankle") for side in "LR"]
+    contact = [seen[:, f].any(axis=1) if f else np.ones(len(seen), dtype=bool) for f in feet]
+    both = np.asarray(seen[:, ankles].all(axis=1) & np.stack(contact, axis=1).all(axis=1))
+    out = []
+    for e in events:
+        around = [f for event in (e.heel_strike_frame, e.toe_off_frame)
+                  for f in range(event - margin_frames, event + margin_frames + 1)
+                  if 0 <= f < len(seen)]
+        if both[around].all():
+            out.append(e)
+    return out
+
+
+def finish_points(points: np.ndarray, names: tuple[str, ...], absent: tuple[str, ...],
+                  quantise_px: float) -> None:
+    """Zero the ``absent`` keypoints and round the others to a ``quantise_px`` grid, in place.
+
+    Parameters
+    ----------
+    points : ndarray, shape (n, K, 3)
+        x_px, y_px, confidence; ``0, 0, 0`` where missing (kept so).
+    names : tuple of str
+        The K keypoint names.
+    absent : tuple of str
+        Keypoints without the side letter (``"SmallToe"``) the pose estimator does not give.
+    quantise_px : float
+        Grid step (px); 0: not rounded.
+    """
+    cols = [i for i, name in enumerate(names) if name.lstrip("LR") in absent or name in absent]
+    points[:, cols] = 0.0
+    if quantise_px > 0:
+        present = points[..., 2] > 0
+        rounded = np.round(points[..., :2] / quantise_px) * quantise_px
+        points[..., :2] = np.where(present[..., None], rounded, points[..., :2])

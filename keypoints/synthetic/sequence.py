@@ -11,7 +11,14 @@ from keypoints.synthetic.body import bystander_points, walker_points
 from keypoints.synthetic.camera import CameraSpec
 from keypoints.synthetic.corruption import Jitter, apply_swaps, corrupt, swap_mask
 from keypoints.synthetic.gait import Gait
-from keypoints.synthetic.recording import blur_foot_confidence, in_picture, shake_offsets_px
+from keypoints.synthetic.passers import crosser_m, hidden_by, second_walker_m
+from keypoints.synthetic.recording import (
+    blur_foot_confidence,
+    events_seen,
+    finish_points,
+    in_picture,
+    shake_offsets_px,
+)
 from keypoints.synthetic.sequence_spec import SequenceSpec
 from keypoints.synthetic.sticking import stick_to_swing
 from keypoints.synthetic.truth import StanceTruth, Truth
@@ -41,6 +48,8 @@ class Sequence:
         per-frame arrays.
     walker_m : dict of str → ndarray (N, 3)
         The walker's 3-D keypoints (world frame, m) by name.
+    name_digits : int
+        Zero-padding of the frame index in the file names (0: none).
     """
 
     frame: np.ndarray
@@ -50,6 +59,7 @@ class Sequence:
     truth: Truth
     walker_px: np.ndarray = field(repr=False)
     walker_m: dict[str, np.ndarray] = field(repr=False, default_factory=dict)
+    name_digits: int = 12
 
 
 def _forward_stances(gait: Gait, clock: np.ndarray, phase: np.ndarray, window: tuple[float,
@@ -131,11 +141,8 @@ def generate(spec: SequenceSpec) -> Sequence:
     phase_clock = spec.warp.phase(clock, length, spec._phase0(), spec.step_s,
                                   spec.motion.double_support_s)
     world = _world(spec, gait, t, np.interp(t, clock, phase_clock))
-    people, clean, swapped = _people(spec, world, t, rng)
-    events = _events(spec, gait, clock, phase_clock, t)
-    if spec.clip_to_image:  # a stance cut by the border is not complete
-        names = get_layout(spec.layout).names
-        events = in_picture(events, spec.camera.inside(clean), names, _margin_frames(spec))
+    people, clean, swapped, hidden = _people(spec, world, t, rng)
+    events = _complete(spec, _events(spec, gait, clock, phase_clock, t), clean, hidden)
     cam = spec.camera
     truth = Truth(px_per_m=cam.px_per_m,
                   stances=[(e.leg, e.heel_strike_s, e.toe_off_s) for e in events],
@@ -144,9 +151,30 @@ def generate(spec: SequenceSpec) -> Sequence:
                   foot=spec.foot_used(), gait=gait, clock_s=clock, phase_s=phase_clock,
                   events=events, px_per_m_frame=_scale_per_frame(cam, world),
                   segments=_segments(spec, t))
-    step = spec.frame_step
-    return Sequence(frame=np.arange(len(t))[::step], people=people[::step], layout=spec.layout,
-                    fps=spec.fps, truth=truth, walker_px=clean, walker_m=world)
+    written = _written_frames(spec, len(t))
+    return Sequence(frame=written, people=[people[i] for i in written], layout=spec.layout,
+                    fps=spec.fps, truth=truth, walker_px=clean, walker_m=world,
+                    name_digits=spec.name_digits)
+
+
+def _written_frames(spec: SequenceSpec, n: int) -> np.ndarray:
+    """Return the frames written: every ``frame_step``-th, less the run ``gap_frames``."""
+    frames = np.arange(n)[::spec.frame_step]
+    first, count = spec.gap_frames
+    return frames[(frames < first) | (frames >= first + count)]
+
+
+def _complete(spec: SequenceSpec, events: list[StanceTruth], clean: np.ndarray,
+              hidden: np.ndarray) -> list[StanceTruth]:
+    """Return the complete stances: in the picture (``clip_to_image``), events seen."""
+    names = get_layout(spec.layout).names
+    margin = _margin_frames(spec)
+    if spec.clip_to_image:  # a stance cut by the border is not complete
+        events = in_picture(events, spec.camera.inside(clean), names, margin)
+    seen = ~hidden
+    first, count = spec.gap_frames  # absent files (not the frames ``frame_step`` skips)
+    seen[first:first + count] = False
+    return events_seen(events, seen, names, margin, spec.absent_points)
 
 
 def _world(spec: SequenceSpec, gait: Gait, t: np.ndarray, phase: np.ndarray
@@ -164,8 +192,12 @@ def _world(spec: SequenceSpec, gait: Gait, t: np.ndarray, phase: np.ndarray
 
 
 def _people(spec: SequenceSpec, world: dict[str, np.ndarray], t: np.ndarray,
-            rng: np.random.Generator) -> tuple[list[np.ndarray], np.ndarray, np.ndarray]:
-    """Return the people per frame as a pose estimator gives them, the clean walker, swaps."""
+            rng: np.random.Generator
+            ) -> tuple[list[np.ndarray], np.ndarray, np.ndarray, np.ndarray]:
+    """Return the people per frame as a pose estimator gives them, the clean walker, swaps.
+
+    And the walker's points (n, K) a passer hides.
+    """
     cam, names = spec.camera, get_layout(spec.layout).names
     clean = cam.project(np.stack([world[name] for name in names], axis=1))
     shake = shake_offsets_px(len(t), spec.fps, spec.shake_px, spec.drift_px, rng) if \
@@ -181,12 +213,43 @@ def _people(spec: SequenceSpec, world: dict[str, np.ndarray], t: np.ndarray,
     others = [cam.project(np.stack([bystander_points(t, 0.8, -1.5)[name] for name in names],
                                    axis=1)) + shake[:, None]] if spec.bystander else []
     others = [corrupt(p, names, Jitter(sd_px=spec.noise_px), 0.0, rng) for p in others]
+    passers, hidden = _passers(spec, world, t, clean, rng)
+    walker[hidden] = 0.0
+    others += passers
     for p in [walker, *others] if spec.clip_to_image else []:
         p[~cam.inside(p[..., :2])] = 0.0  # outside the picture: not detected
+    for p in [walker, *others]:
+        finish_points(p, names, spec.absent_points, spec.quantise_px)
     keep = rng.random(len(t)) >= spec.frame_dropout
     people = [_frame_people([walker[i]] * bool(keep[i]) + [p[i] for p in others], rng)
               for i in range(len(t))]
-    return people, clean, swapped
+    return people, clean, swapped, hidden
+
+
+def _passers(spec: SequenceSpec, world: dict[str, np.ndarray], t: np.ndarray,
+             walker_px: np.ndarray, rng: np.random.Generator
+             ) -> tuple[list[np.ndarray], np.ndarray]:
+    """Return the second walker and the passer as detected, and the walker's points hidden.
+
+    The second walker is hidden where the walker or the passer is in front of it.
+    """
+    cam, names = spec.camera, get_layout(spec.layout).names
+    hidden = np.zeros(walker_px.shape[:2], dtype=bool)
+    people, fronts = [], [walker_px]
+    if spec.crosser:
+        near = crosser_m(spec.gait_spec(), t, spec.direction, cam, world["MidHip"])
+        near_px = cam.project(np.stack([near[name] for name in names], axis=1))
+        hidden = hidden_by(near_px, walker_px, names)
+        fronts.append(near_px)
+        people.append(corrupt(near_px, names, Jitter(sd_px=spec.noise_px), 0.0, rng))
+    if spec.second_walker:
+        far = second_walker_m(spec.gait_spec(), t, spec.direction, cam)
+        far_px = cam.project(np.stack([far[name] for name in names], axis=1))
+        person = corrupt(far_px, names, Jitter(sd_px=spec.noise_px), spec.dropout, rng)
+        for front in fronts:
+            person[hidden_by(front, far_px, names)] = 0.0
+        people.append(person)
+    return people, hidden
 
 
 def _events(spec: SequenceSpec, gait: Gait, clock: np.ndarray, phase_clock: np.ndarray,

@@ -71,6 +71,22 @@ class SequenceSpec:
         The ground moves backward at this speed (walking on a belt, or in place): the stance
         feet slide backward in the picture, so no rolling foot explains the ankle paths (a
         deliberately wrong input; the truth stays in the belt's frame).
+    absent_points : tuple of str
+        Keypoints (without the side letter, e.g. ``"SmallToe"``, ``"Heel"``) that the pose
+        estimator does not give (MediaPipe converted to BODY_25 has no small toe): written
+        ``0, 0, 0`` on every person.
+    quantise_px : float
+        Coordinates written rounded to multiples of this (a low-resolution video whose
+        keypoints come on its coarse pixel grid); 0: not rounded.
+    second_walker, crosser : bool
+        Another person walking the same way farther from the camera, overtaking the walker,
+        or the other way nearer to the camera, hiding the walker's legs for a dozen frames at
+        mid-recording (`keypoints.synthetic.passers`).
+    gap_frames : (int, int)
+        (first frame, count): a run of frame files not written (absent files); (0, 0): none.
+    name_digits : int
+        The frame index in the file names is zero-padded to this many digits (OpenPose: 12);
+        0: not padded (``synthetic_7_keypoints.json``).
     layout : str
         Keypoint layout written.
     seed : int
@@ -104,6 +120,12 @@ class SequenceSpec:
     foot_confidence: tuple[float, float] | None = None
     frame_step: int = 1
     treadmill_m_s: float = 0.0
+    absent_points: tuple[str, ...] = ()
+    quantise_px: float = 0.0
+    second_walker: bool = False
+    crosser: bool = False
+    gap_frames: tuple[int, int] = (0, 0)
+    name_digits: int = 12
     layout: str = "BODY_25"
     seed: int = 0
 
@@ -111,6 +133,9 @@ class SequenceSpec:
         """Check the recording's parameters."""
         if self.frame_step < 1:
             raise ParameterError(f"SequenceSpec.frame_step must be >= 1, got {self.frame_step}")
+        if self.quantise_px < 0 or min(self.gap_frames) < 0 or self.name_digits < 0:
+            raise ParameterError("SequenceSpec: quantise_px, gap_frames and name_digits "
+                                 "must be >= 0")
         lo, hi = self.foot_confidence or (0.5, 0.95)
         if not 0 < lo <= hi <= 1:
             raise ParameterError("SequenceSpec.foot_confidence must be (lo, hi), 0 < lo <= hi <= 1")

@@ -24,6 +24,9 @@ def _person_json(points: np.ndarray) -> str:
 def write_openpose(sequence: Sequence, folder: Path | str, stem: str = "synthetic") -> Path:
     """Write ``<stem>_<12-digit frame>_keypoints.json`` files and ``truth.json``.
 
+    The frame index is zero-padded to ``sequence.name_digits`` digits (OpenPose: 12; 0: not
+    padded, as some converters write them).
+
     Parameters
     ----------
     sequence : Sequence
@@ -40,10 +43,13 @@ def write_openpose(sequence: Sequence, folder: Path | str, stem: str = "syntheti
     """
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
+    digits = sequence.name_digits
     for index, people in zip(sequence.frame, sequence.people, strict=True):
         body = ",".join(_person_json(p) for p in people)
         text = '{"version":1.3,"people":[' + body + "]}"
-        (folder / f"{stem}_{int(index):012d}_keypoints.json").write_text(text, encoding="utf-8")
+        name = f"{stem}_{int(index):0{digits}d}_keypoints.json" if digits else \
+            f"{stem}_{int(index)}_keypoints.json"
+        (folder / name).write_text(text, encoding="utf-8")
     meta = {"fps": sequence.fps, "layout": sequence.layout, "frames": len(sequence.frame),
             **sequence.truth.to_json(sequence.fps)}
     (folder / TRUTH_NAME).write_text(json.dumps(meta, indent=1), encoding="utf-8")

@@ -18,7 +18,7 @@ from keypoints.params import CleanParams
 from keypoints.reading.layouts import SWAP_CHAINS
 from keypoints.reading.reader import RawFrames
 from keypoints.tracking.filtering import fill_gaps, hampel
-from keypoints.tracking.fragments import merge_fragments
+from keypoints.tracking.fragments import choose_walker
 from keypoints.tracking.shake import remove_shake
 from keypoints.tracking.swaps import correct_swaps
 from keypoints.tracking.tracking import Selection, assign_tracks, select_walker
@@ -101,16 +101,21 @@ def track_walker(raw: RawFrames, params: CleanParams | None = None) -> KeypointT
                              params.max_lost_s * raw.fps)
     sel = select_walker(raw.points, track_of, raw.person_file, raw.fps,
                         params.min_travel_heights)
-    track_of, joined = merge_fragments(raw.points, track_of, raw.frame[raw.person_file],
-                                       sel.track, params.merge_gap_s * raw.fps)
+    track_of, walker, joined = choose_walker(raw.points, track_of, raw.frame[raw.person_file],
+                                             first=sel.track, movers=list(sel.movers),
+                                             max_gap_frames=params.merge_gap_s * raw.fps)
+    if walker != sel.track:
+        sel = replace(sel, track=walker, reason=f"track {walker} (with its fragments: seen "
+                      f"longest, or as long and nearer) over {sel.reason}")
     if joined:
         sel = replace(sel, reason=f"{sel.reason}; {joined} later/earlier fragment(s) joined")
     frame, points = walker_grid(raw, track_of, sel.track)
     chains = [raw.layout.leg_pairs(chain) for chain in SWAP_CHAINS]
-    points, swapped = correct_swaps(points, chains, params.swap_prior_px2,
-                                    params.partial_swap_prior_px2)
-    n_swaps = int(swapped.sum())
     rate = raw.fps / raw.frame_step
+    points, swapped = correct_swaps(points, chains, params.swap_prior_px2,
+                                    params.partial_swap_prior_px2,
+                                    max_hole=max(params.max_gap_s * rate, 1.0))
+    n_swaps = int(swapped.sum())
     shake_px = 0.0
     if raw.source_kind == "openpose":  # 3-D markers: no camera
         points[..., :2], shake_px = remove_shake(points[..., :2], rate)

@@ -15,6 +15,7 @@ from keypoints.tracking.tracking import person_centres
 
 _VELOCITY_SAMPLES = 5
 _GATE_HEIGHTS = 1.0
+_ALIKE = 0.8  # two people seen this long alike: the nearer is the subject
 
 
 def _end_motion(frames: np.ndarray, centre: np.ndarray, at_end: bool
@@ -84,3 +85,48 @@ def merge_fragments(points: np.ndarray, track_of: np.ndarray, person_frame: np.n
         candidates.remove(match)
         joined += 1
     return out, joined
+
+
+def choose_walker(points: np.ndarray, track_of: np.ndarray, person_frame: np.ndarray, *,
+                  first: int, movers: list[int], max_gap_frames: float,
+                  alike: float = _ALIKE) -> tuple[np.ndarray, int, int]:
+    """Pick the walker among the tracks that move, each with its fragments joined.
+
+    A passer near the camera crosses more pixels in less time than the subject, and a walker
+    hidden behind it comes back as a new track: the widest travel of single tracks picks the
+    passer. So each moving track is first joined with its fragments (`merge_fragments`); the
+    one seen longest wins, and among those seen within ``alike`` of the longest the tallest
+    (the person the camera was set up for is the nearer one; ties: ``first``, the widest
+    single travel).
+
+    Parameters
+    ----------
+    points, track_of, person_frame, max_gap_frames
+        As `merge_fragments`.
+    first : int
+        The track of the widest travel (`select_walker`).
+    movers : list of int
+        The tracks that travel at least the minimum (``first`` among them).
+    alike : float
+        Durations at least this fraction of the longest count as equal.
+
+    Returns
+    -------
+    track_of : ndarray of int, shape (n_people,)
+        With the chosen walker's fragments relabelled.
+    walker : int
+    joined : int
+        Fragments joined.
+    """
+    _, height = person_centres(points)
+    best = (first, *merge_fragments(points, track_of, person_frame, first, max_gap_frames))
+    options = [best] + [(k, *merge_fragments(points, track_of, person_frame, k, max_gap_frames))
+                        for k in movers if k != first]
+
+    def seen(option: tuple[int, np.ndarray, int]) -> int:
+        return len(np.unique(person_frame[option[1] == option[0]]))
+
+    longest = max(seen(o) for o in options)
+    close = [o for o in options if seen(o) >= alike * longest]
+    walker, out, joined = max(close, key=lambda o: float(nanmedian(height[o[1] == o[0]])))
+    return out, walker, joined

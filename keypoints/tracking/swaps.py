@@ -25,7 +25,7 @@ def _labelled(xy: np.ndarray, pairs: list[tuple[int, int]]) -> np.ndarray:
 
 
 def transition_costs(xy: np.ndarray, pairs: list[tuple[int, int]],
-                     step: np.ndarray | None = None) -> np.ndarray:
+                     step: np.ndarray | None = None, max_hole: float = np.inf) -> np.ndarray:
     """Prediction cost of every state triple (s_{t-2}, s_{t-1}, s_t).
 
     Parameters
@@ -36,6 +36,10 @@ def transition_costs(xy: np.ndarray, pairs: list[tuple[int, int]],
         (left, right) keypoint indices swapped together.
     step : ndarray, shape (n,), optional
         Grid position of each frame (default 0, 1, 2, …) for the constant-velocity prediction.
+    max_hole : float
+        A prediction across a jump of more grid steps than this costs nothing: a swinging foot
+        extrapolated over a long hole (absent frames, a passer in front) is no evidence for
+        either labelling, and would flip everything before the hole.
 
     Returns
     -------
@@ -59,6 +63,8 @@ def transition_costs(xy: np.ndarray, pairs: list[tuple[int, int]],
             for c in range(2):
                 sq = (cur[c] - pred) ** 2
                 cost[2:, a, b, c] = np.nansum(sq, axis=(1, 2, 3))
+    hole = np.maximum(pos[2:] - pos[1:-1], pos[1:-1] - pos[:-2]) > max_hole
+    cost[2:][hole] = 0.0
     return cost
 
 
@@ -115,7 +121,8 @@ def viterbi_swaps(cost: np.ndarray, unary: np.ndarray) -> np.ndarray:
 
 
 def correct_swaps(points: np.ndarray, chains: list[list[tuple[int, int]]], prior: float,
-                  partial_prior: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+                  partial_prior: float | None = None, max_hole: float = np.inf
+                  ) -> tuple[np.ndarray, np.ndarray]:
     """Swap legs (or parts of legs) back where the optimal labelling says so.
 
     Parameters
@@ -128,6 +135,9 @@ def correct_swaps(points: np.ndarray, chains: list[list[tuple[int, int]]], prior
         Cost of a frame with every chain swapped (a whole-leg swap), px².
     partial_prior : float, optional
         Cost of a frame with only some chains swapped (default: ``prior``).
+    max_hole : float
+        Grid steps without any leg point beyond which the labels on the two sides are not
+        linked (`transition_costs`).
 
     Returns
     -------
@@ -144,7 +154,8 @@ def correct_swaps(points: np.ndarray, chains: list[list[tuple[int, int]]], prior
     seen = np.flatnonzero(np.isfinite(points[:, legs, 0]).any(axis=1))
     if not seen.size:
         return out, swapped
-    cost = joint_costs([transition_costs(points[seen, :, :2], c, seen) for c in chains])
+    cost = joint_costs([transition_costs(points[seen, :, :2], c, seen, max_hole)
+                       for c in chains])
     size = cost.shape[1]
     unary = np.full(size, prior if partial_prior is None else partial_prior)
     unary[0], unary[-1] = 0.0, prior

@@ -104,16 +104,28 @@ def _match(tracks: list[_Track], people: list[tuple[float, float, float]], now: 
     """Return the (track, person) pairs of the optimal gated assignment.
 
     Cost: distance from the track's constant-velocity prediction to the person's centre; pairs
-    farther than ``gate`` times the larger of the two heights are not allowed.
+    farther than ``gate`` times the larger of the two heights are not allowed. Leaving a track
+    or a person unmatched costs half the gate at its own height, so a pair is made only where
+    that is cheaper than leaving both out: a gated assignment that must match as many pairs as
+    it can gives a hidden walker's track to the passer in front and the passer's to the
+    walker's last visible keypoints (a person crossing in front).
     """
     if not tracks or not people:
         return []
-    cost = [[_gated(t, p, now, gate) for p in people] for t in tracks]
+    cost = np.array([[_gated(t, p, now, gate) for p in people] for t in tracks])
     if len(tracks) == 1 and len(people) == 1:
-        return [(0, 0)] if cost[0][0] < _INFEASIBLE else []
-    rows, cols = linear_sum_assignment(np.array(cost))
+        return [(0, 0)] if cost[0, 0] < _INFEASIBLE else []
+    n_t, n_p = cost.shape
+    alone_t = [0.5 * gate * t.height for t in tracks]
+    alone_p = [0.5 * gate * (p[2] if math.isfinite(p[2]) else 0.0) for p in people]
+    full = np.full((n_t + n_p, n_p + n_t), _INFEASIBLE)
+    full[:n_t, :n_p] = cost
+    full[np.arange(n_t), n_p + np.arange(n_t)] = alone_t
+    full[n_t + np.arange(n_p), np.arange(n_p)] = alone_p
+    full[n_t:, n_p:] = 0.0
+    rows, cols = linear_sum_assignment(full)
     return [(int(r), int(c)) for r, c in zip(rows, cols, strict=True)
-            if cost[r][c] < _INFEASIBLE]
+            if r < n_t and c < n_p and cost[r, c] < _INFEASIBLE]
 
 
 def _gated(track: _Track, person: tuple[float, float, float], now: int, gate: float) -> float:
@@ -146,11 +158,14 @@ class Selection:
         One sentence: travel and duration of the chosen track and of the runner-up.
     n_tracks : int
         How many tracks there were.
+    movers : tuple of int
+        The tracks that travel at least the minimum, widest first (``track`` first).
     """
 
     track: int
     reason: str
     n_tracks: int
+    movers: tuple[int, ...] = ()
 
 
 def select_walker(points: np.ndarray, track_of: np.ndarray, person_file: np.ndarray,
@@ -179,7 +194,8 @@ def select_walker(points: np.ndarray, track_of: np.ndarray, person_file: np.ndar
     if len(order) > 1:
         t2, f2, _ = stats[order[1]]
         reason += f"; runner-up track {order[1]}: {t2:.0f} px over {f2 / fps:.2f} s"
-    return Selection(track=best, reason=reason, n_tracks=len(stats))
+    movers = tuple(k for k in order if stats[k][0] >= min_travel_heights * stats[k][2])
+    return Selection(track=best, reason=reason, n_tracks=len(stats), movers=movers)
 
 
 def travel_range_px(x_px: np.ndarray, half: int) -> float:

@@ -157,7 +157,7 @@ def _relabelled(legs: dict[str, LegPoints], pelvis: np.ndarray, hip_speed: float
     """
     reverse = np.zeros(len(pelvis), dtype=bool)  # one offset: the sides do not matter
     ground = fit_ground(still_points(legs, hip_speed, rate_hz, params.still_speed_ratio,
-                                      reverse), per_leg=False)
+                                      reverse), per_leg=False, bend=params.ground_bend)
     loose = replace(params, contact_height_m=params.bridge_height_m, scale_per_leg=False)
     scale = choose_scale(legs, None, loose)
     falls = _whole(_footfalls(legs, ground, scale, rate_hz, loose, walk_px_s=walk_px_s,
@@ -197,13 +197,14 @@ def _geometry(legs: dict[str, LegPoints], hip_speed: float, rate_hz: float,
     (``border``); the ground and the scale come from the others.
     """
     ground = fit_ground(still_points(legs, hip_speed, rate_hz, params.still_speed_ratio,
-                                      reverse), params.scale_per_leg)
+                                      reverse), params.scale_per_leg, bend=params.ground_bend)
     scale = choose_scale(legs, None, params)
     falls = _footfalls(legs, ground, scale, rate_hz, params, walk_px_s=walk_px_s,
                        reverse=reverse)
     if _whole(falls):
         whole = _whole(falls)
-        ground = fit_ground(bearing_points(legs, whole, reverse), params.scale_per_leg)
+        ground = fit_ground(bearing_points(legs, whole, reverse), params.scale_per_leg,
+                            bend=params.ground_bend)
         lengths = _stance_lengths(legs, whole)
         scale = choose_scale(legs, {leg: [v for f, v in zip(whole, lengths, strict=True)
                                           if f.leg == leg] for leg in SIDES}, params)

@@ -24,6 +24,7 @@ import numpy as np
 
 _CLOSE_S = 0.06
 _REAPPEAR_S = 0.25
+_BLIND_S = 0.35  # shorter than any walking swing (0.43 s at 1.7 m/s): no step hides in it
 _SPEED_BASE_S = 0.05
 _LINK_M = 0.2
 _REFINE_S = 0.035
@@ -151,18 +152,23 @@ def _link(planted: np.ndarray, near: np.ndarray, state: FootState, gap: int,
     After a hole of more than ``gap`` samples (up to ``reappear``) only a planted foot within
     ``_SAME_M`` of the recent ankle x continues it: a planted foot does not move while a pose
     estimator puts both its labels on the passing swing foot (sports2d_demo4: ~5 frames), and
-    no foot lifts off and lands again on the same spot that fast while walking.
+    no foot lifts off and lands again on the same spot that fast while walking. A hole where
+    at most one foot is seen (absent frames, a passer hiding a leg) says nothing against the
+    rolling foot (both labels on the other foot show as two feet seen): up to ``_BLIND_S`` it
+    is bridged by the ordinary rules.
     """
     x_m, height = state.ankle_x_m, state.height_m
+    seen = np.isfinite(height).all(axis=1)  # both feet: the only sign of labels elsewhere
+    blind = max(int(round(_BLIND_S * state.rate_hz)), reappear)
     done: list[list[tuple[int, int]]] = []
     open_: list[list[tuple[int, int]]] = []
     for t in range(len(x_m)):
-        done += [c for c in open_ if t - c[-1][0] > reappear + 1]
-        open_ = [c for c in open_ if t - c[-1][0] <= reappear + 1]
+        done += [c for c in open_ if not _alive(c, t, seen, reappear, blind)]
+        open_ = [c for c in open_ if _alive(c, t, seen, reappear, blind)]
         taken: set[int] = set()
         for c in sorted(open_, key=len, reverse=True):
             ref, anchor = _reference(c, x_m), float(np.median([x_m[m] for m in c[:3]]))
-            bridged = t - c[-1][0] > gap + 1
+            bridged = t - c[-1][0] > gap + 1 and seen[c[-1][0] + 1:t].any()
             free = [s for s in (0, 1) if s not in taken and near[t, s]
                     and abs(x_m[t, s] - ref) < _LINK_M and abs(x_m[t, s] - anchor) < _ANCHOR_M
                     and (not bridged or (planted[t, s] and abs(x_m[t, s] - ref) < _SAME_M))]
@@ -172,6 +178,18 @@ def _link(planted: np.ndarray, near: np.ndarray, state: FootState, gap: int,
                 taken.add(best)
         open_ += [[(t, s)] for s in (0, 1) if s not in taken and planted[t, s]]
     return sorted(done + open_, key=lambda c: c[0][0])
+
+
+def _alive(footfall: list[tuple[int, int]], t: int, seen: np.ndarray, reappear: int,
+           blind: int) -> bool:
+    """Whether an open footfall may still continue at sample ``t``.
+
+    Its hole (samples since its last member) at most ``reappear``, or at most ``blind`` with
+    no sample in it that shows both feet.
+    """
+    last = footfall[-1][0]
+    hole = t - last - 1
+    return hole <= reappear or (hole <= blind and not seen[last + 1:t].any())
 
 
 def _trim(members: list[tuple[int, int]], planted: np.ndarray) -> list[tuple[int, int]]:
@@ -188,7 +206,9 @@ def _footfall(members: list[tuple[int, int]], state: FootState, swing: int,
     before the data ended on both sides (the run ends before the data does, or after the
     toe-off the linked foot ended the data more than ``_SAME_M`` from where it left: it
     swings low, not rests), and both feet are seen for ``swing`` samples before heel strike
-    and after toe-off.
+    and after toe-off, every contact part of the foot seen near each event (within ``swing``
+    samples: toes outside the picture, heel inside, would make the heel lifting look like the
+    toe-off).
     """
     start, stop = members[0][0], members[-1][0] + 1
     side = np.zeros(stop - start, dtype=int)
@@ -203,12 +223,20 @@ def _footfall(members: list[tuple[int, int]], state: FootState, swing: int,
     left = last < n - 1 or abs(state.ankle_x_m[linked[-1]] - state.ankle_x_m[members[-1]]) \
         > _SAME_M
     inside = start >= swing and stop + swing <= n \
-        and bool(seen[start - swing:start].all()) and bool(seen[stop:stop + swing].all())
+        and bool(seen[start - swing:start].all()) and bool(seen[stop:stop + swing].all()) \
+        and _parts_seen(state, start, side[0], swing) and _parts_seen(state, stop - 1, side[-1],
+                                                                       swing)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # the ankle unseen throughout: NaN
         x_median = float(np.nanmedian(x))
     return Footfall(start=start, stop=stop, side=side, leg=leg, x_m=x_median,
                     complete=0 < first and left and inside, border=not inside)
+
+
+def _parts_seen(state: FootState, at: int, side: int, swing: int) -> bool:
+    """Whether each contact part of foot ``side`` is seen within ``swing`` samples of ``at``."""
+    y = state.contact_xy_m[max(at - swing, 0):at + swing + 1, side, :, 1]
+    return bool(np.isfinite(y).any(axis=0).all())
 
 
 def _refine(fall: Footfall, strict: np.ndarray, window: int) -> Footfall:

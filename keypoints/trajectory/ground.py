@@ -8,6 +8,12 @@ camera sees their ground lines at different heights). The offsets are keyed by *
 the other way and each leg is on the other side: the near leg is the far one. Rotating by
 −atan(b) removes camera roll and floor tilt; each stance is then mirrored by its own walking
 direction (`keypoints.trajectory.stance_build`), so x points along its walk.
+
+A wide-angle lens bends the floor line (barrel distortion: k1 ≈ −0.2 lifts the picture's ends
+by ~45 px against its middle), and so does a walker curving at a changing depth: the fit then
+adds a bend, Y += κ (X − X₀)², kept only where it is both significant (``_BEND_T`` standard
+errors) and larger than the contact points' own scatter about the line (``_BEND_SCATTER``):
+a straight floor, which a pinhole camera images as a straight line, keeps κ = 0.
 """
 
 from __future__ import annotations
@@ -30,6 +36,8 @@ def depth_side(leg: str, direction: int) -> str:
     """
     return leg if direction > 0 else LEGS[1 - LEGS.index(leg)]
 _MAD_TO_SD = 1.4826
+_BEND_T = 5.0
+_BEND_SCATTER = 3.0
 
 
 @dataclass(frozen=True)
@@ -48,12 +56,18 @@ class GroundLine:
     tilt_rad : float
         How far the true vertical leans from the normal of the ground line (see
         `with_vertical`); 0 when the camera looks square-on or is only rolled.
+    bend_per_px : float
+        κ of the bend Y += κ (X − X₀)² (1/px; 0: a straight line).
+    bend_centre_px : float
+        X₀ (image-up px).
     """
 
     slope_rad: float
     offset_px: dict[str, float]
     n_points: int
     tilt_rad: float = 0.0
+    bend_per_px: float = 0.0
+    bend_centre_px: float = 0.0
 
     def to_ground(self, xy_fu: np.ndarray, leg: str | None) -> np.ndarray:
         """Rotate image-up px (…, 2) by −slope; y = 0 on the depth side's ground line (px).
@@ -63,8 +77,9 @@ class GroundLine:
         """
         c, s = np.cos(self.slope_rad), np.sin(self.slope_rad)
         offset = np.mean(list(self.offset_px.values())) if leg is None else self.offset_px[leg]
+        bend = self.bend_per_px * (xy_fu[..., 0] - self.bend_centre_px) ** 2
         x = c * xy_fu[..., 0] + s * xy_fu[..., 1]
-        y = -s * xy_fu[..., 0] + c * xy_fu[..., 1] - offset * c
+        y = -s * xy_fu[..., 0] + c * (xy_fu[..., 1] - bend) - offset * c
         return np.stack([x + y * np.tan(self.tilt_rad), y], axis=-1)
 
 
@@ -92,11 +107,13 @@ def with_vertical(ground: GroundLine, hip_xy_fu: np.ndarray) -> GroundLine:
     return replace(ground, tilt_rad=hip.slope_rad - ground.slope_rad)
 
 
-def fit_ground(samples: dict[str, np.ndarray], per_leg: bool) -> GroundLine:
+def fit_ground(samples: dict[str, np.ndarray], per_leg: bool, bend: bool = False
+               ) -> GroundLine:
     """Fit the ground line robustly through contact samples.
 
     Least squares with a shared slope and one intercept per leg (or one in all), then
-    refitted without the points farther than 3 robust standard deviations.
+    refitted without the points farther than 3 robust standard deviations. With ``bend`` a
+    shared bend is fitted too, and kept where the module's rule says so.
 
     Parameters
     ----------
@@ -104,6 +121,8 @@ def fit_ground(samples: dict[str, np.ndarray], per_leg: bool) -> GroundLine:
         Image-up px of weight-bearing contact keypoints of legs ``"L"`` and ``"R"``.
     per_leg : bool
         One intercept per leg.
+    bend : bool
+        Try a bend κ (X − X₀)² (X₀ the points' median X).
 
     Returns
     -------
@@ -119,23 +138,59 @@ def fit_ground(samples: dict[str, np.ndarray], per_leg: bool) -> GroundLine:
     x, y, w = np.concatenate(xs), np.concatenate(ys), np.concatenate(which)
     if x.size < 3 or np.ptp(x) == 0:
         raise NoWalkerError("no walker that moves: too few still foot points to find the ground")
-    keep = np.ones(x.size, dtype=bool)
-    for _ in range(2):
-        coef, residual = _lstsq_line(x, y, w, keep)
-        mad = nanmedian(np.abs(residual[keep]))
-        keep = np.abs(residual) <= max(3 * _MAD_TO_SD * mad, 1e-9)
+    centre = float(np.median(x)) if bend else 0.0
+    curve = (x - centre) ** 2 if bend and x.size > 5 else None
+    coef, keep = _robust_fit(x, y, w, curve)
+    if curve is not None and not _bend_kept(x, y, w, curve, coef=coef, keep=keep):
+        coef, keep = _robust_fit(x, y, w, None)
     offsets = {leg: float(coef[1 + i]) for i, leg in enumerate(LEGS)}
     return GroundLine(slope_rad=float(np.arctan(coef[0])), offset_px=offsets,
-                      n_points=int(keep.sum()))
+                      n_points=int(keep.sum()), bend_per_px=float(coef[3]),
+                      bend_centre_px=centre)
 
 
-def _lstsq_line(x: np.ndarray, y: np.ndarray, which: np.ndarray, keep: np.ndarray
+def _robust_fit(x: np.ndarray, y: np.ndarray, which: np.ndarray, curve: np.ndarray | None
                 ) -> tuple[np.ndarray, np.ndarray]:
-    """Return coefficients [slope, intercept_0, intercept_1] and the residuals of every point."""
-    design = np.column_stack([x, which == 0, which == 1]).astype(float)
+    """Least squares, twice refitted without the points beyond 3 robust SDs; (coef, kept)."""
+    keep = np.ones(x.size, dtype=bool)
+    for _ in range(2):
+        coef, residual = _lstsq_line(x, y, which, keep, curve)
+        mad = nanmedian(np.abs(residual[keep]))
+        keep = np.abs(residual) <= max(3 * _MAD_TO_SD * mad, 1e-9)
+    return coef, keep
+
+
+def _bend_kept(x: np.ndarray, y: np.ndarray, which: np.ndarray, curve: np.ndarray, *,
+               coef: np.ndarray, keep: np.ndarray) -> bool:
+    """Whether the fitted bend is significant and sags more than the points scatter.
+
+    Significant: |κ| beyond ``_BEND_T`` standard errors (residual SD from the MAD, the
+    design's normal matrix); visible: its sag over the points' X range beyond
+    ``_BEND_SCATTER`` residual SDs.
+    """
+    design = _design(x, which, curve)[keep]
+    design = design[:, design.any(axis=0)]
+    residual = y[keep] - _design(x, which, curve)[keep] @ coef
+    sd = _MAD_TO_SD * float(np.median(np.abs(residual)))
+    cov = np.linalg.pinv(design.T @ design)
+    se = sd * float(np.sqrt(cov[-1, -1]))
+    sag = abs(coef[3]) * (0.5 * np.ptp(x[keep])) ** 2
+    return bool(abs(coef[3]) > _BEND_T * se and sag > _BEND_SCATTER * sd)
+
+
+def _design(x: np.ndarray, which: np.ndarray, curve: np.ndarray | None) -> np.ndarray:
+    """Columns slope, intercept 0, intercept 1, bend (zeros without ``curve``)."""
+    bend = np.zeros_like(x) if curve is None else curve
+    return np.column_stack([x, which == 0, which == 1, bend]).astype(float)
+
+
+def _lstsq_line(x: np.ndarray, y: np.ndarray, which: np.ndarray, keep: np.ndarray,
+                curve: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Return coefficients [slope, intercept_0, intercept_1, bend] and every point's residual."""
+    design = _design(x, which, curve)
     used = design[keep].any(axis=0)
     used[0] = True
-    coef = np.zeros(3)
+    coef = np.zeros(4)
     coef[used] = np.linalg.lstsq(design[keep][:, used], y[keep], rcond=None)[0]
     if not used[2]:
         coef[2] = coef[1]

@@ -18,6 +18,10 @@ _UP = np.array([1.0, -1.0])
 PART_KEYS = {"Hip": "hip", "Knee": "knee", "Ankle": "ankle", "Heel": "heel",
              "BigToe": "big_toe", "SmallToe": "small_toe"}
 """Layout part name → the key of `fuse_stance`'s point mappings."""
+PRESENT_FRACTION = 0.1
+"""A foot part counts when seen in this fraction of the frames that show an ankle: a converter
+that writes no small toe (MediaPipe → BODY_25) or no heel leaves zeros the layout still names,
+and an absent lowest point would make every foot look lifted."""
 
 
 @dataclass(frozen=True)
@@ -62,10 +66,27 @@ def mid_hip(tracks: KeypointTracks, layout: Layout) -> np.ndarray:
     return np.asarray(centre)
 
 
+def present_foot_parts(tracks: KeypointTracks, layout: Layout) -> tuple[str, ...]:
+    """Return the foot parts the data hold (both legs; `PRESENT_FRACTION` of the ankles).
+
+    ``("Ankle",)`` when none is: the ankle is then the foot's contact point.
+    """
+    def seen(name: str) -> int:
+        return int(np.isfinite(tracks.xy_raw_px[:, tracks.names.index(name), 0]).sum())
+
+    ankles = sum(seen(leg + "Ankle") for leg in "LR" if layout.has(leg + "Ankle"))
+    parts = tuple(p for p in FOOT_PARTS if all(layout.has(leg + p) for leg in "LR")
+                  and sum(seen(leg + p) for leg in "LR") >= PRESENT_FRACTION * max(ankles, 1))
+    return parts or ("Ankle",)
+
+
 def leg_points(tracks: KeypointTracks, layout: Layout, leg: str) -> LegPoints:
-    """Collect one labelled leg's keypoints (``leg`` is ``"L"`` or ``"R"``) in image-up px."""
+    """Collect one labelled leg's keypoints (``leg`` is ``"L"`` or ``"R"``) in image-up px.
+
+    The contacts are the foot parts the data hold (`present_foot_parts`).
+    """
     hip = tracks.point(leg + "Hip") if layout.has(leg + "Hip") else mid_hip(tracks, layout)
-    parts = tuple(p for p in FOOT_PARTS if layout.has(leg + p)) or ("Ankle",)
+    parts = present_foot_parts(tracks, layout)
     index = [tracks.names.index(leg + p) for p in parts]
     conf = {PART_KEYS[name]: tracks.confidence[:, tracks.names.index(leg + name)]
             for name in ("Hip", "Knee", "Ankle", *parts) if layout.has(leg + name)}

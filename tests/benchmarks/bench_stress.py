@@ -33,7 +33,10 @@ from keypoints.synthetic.compare import event_errors, height_rms_m
 from pipeline.cli import app
 
 STRESS_CASES = ("fps_24", "fps_25", "far", "close", "entering_leaving", "shake", "slow", "fast",
-                "short_walker", "blurred_feet", "frame_step_2", "long", "turning", "turning_depth")
+                "short_walker", "blurred_feet", "frame_step_2", "long", "turning", "turning_depth",
+                "mediapipe_no_small_toe", "no_heel", "ankles_only", "low_res", "uhd_4k",
+                "barrel", "second_walker", "crossing", "long_stride", "shuffle",
+                "frames_missing", "unpadded_names", "treadmill")
 
 
 def per_leg(traj: kp.StanceTrajectories | None, truth: ks.Truth) -> dict[str, tuple[int, ...]]:

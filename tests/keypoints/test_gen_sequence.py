@@ -35,13 +35,16 @@ def test_every_case_generates_complete_stances_on_both_legs(name: str) -> None:
     truth = seq.truth
     legs = [e.leg for e in truth.events]
     assert len(legs) >= 4 and legs.count("L") >= 2 and legs.count("R") >= 2
-    assert all(a.leg != b.leg for a, b in zip(truth.events, truth.events[1:], strict=False))
+    if not case(name).crosser:  # a passer hides a stance's events: that stance is out
+        assert all(a.leg != b.leg for a, b in zip(truth.events, truth.events[1:], strict=False))
     for e in truth.events:  # frames are the nearest to the event times
         assert abs(e.heel_strike_frame - e.heel_strike_s * seq.fps) <= 0.5
         assert abs(e.toe_off_frame - e.toe_off_s * seq.fps) <= 0.5
     assert len(seq.people) == len(seq.frame)
     assert len(truth.px_per_m_frame["L"]) == len(seq.walker_px)  # every video frame
     assert 1 <= len(seq.walker_px) - seq.frame[-1] <= case(name).frame_step
+    first, count = case(name).gap_frames
+    assert not np.isin(seq.frame, np.arange(first, first + count)).any()
     camera = case(name).camera
     for e in truth.events:  # the stances are in the picture
         legs = [NAMES.index(e.leg + p) for p in ("Hip", "Knee", "Ankle", "Heel", "BigToe")]

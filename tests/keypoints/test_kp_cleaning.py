@@ -46,6 +46,18 @@ def test_viterbi_prefers_labels_as_read_when_nothing_decides() -> None:
     assert not mask.any() and np.allclose(fixed[:, 0], [1.0, 2.0])
 
 
+def test_leg_labels_are_not_linked_across_a_long_hole() -> None:
+    """No leg seen for 25 frames (0.42 s at 60 fps): extrapolating the swinging legs across
+    it costs less with every label before it swapped (measured: all 100 frames), so the
+    labels as read win only when the hole links nothing (``max_hole``)."""
+    data = _legs()
+    data[100:125] = np.nan
+    _, linked = correct_swaps(data, [[(0, 1), (2, 3)]], prior=1.0)
+    _, unlinked = correct_swaps(data, [[(0, 1), (2, 3)]], prior=1.0, max_hole=4)
+    assert linked.sum() == 100  # the defect this guards against
+    assert not unlinked.any()
+
+
 def test_hampel_flags_spikes_only() -> None:
     t = np.arange(300) / 30.0
     signal = np.column_stack([30 * np.sin(2 * np.pi * 0.3 * t)])

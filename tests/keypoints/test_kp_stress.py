@@ -35,8 +35,8 @@ MISSED = {  # measured at this commit (seed 0); the stances are met everywhere
     ("fast", "events"): "2 frames: one heel strike +2, the others +1 (the 0.3 m/s contact "
                         "speed at a 1.74 m/s walk)",
     ("close", "height"): "4.30 mm RMS",
-    ("shake", "events"): "2 frames: the first heel strike +2 (the drift left in)",
-    ("shake", "height"): "4.08 mm RMS (the slow drift stays: a per-clip offset)",
+    ("shake", "height"): "4.36 mm RMS (the slow drift stays: a per-clip offset; events "
+                         "within a frame since the ground line may bend)",
     ("short_walker", "height"): "2.29 mm RMS",
     ("blurred_feet", "height"): "7.35 mm RMS (seed 1: 2.84 mm; 6.3 mm with ordinary "
                                 "confidences: the 3 px foot noise)"}
