@@ -66,14 +66,41 @@ def forward_fit(x: np.ndarray) -> np.ndarray:
 
 
 def _lowest_height(points_m: Mapping[str, np.ndarray], n: int) -> np.ndarray:
-    """Return the lowest contact keypoint's height (n,) per sample, NaN where none is seen."""
+    """Return the lowest contact keypoint's height (n,) per sample, NaN where none is seen.
+
+    Without a heel point the ankle counts too, lowered by its height on the flat foot
+    (`heelless_ankle_m`): over the heel rocker no toe is on the floor.
+    """
     out = np.full(n, np.nan)
     keys = [k for k in CONTACT_KEYS if k in points_m]
     if keys:
         heights = np.stack([np.asarray(points_m[k], dtype=float)[:, 1] for k in keys])
+        if "heel" not in keys and "ankle" in points_m:
+            heights = np.vstack([heights, heelless_ankle_m(points_m["ankle"][:, 1], heights)])
         seen = np.isfinite(heights).any(axis=0)
         out[seen] = np.nanmin(heights[:, seen], axis=0)
     return out
+
+
+def heelless_ankle_m(ankle_y_m: np.ndarray, toes_y_m: np.ndarray,
+                     contact_height_m: float = 0.02) -> np.ndarray:
+    """Return the ankle's height (m,) above its height on the flat foot.
+
+    That height is the lower quartile of the ankle's over the samples with a toe within
+    ``contact_height_m`` of the floor (the toe rocker lifts the ankle in the others); the
+    ankle unchanged where no toe ever is.
+
+    Parameters
+    ----------
+    ankle_y_m : ndarray, shape (m,)
+    toes_y_m : ndarray, shape (P, m)
+        Heights above the floor, NaN where missing.
+    contact_height_m : float
+    """
+    with np.errstate(invalid="ignore"):
+        low = np.min(np.where(np.isnan(toes_y_m), np.inf, toes_y_m), axis=0)
+        flat = ankle_y_m[(low < contact_height_m) & np.isfinite(ankle_y_m)]
+    return ankle_y_m - (float(np.percentile(flat, 25.0)) if flat.size else 0.0)
 
 
 def _off_ground(low_m: np.ndarray, sigmas: float, floor_m: float) -> np.ndarray:
