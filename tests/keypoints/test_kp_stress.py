@@ -2,7 +2,8 @@
 
 Each case (`keypoints.synthetic.cases`: fps 24 / 25, a walker far from the camera and close to
 it, entering and leaving the picture, camera shake, slow and fast walking, a short walker,
-blurred feet, ``--frame_step 2``, a 13 s clip) is written as OpenPose JSON, tracked and cut
+blurred feet, ``--frame_step 2``, a 13 s clip; the third round's, whose other checks are in
+`test_kp_stress_conditions.py`) is written as OpenPose JSON, tracked and cut
 into stances as the pipeline does (unfiltered track, the subject's leg length given), and
 compared with its truth. Targets (issue 9): every complete stance found and none invented on
 each leg, events within one frame, stance ankle height ≤ 2 mm RMS at 1.5–2 px of noise
@@ -30,8 +31,14 @@ from keypoints.tracking.shake import remove_shake
 HEIGHT_M = {"fps_24": 0.002, "fps_25": 0.002, "far": 0.002 * 250 / 180, "close": 0.002,
             "entering_leaving": 0.002, "shake": 0.002, "slow": 0.002, "fast": 0.002,
             "short_walker": 0.002, "blurred_feet": 0.004, "frame_step_2": 0.002,
-            "long": 0.002}
-MISSED = {  # measured at this commit (seed 0); the stances are met everywhere
+            "long": 0.002,
+            # the third round (test_kp_stress_conditions.py): 480p is 70 px/m; the 4K
+            # camera's 3.5 px at 880 px/m are the base's 1 px at 250 px/m in metres
+            "mediapipe_no_small_toe": 0.002, "no_heel": 0.002, "ankles_only": 0.002,
+            "low_res": 0.002 * 250 / 70, "uhd_4k": 0.002, "barrel": 0.002,
+            "second_walker": 0.002, "crossing": 0.002, "long_stride": 0.002,
+            "shuffle": 0.002, "frames_missing": 0.002}
+MISSED = {  # measured at this commit (seed 0)
     ("fast", "events"): "2 frames: one heel strike +2, the others +1 (the 0.3 m/s contact "
                         "speed at a 1.74 m/s walk)",
     ("close", "height"): "4.30 mm RMS",
@@ -39,7 +46,26 @@ MISSED = {  # measured at this commit (seed 0); the stances are met everywhere
                          "within a frame since the ground line may bend)",
     ("short_walker", "height"): "2.29 mm RMS",
     ("blurred_feet", "height"): "7.35 mm RMS (seed 1: 2.84 mm; 6.3 mm with ordinary "
-                                "confidences: the 3 px foot noise)"}
+                                "confidences: the 3 px foot noise)",
+    ("no_heel", "height"): "3.22 mm RMS (seeds 1-3: 1.93 / 2.18 / 2.09)",
+    ("ankles_only", "stances"): "toe-offs 6-7 frames early: without toes the ankle leaving "
+                                "its floor (heel-off) is all there is to see",
+    ("ankles_only", "events"): "toe-offs 6-7 frames early (heel-off)",
+    ("ankles_only", "height"): "4.34 mm RMS (the toe rocker is not in the stances)",
+    ("low_res", "stances"): "the second left stance's toe-off 3 frames early (one coordinate "
+                            "step is 14 mm)",
+    ("low_res", "events"): "3 frames",
+    ("low_res", "height"): "17.0 mm RMS: no stance rolls (noise 7-10 mm a point), the "
+                           "heights fall back to the keypoints' line, ~15 mm above the sole "
+                           "(seeds 1-3: 3.68 / 2.98 / 3.02)",
+    ("uhd_4k", "stances"): "one stance more than the truth's on the left leg: its heel strike "
+                           "while the hips are still outside the picture (events right)",
+    ("uhd_4k", "height"): "5.27 mm RMS: the legs' floors 10 mm apart (2 stances a leg; "
+                          "seeds 1-3: 3.61 / 4.11 / 3.07)",
+    ("barrel", "height"): "9.37 mm RMS, biased -9 mm (the lens is not undistorted; seeds "
+                          "1-3: 6.16 / 5.24 / 6.37)",
+    ("frames_missing", "height"): "2.20 mm RMS (the base case without the gap: 2.04)",
+}
 
 
 def run(tmp_path: Path, name: str) -> tuple[Comparison, kp.StanceTrajectories, object]:
