@@ -113,6 +113,8 @@ _CHANGES: dict[str, dict[str, Any]] = {
     # small steps, little knee flexion: the foot turns through 21° (-7° → 14°) at 0.7 m/s
     "shuffle": {"motion": replace(Motion.human(), knee_strike_deg=3.0, knee_mid_deg=8.0,
                                   knee_end_deg=15.0), "theta_start_rad": -0.12, "step_s": 0.5},
+    # the right stance 0.77 s, the left 0.64 s: 20 % longer (the double supports slow too)
+    "limp": {"motion": Motion.human(), "warp": Warp(limp=0.26), "duration_s": 5.0},
     "frames_missing": {"gap_frames": (60, 8)},
     "unpadded_names": {"name_digits": 0},
     "everything": {"motion": Motion.human(), "leg_depth_m": 0.1, "direction": -1,

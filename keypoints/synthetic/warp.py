@@ -7,6 +7,10 @@ toe → heel); the changes between segments are C¹ ramps of ``ramp_s``. A stand
 segment is moved, by lengthening the segment before it, so that the walker stops in the middle
 of a double support (both feet on the ground). While turning the whole walker rotates by π
 about the vertical through its hip (`heading_rad`), so it walks on in the other direction.
+A limp (``limp`` = λ) slows the gait time by 1 + λ while the right foot is on the ground
+(gait times [2kT, 2kT + T + D), T the step, D the double support): its stance lasts 1 + λ
+times the left's, the walk is slower over it, the left swing with it (a prosthesis user's
+longer stance on the sound leg, or a painful one's shorter: the same asymmetry).
 """
 
 from __future__ import annotations
@@ -35,11 +39,14 @@ class Warp:
         Relative amplitude a of the walking speed's variation over the clip (0 ≤ a < 0.5).
     ramp_s : float
         Duration of a change of rate.
+    limp : float
+        The right stance's relative lengthening λ (0 ≤ λ < 1; 0.2: 20 % longer).
     """
 
     segments: tuple[tuple[str, float], ...] = ()
     speed_variation: float = 0.0
     ramp_s: float = 0.4
+    limp: float = 0.0
 
     def __post_init__(self) -> None:
         """Check kinds, durations and the amplitude."""
@@ -51,6 +58,8 @@ class Warp:
             raise ParameterError("Warp: a turn must last longer than ramp_s")
         if not 0 <= self.speed_variation < 0.5 or not self.ramp_s > 0:
             raise ParameterError("Warp: need 0 <= speed_variation < 0.5 and ramp_s > 0")
+        if not 0 <= self.limp < 1 or (self.limp and self.segments):
+            raise ParameterError("Warp: need 0 <= limp < 1, and no segments with a limp")
 
     def placed(self, duration_s: float, phase0_s: float, step_s: float, double_support_s: float
                ) -> tuple[tuple[str, float], ...]:
@@ -74,7 +83,23 @@ class Warp:
         With backward segments φ(0) is raised so that φ never drops below ``phase0_s``.
         """
         segments = self.placed(duration_s, phase0_s, step_s, double_support_s)
+        if self.limp:
+            return self._limped(duration_s, phase0_s, np.asarray(t_s, dtype=float),
+                                (step_s, double_support_s))
         return self._phase(segments, duration_s, phase0_s, np.asarray(t_s, dtype=float))
+
+    def _limped(self, duration_s: float, phase0_s: float, t_s: np.ndarray,
+                step: tuple[float, float]) -> np.ndarray:
+        """Integrate φ′ = rate(t) / (1 + λ on the right stance) (Euler, 1 ms) and interpolate."""
+        step_s, double_s = step
+        grid = np.arange(0.0, max(float(np.max(t_s, initial=0.0)), duration_s) + 1.0, _GRID_S)
+        rate = self.rate([("walk", duration_s)], duration_s, grid)
+        phi = np.empty(len(grid))
+        phi[0] = phase0_s
+        for i in range(1, len(grid)):
+            right = (phi[i - 1] % (2 * step_s)) < step_s + double_s
+            phi[i] = phi[i - 1] + rate[i - 1] * _GRID_S / (1 + self.limp * right)
+        return np.interp(t_s, grid, phi)
 
     def turns(self, segments: tuple[tuple[str, float], ...] | list[tuple[str, float]]
               ) -> list[tuple[float, float]]:

@@ -36,7 +36,7 @@ STRESS_CASES = ("fps_24", "fps_25", "far", "close", "entering_leaving", "shake",
                 "short_walker", "blurred_feet", "frame_step_2", "long", "turning", "turning_depth",
                 "mediapipe_no_small_toe", "no_heel", "ankles_only", "low_res", "uhd_4k",
                 "barrel", "second_walker", "crossing", "long_stride", "shuffle",
-                "frames_missing", "unpadded_names", "treadmill")
+                "limp", "frames_missing", "unpadded_names", "treadmill")
 
 
 def per_leg(traj: kp.StanceTrajectories | None, truth: ks.Truth) -> dict[str, tuple[int, ...]]:

@@ -68,3 +68,13 @@ def test_absent_files_and_unpadded_names_round_trip(tmp_path: Path) -> None:
     assert np.array_equal(index, seq.frame) and 60 not in index and 68 in index
     raw = read_openpose(tmp_path, fps=seq.fps)
     assert np.array_equal(raw.frame, seq.frame) and raw.frame_step == 1
+
+
+def test_a_limp_makes_the_right_stance_twenty_percent_longer() -> None:
+    """λ = 0.26 slows the right stance's gait time; the left stance's double supports lie in
+    the right's too: (T + D)(1 + λ) / ((T − D) + 2D(1 + λ)) = 0.61 · 1.26 / 0.641 = 1.20."""
+    seq = generate(case("limp"))
+    length = {leg: [t1 - t0 for lg, t0, t1 in seq.truth.stances if lg == leg] for leg in "LR"}
+    ratio = np.mean(length["R"]) / np.mean(length["L"])
+    assert abs(ratio - 1.2) < 0.005  # 1 ms integration grid over 0.64 s stances
+    assert np.ptp(length["R"]) < 0.003 and np.ptp(length["L"]) < 0.003

@@ -37,7 +37,7 @@ HEIGHT_M = {"fps_24": 0.002, "fps_25": 0.002, "far": 0.002 * 250 / 180, "close":
             "mediapipe_no_small_toe": 0.002, "no_heel": 0.002, "ankles_only": 0.002,
             "low_res": 0.002 * 250 / 70, "uhd_4k": 0.002, "barrel": 0.002,
             "second_walker": 0.002, "crossing": 0.002, "long_stride": 0.002,
-            "shuffle": 0.002, "frames_missing": 0.002}
+            "shuffle": 0.002, "limp": 0.002, "frames_missing": 0.002}
 MISSED = {  # measured at this commit (seed 0)
     ("fast", "events"): "2 frames: one heel strike +2, the others +1 (the 0.3 m/s contact "
                         "speed at a 1.74 m/s walk)",
