@@ -16,6 +16,7 @@ from keypoints.nanstats import nanmedian_last_axis
 
 _MAD_TO_SD = 1.4826
 _HAMPEL_COLUMNS = 8  # columns per chunk: bounds the (n, m, window) temporaries
+_GRID_QUANTILE = 5.0  # percentile of a column's non-zero steps taken as its grid step
 
 
 def hampel(values: np.ndarray, window_s: float, sigmas: float, rate_hz: float
@@ -37,7 +38,10 @@ def hampel(values: np.ndarray, window_s: float, sigmas: float, rate_hz: float
     -------
     ndarray of bool, shape (n, m)
         True at the outliers. A window cut by the recording's end uses at least the
-        column's median MAD (`_floored_mad`).
+        column's median MAD (`_floored_mad`), and every window at least half the column's
+        grid step (`grid_step`): keypoints on a coarse pixel grid (a 480p video) leave a
+        still foot's coordinate constant over a window, MAD 0, and a 1-step wobble would be
+        an outlier (`low_res`: 377 flagged, 71 off the grid).
     """
     half = max(int(round(window_s * rate_hz / 2)), 1)
     flags = np.zeros(values.shape, dtype=bool)
@@ -47,10 +51,33 @@ def hampel(values: np.ndarray, window_s: float, sigmas: float, rate_hz: float
         windows = sliding_window_view(padded, 2 * half + 1, axis=0)  # (n, m, w)
         med = nanmedian_last_axis(windows)
         mad = _floored_mad(nanmedian_last_axis(np.abs(windows - med[..., None])), half)
+        mad = np.fmax(mad, 0.5 * grid_step(cols)[None])
         with np.errstate(invalid="ignore"):
             flags[:, start:start + _HAMPEL_COLUMNS] = np.abs(cols - med) > sigmas * \
                 _MAD_TO_SD * mad
     return flags
+
+
+def grid_step(values: np.ndarray) -> np.ndarray:
+    """Return each column's grid step (m,): the 5th percentile of its non-zero steps.
+
+    On a continuous signal with noise that is a small fraction of the noise (the steps'
+    density is flat near 0: ~0.06 σ√2); on coordinates rounded to a grid, the grid step
+    (every non-zero step is a multiple of it). 0 for a column with no non-zero step.
+
+    Parameters
+    ----------
+    values : ndarray, shape (n, m)
+        NaN where missing.
+    """
+    steps = np.abs(np.diff(values, axis=0))
+    out = np.zeros(values.shape[1])
+    for j in range(values.shape[1]):
+        col = steps[:, j]
+        col = col[np.isfinite(col) & (col > 0)]
+        if col.size:
+            out[j] = float(np.percentile(col, _GRID_QUANTILE))
+    return out
 
 
 def _floored_mad(mad: np.ndarray, half: int) -> np.ndarray:

@@ -9,7 +9,7 @@ import pytest
 
 import keypoints as kp
 from keypoints.synthetic import SequenceSpec, generate, write_openpose
-from keypoints.tracking.filtering import fill_gaps, hampel, lowpass
+from keypoints.tracking.filtering import fill_gaps, grid_step, hampel, lowpass
 from keypoints.tracking.swaps import correct_swaps
 from keypoints.tracking.tracking import assign_tracks
 
@@ -67,6 +67,22 @@ def test_hampel_flags_spikes_only() -> None:
     flags = hampel(spiky, 0.2, 3.0, 30.0)[:, 0]
     assert flags[[40, 150, 151]].all()
     assert flags.sum() <= 3 + 6  # a few 3σ false alarms at most (1 %)
+
+
+def test_hampel_does_not_flag_a_coarse_pixel_grid() -> None:
+    """A still point with 0.7 px noise rounded to whole pixels (a 480p video) sits on one
+    value over many 7-sample windows: MAD 0, so every 1 px wobble was an outlier (150 of
+    600 flagged without the floor). With the MAD floored at half the grid step it flags
+    about what it flags on the same noise off the grid (26 of 600: a 7-sample window's own
+    false alarms), and still the 5 px spike; off the grid the floor is ~0.06 σ√2."""
+    rng = np.random.default_rng(0)
+    noisy = 300.0 + rng.normal(0.0, 0.7, (600, 1))
+    grid = np.round(noisy)
+    grid[300, 0] += 5.0
+    flags = hampel(grid, 0.2, 3.0, 30.0)
+    assert flags[300, 0]
+    assert flags.sum() <= hampel(noisy, 0.2, 3.0, 30.0).sum() <= 30
+    assert grid_step(grid)[0] == 1.0 and grid_step(noisy)[0] < 0.1
 
 
 def test_fill_gaps_only_short_interior_runs() -> None:

@@ -52,12 +52,9 @@ MISSED = {  # measured at this commit (seed 0)
                                 "its floor (heel-off) is all there is to see",
     ("ankles_only", "events"): "toe-offs 6-7 frames early (heel-off)",
     ("ankles_only", "height"): "4.34 mm RMS (the toe rocker is not in the stances)",
-    ("low_res", "stances"): "the second left stance's toe-off 3 frames early (one coordinate "
-                            "step is 14 mm)",
-    ("low_res", "events"): "3 frames",
-    ("low_res", "height"): "17.0 mm RMS: no stance rolls (noise 7-10 mm a point), the "
-                           "heights fall back to the keypoints' line, ~15 mm above the sole "
-                           "(seeds 1-3: 3.68 / 2.98 / 3.02)",
+    ("low_res", "stances"): "the last right stance, 3 frames before the recording's end, "
+                            "called incomplete (one coordinate step is 14 mm)",
+    ("low_res", "events"): "one stance short (the events of the others within a frame)",
     ("uhd_4k", "stances"): "one stance more than the truth's on the left leg: its heel strike "
                            "while the hips are still outside the picture (events right)",
     ("uhd_4k", "height"): "5.27 mm RMS: the legs' floors 10 mm apart (2 stances a leg; "
