@@ -50,5 +50,5 @@ def test_a_treadmill_walk_is_refused_in_one_line(tmp_path: Path) -> None:
     with one line rather than fitting a foot to feet sliding backward."""
     spec = case("treadmill")
     write_openpose(generate(spec), tmp_path)
-    with pytest.raises(NoWalkerError, match="no walker that moves"):
+    with pytest.raises(NoWalkerError, match="no walker that moves.*treadmill"):
         kp.track_walker(kp.read_openpose(tmp_path, fps=spec.fps))
