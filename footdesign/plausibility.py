@@ -6,7 +6,8 @@ The foot is checked against human references scaled to the leg it is for (L, the
 the centre of pressure in the leg's frame, here the contact point in CS-2 (the rigid leg is the
 foot's frame) — rolling like a wheel of radius ≈ 0.3 L (Adamczyk, Collins and Kuo 2006), taken
 as 0.15–0.6 L (:func:`rollover_radius_m`); the left and right feet, fitted apart, within
-``side_agreement_z`` SDs of each other (the bootstrap's, scaled to each side's stances); and
+``side_agreement_z`` SDs of each other (the bootstrap's, scaled to each side's stances, and
+``side_systematic_sd_m`` each for what all of a side's stances share); and
 a fit RMS at most ``rmse_noise_ratio`` times what one free smooth path through every stance
 leaves (:func:`free_path_noise_m`: stances that no rolling foot explains fit worse), unless it
 is below ``rmse_floor_m`` (2 mm).
@@ -47,6 +48,13 @@ class PlausibilityParams:
         Roll-over radius range / L.
     side_agreement_z : float
         Largest L–R difference of h(γ) in combined SDs.
+    side_systematic_sd_m : float
+        Each side's error that its stances share, added to its bootstrap SD in the L/R
+        comparison (m; 1.5 mm). A bootstrap over a leg's stances cannot see it: the leg's
+        floor and its perspective are the same in all of them. Measured per leg over 8
+        synthetic cases × 6 seeds at 1–3 px (`tests/benchmarks/bench_heights.py`: the legs'
+        height offsets 1.0–2.4 mm RMS); without it the check called 66 of 104 runs of
+        identical feet different (3–21 bootstrap SDs apart, 1.8–8.5 mm).
     rmse_noise_ratio : float
         Largest fit RMS over the free-path noise.
     rmse_floor_m : float
@@ -66,6 +74,7 @@ class PlausibilityParams:
     rollover_radius_min_l: float = 0.15
     rollover_radius_max_l: float = 0.6
     side_agreement_z: float = 3.0
+    side_systematic_sd_m: float = 0.0015
     rmse_noise_ratio: float = 2.0
     rmse_floor_m: float = 0.002
     end_sd_max_m: float = 0.004
@@ -78,9 +87,9 @@ class PlausibilityParams:
         if self.reference_leg_length_m <= 0.0 or any(not 0.0 <= a < b for a, b in pairs):
             raise ValueError("PlausibilityParams: need L > 0 and 0 ≤ min < max for each range")
         if (min(self.side_agreement_z, self.rmse_noise_ratio, self.end_sd_max_m) <= 0.0
-                or self.rmse_floor_m < 0.0):
+                or min(self.rmse_floor_m, self.side_systematic_sd_m) < 0.0):
             raise ValueError("PlausibilityParams: side_agreement_z, rmse_noise_ratio and "
-                             "end_sd_max_m must be > 0, rmse_floor_m ≥ 0")
+                             "end_sd_max_m must be > 0, rmse_floor_m and side_systematic_sd_m ≥ 0")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -185,6 +194,7 @@ def assess(profile: FootProfile, evidence: FitEvidence,
     xy = profile.xy_m
     length, height = float(np.ptp(xy[:, 0])), float(-xy[:, 1].min())
     radius = rollover_radius_m(profile, evidence.gamma_rad)
+    pivots = pivot_spans_rad(profile, evidence.gamma_rad)
     lines = (_range_warning("foot length", length, p.foot_length_min_l, p.foot_length_max_l, leg)
              + _range_warning("ankle height", height, p.ankle_height_min_l,
                               p.ankle_height_max_l, leg)
@@ -202,24 +212,73 @@ def assess(profile: FootProfile, evidence: FitEvidence,
                         heel_xy_m=(float(xy[0, 0]), float(xy[0, 1])),
                         toe_xy_m=(float(xy[-1, 0]), float(xy[-1, 1])),
                         plausible=not lines,
-                        warnings=tuple(lines) + end_warnings(evidence, p.end_sd_max_m))
+                        warnings=tuple(lines) + end_warnings(evidence, p.end_sd_max_m, pivots))
 
 
-def end_warnings(evidence: FitEvidence, max_sd_m: float) -> tuple[str, ...]:
-    """One line per end (heel, toe) whose bootstrap SD exceeds ``max_sd_m`` (issue 9, item 5).
+def pivot_spans_rad(profile: FootProfile, gamma_rad: FloatArray
+                    ) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Foot angles the data spend on the heel and on the toe pivot, and the ρ next to each.
+
+    A pivot is where the fitted ρ(γ) is 0 (the contact point stays put while the foot turns):
+    from the stances' first foot angle to the heel pivot's edge, and from the toe pivot's edge
+    to their last (rad; 0: no pivot there). Next to each, the mean ρ of the rolling part over
+    the same width (at least 2°) beyond the edge (m).
+    """
+    if gamma_rad.size == 0 or profile.table is None:
+        return (0.0, 0.0), (0.0, 0.0)
+    g, rho = profile.table.gamma_rad, profile.table.rho_m
+    lo, hi = float(np.min(gamma_rad)), float(np.max(gamma_rad))
+    rolling = g[(g >= lo) & (g <= hi) & (rho > _ROLLING_RHO_M)]
+    if rolling.size == 0:
+        return (0.0, 0.0), (0.0, 0.0)
+    spans = (float(rolling[0] - lo), float(hi - rolling[-1]))
+    width = [max(s, _NEXT_RAD) for s in spans]
+    heel_next = rho[(g >= rolling[0]) & (g <= rolling[0] + width[0])]
+    toe_next = rho[(g <= rolling[-1]) & (g >= rolling[-1] - width[1])]
+    return spans, (float(np.mean(heel_next)), float(np.mean(toe_next)))
+
+
+#: ρ above this is rolling, not a pivot (m).
+_ROLLING_RHO_M = 1e-6
+#: Least width of the rolling part next to a pivot whose mean ρ bounds the end's arc (rad).
+_NEXT_RAD = math.radians(2.0)
+
+
+def end_warnings(evidence: FitEvidence, max_sd_m: float,
+                 pivots: tuple[tuple[float, float], tuple[float, float]] = ((0.0, 0.0),
+                                                                            (0.0, 0.0))
+                 ) -> tuple[str, ...]:
+    """One line per end (heel, toe) the data cannot place within ``max_sd_m`` (issue 9, item 5).
 
     Near heel strike and toe-off a rocker and a pivot move the ankle by ≈ ρ Δγ²/2, under the
     keypoints' noise, while their contact points differ by ρ Δγ: there the data may not place
-    the foot's end, and the stance bootstrap (its edges chosen again in each replicate,
-    :func:`footdesign.fit.joint.rechoose_edges`) measures by how much. Saying so is the
-    issue's "clear statement that the data cannot give one"; the foot is not implausible.
+    the foot's end. Two measures of it, each stated when above ``max_sd_m``: the stance
+    bootstrap's SD of the end (its edges chosen again in each replicate,
+    :func:`footdesign.fit.joint.rechoose_edges`), and — what a bootstrap cannot see, as every
+    stance shares it — the end's ambiguity: over a pivot of Δγ (``pivots[0]``, heel and toe,
+    rad; :func:`pivot_spans_rad`), an arc of radius r departs from the pivot's ankle path by
+    r Δγ²/2, so arcs up to r = 2·(2σ)/Δγ² stay within twice the path noise σ
+    (``evidence.free_noise_m``), at most the mean ρ of the rolling part next to the pivot
+    (``pivots[1]``, m: an end arc rounder than the sole it ends is that sole continued), and
+    their end lies up to r Δγ further out along the sole. Saying so is the issue's "clear
+    statement that the data cannot give one"; the foot is not implausible.
     """
     lines = []
-    for name, sd in (("heel", evidence.heel_sd_m), ("toe", evidence.toe_sd_m)):
+    noise = evidence.free_noise_m
+    spans, next_rho = pivots
+    for name, sd, span, rho in (("heel", evidence.heel_sd_m, spans[0], next_rho[0]),
+                                ("toe", evidence.toe_sd_m, spans[1], next_rho[1])):
+        arc = min(4.0 * noise / span**2, rho) if span > 0.0 else math.nan
+        reach = arc * span if math.isfinite(noise) else math.nan
         if math.isfinite(sd) and sd > max_sd_m:
             lines.append(f"{name} end uncertain: ±{sd * 1e3:.0f} mm (1 SD over the stance "
                          f"bootstrap, more than {max_sd_m * 1e3:g} mm): the keypoints cannot "
                          "place it")
+        elif math.isfinite(reach) and reach > max_sd_m:
+            lines.append(f"{name} end uncertain: a pivot through {math.degrees(span):.0f}° and "
+                         f"an arc of up to {arc * 1e3:.0f} mm radius roll the ankle "
+                         f"alike within the noise ({noise * 1e3:.1f} mm): the end may lie "
+                         f"{reach * 1e3:.0f} mm further out")
     return tuple(lines)
 
 

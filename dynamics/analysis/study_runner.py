@@ -100,8 +100,7 @@ def study_gait(
     progress : callable, optional
         Called with a one-line message after each stage.
     linear_tol : float or None
-        Steps within this scaled distance of the fixed point come from its exact DG
-        (`dynamics.analysis.linear_tail`, measured 1e-8 of the scale); None: all integrated.
+        Steps this close (scaled) to the fixed point come from its DG (`linear_tail`); None: none.
 
     Returns
     -------

@@ -78,7 +78,7 @@ def fit_foot_stances(stances: Sequence[Any], params: FitParams | None = None, *,
     with single_threaded_blas():
         state = joint.run_joint(data, params)
         uncertainty = stance_bootstrap(data, state, params)
-        gap = _side_gap(data, state, uncertainty, params)
+        gap = _side_gap(data, state, uncertainty, params, plausibility or PlausibilityParams())
     if not state.converged:
         warnings.warn(f"foot fit: the foot angles did not settle in {state.iterations} "
                       "iterations (FitParams.max_iterations); the foot is the last iterate",
@@ -126,11 +126,14 @@ def _result(data: joint.StanceData, state: joint.JointState, params: FitParams,
 
 
 def _side_gap(data: joint.StanceData, state: joint.JointState, uncertainty: FitUncertainty,
-              params: FitParams) -> float:
-    """Largest |h_L − h_R| / √(sd_L² + sd_R²) over the foot angles both sides reached.
+              params: FitParams, plausibility: PlausibilityParams) -> float:
+    """Largest |h_L − h_R| / √(sd_L² + sd_R² + 2 σ²) over the foot angles both sides reached.
 
     Each side is refitted alone from the full fit; its SD is the bootstrap's scaled to its
-    stances, sd √(S / S_side). NaN when a side has no stance or there is no bootstrap band.
+    stances, sd √(S / S_side), plus σ = ``plausibility.side_systematic_sd_m`` for each side:
+    what a bootstrap over a side's stances cannot see because all its stances share it (the
+    leg's floor, its perspective). NaN when a side has no stance or
+    there is no bootstrap band.
     """
     sides = {leg: [s for s in range(data.count) if data.legs[s] == leg] for leg in ("L", "R")}
     if not sides["L"] or not sides["R"] or uncertainty.h_sd_m.size == 0:
@@ -148,4 +151,5 @@ def _side_gap(data: joint.StanceData, state: joint.JointState, uncertainty: FitU
     h = {leg: f.table.support(grid)[0] for leg, f in fits.items() if f.table is not None}
     sd = uncertainty.sd_at(grid) * np.sqrt(data.count * (1.0 / len(sides["L"])
                                                          + 1.0 / len(sides["R"])))
+    sd = np.sqrt(sd**2 + 2.0 * plausibility.side_systematic_sd_m**2)
     return float(np.max(np.abs(h["L"] - h["R"]) / np.maximum(sd, 1e-9)))

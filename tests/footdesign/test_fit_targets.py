@@ -118,13 +118,14 @@ def test_a_heel_end_off_by_more_than_4_mm_is_stated(noisy_bootstrapped, seed):
     assert fit.uncertainty.heel_sd_m > 0.5 * c.heel_error_m
 
 
-TOE_UNSTATED = pytest.mark.xfail(strict=True, reason="the toe's SD misses the fit's bias to a "
-                                 "toe pivot: toe 6.1, 4.3 mm off with SD 1.1, 2.7 mm (seeds 0, 1)")
+TOE_UNSTATED = pytest.mark.xfail(strict=True, reason="toe 4.27 mm off, SD 2.7 mm, its pivot's "
+                                 "ambiguity under 4 mm: unstated (seed 1)")
 
 
-@pytest.mark.parametrize("seed", [pytest.param(0, marks=TOE_UNSTATED),
-                                  pytest.param(1, marks=TOE_UNSTATED), 2])
+@pytest.mark.parametrize("seed", [0, pytest.param(1, marks=TOE_UNSTATED), 2])
 def test_a_toe_end_off_by_more_than_4_mm_is_stated(noisy_bootstrapped, seed):
-    # seed 2: toe 7.1 mm off, robust SD 12.4 mm, named
+    # seed 2: toe 7.1 mm off, robust SD 12.4 mm, named by the bootstrap; seed 0: toe 6.1 mm
+    # off with SD 1.1 mm (the bootstrap misses the fit's bias to a toe pivot, which every
+    # stance shares), named by the pivot's ambiguity (`plausibility.end_warnings`)
     fit, c = noisy_bootstrapped[seed]
     assert c.toe_error_m <= 4e-3 or "toe" in uncertain_ends(fit)
