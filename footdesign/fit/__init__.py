@@ -10,14 +10,14 @@ from typing import TYPE_CHECKING
 from footdesign.lazy import lazy_exports
 
 if TYPE_CHECKING:
-    from footdesign.fit.bootstrap import FitUncertainty
     from footdesign.fit.core import fit_foot
     from footdesign.fit.params import AnklePath, FitParams, MeasuredPath
     from footdesign.fit.result import FitReport, FootFit
     from footdesign.fit.stances import fit_foot_stances
+    from footdesign.fit.uncertainty import FitUncertainty
 
 _EXPORTS = {
-    "footdesign.fit.bootstrap": ("FitUncertainty",),
+    "footdesign.fit.uncertainty": ("FitUncertainty",),
     "footdesign.fit.core": ("fit_foot",),
     "footdesign.fit.params": ("AnklePath", "FitParams", "MeasuredPath"),
     "footdesign.fit.result": ("FitReport", "FootFit"),

@@ -20,10 +20,10 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
-from footdesign.fit.bootstrap import FitUncertainty
 from footdesign.fit.params import MeasuredPath
 from footdesign.fit.project import model_path
 from footdesign.fit.svg import outline_svg
+from footdesign.fit.uncertainty import FitUncertainty
 from footdesign.plausibility import Plausibility
 from footdesign.profile import FootProfile
 from footdesign.rollover import RolloverResult, rollover

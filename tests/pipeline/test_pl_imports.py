@@ -93,3 +93,11 @@ def test_the_figure_registry_imports_matplotlib_only_to_draw():
     out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
                          check=True, timeout=120)
     assert out.stdout.strip() == "[]"
+
+
+def test_loading_a_fitted_foot_does_not_import_the_fit():
+    # The gait stage loads foot/ (FootFit.load): its FitUncertainty lives apart from the
+    # bootstrap that computes it, so no solver comes along (0.69 -> 0.29 s measured).
+    code = "from footdesign.fit.result import FootFit"
+    assert loaded_after(code, ("scipy.optimize", "footdesign.fit.joint",
+                               "footdesign.fit.bootstrap")) == []
