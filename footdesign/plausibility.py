@@ -149,6 +149,10 @@ class FitEvidence:
         Largest |h_L − h_R| over the combined SD (NaN: not compared).
     heel_sd_m, toe_sd_m : float
         Bootstrap SDs of the heel and toe points (m; NaN: no bootstrap).
+    stance : (n,) int array, optional
+        Each sample's stance (samples of a stance in time order): with it, the length check
+        knows which angles only the stances' first and last samples reach
+        (:func:`inner_range_rad`).
     """
 
     gamma_rad: FloatArray
@@ -157,6 +161,7 @@ class FitEvidence:
     side_gap_z: float = math.nan
     heel_sd_m: float = math.nan
     toe_sd_m: float = math.nan
+    stance: NDArray[np.intp] | None = None
 
 
 def rollover_radius_m(profile: FootProfile, gamma_rad: FloatArray) -> float:
@@ -195,8 +200,8 @@ def assess(profile: FootProfile, evidence: FitEvidence,
     length, height = float(np.ptp(xy[:, 0])), float(-xy[:, 1].min())
     radius = rollover_radius_m(profile, evidence.gamma_rad)
     pivots = pivot_spans_rad(profile, evidence.gamma_rad)
-    lines = (_range_warning("foot length", length, p.foot_length_min_l, p.foot_length_max_l, leg)
-             + _range_warning("ankle height", height, p.ankle_height_min_l,
+    lines, unfixed = _length_lines(profile, evidence, length, p)
+    lines += (_range_warning("ankle height", height, p.ankle_height_min_l,
                               p.ankle_height_max_l, leg)
              + _range_warning("roll-over radius", radius, p.rollover_radius_min_l,
                               p.rollover_radius_max_l, leg))
@@ -212,7 +217,63 @@ def assess(profile: FootProfile, evidence: FitEvidence,
                         heel_xy_m=(float(xy[0, 0]), float(xy[0, 1])),
                         toe_xy_m=(float(xy[-1, 0]), float(xy[-1, 1])),
                         plausible=not lines,
-                        warnings=tuple(lines) + end_warnings(evidence, p.end_sd_max_m, pivots))
+                        warnings=(tuple(lines) + unfixed
+                                  + end_warnings(evidence, p.end_sd_max_m, pivots)))
+
+
+def inner_range_rad(gamma_rad: FloatArray, stance: NDArray[np.intp]) -> tuple[float, float]:
+    """Foot angles every stance reaches with samples other than its first and last (rad).
+
+    [largest second angle, smallest second-to-last angle] over the stances (a stance of fewer
+    than three samples counts with all of them). Beyond it each stance's first or last sample
+    alone places the foot's end: the end is where the slope of the ankle path at those
+    samples puts it (h′ = dy/dγ, DESIGN §3), so one sample's error e over the angle Δγ to its
+    neighbour moves the end by ≈ y e / Δγ — 3 mm over 3° at y = 80 mm: 80 mm — and a stance's
+    events, known to a frame, may put that sample in the air.
+    """
+    lows, highs = [], []
+    for s in np.unique(stance):
+        g = np.sort(gamma_rad[stance == s])
+        inner = g[1:-1] if g.size >= 3 else g
+        lows.append(float(inner[0]))
+        highs.append(float(inner[-1]))
+    lo = max(lows)
+    return lo, max(min(highs), lo)
+
+
+def fixed_length_m(profile: FootProfile, gamma_rad: FloatArray,
+                   stance: NDArray[np.intp]) -> float:
+    """Return the x extent of the contact points over :func:`inner_range_rad` (m).
+
+    The part of the foot's length the stances fix; the rest is placed by their end samples.
+    """
+    x, _ = profile.contact_point(np.array(inner_range_rad(gamma_rad, stance)))
+    return float(np.max(x) - np.min(x))
+
+
+def _length_lines(profile: FootProfile, evidence: FitEvidence, length_m: float,
+                  p: PlausibilityParams) -> tuple[list[str], tuple[str, ...]]:
+    """Return the length check's failed line, and a statement when the data cannot fix it.
+
+    A foot longer than the human range whose part fixed by the stances
+    (:func:`fixed_length_m`) is within it is not implausible: its ends are placed by the
+    stances' first and last samples alone, and that is stated instead ("length uncertain").
+    Too short is judged on the whole length (an uncertain end may only lie further out).
+    """
+    leg = p.reference_leg_length_m
+    fail = _range_warning("foot length", length_m, p.foot_length_min_l, p.foot_length_max_l, leg)
+    if not fail or length_m < p.foot_length_min_l * leg or evidence.stance is None \
+            or evidence.gamma_rad.size == 0:
+        return fail, ()
+    fixed = fixed_length_m(profile, evidence.gamma_rad, evidence.stance)
+    if fixed > p.foot_length_max_l * leg:
+        return _range_warning("foot length fixed by the stances", fixed, p.foot_length_min_l,
+                              p.foot_length_max_l, leg), ()
+    lo, hi = (math.degrees(a) for a in inner_range_rad(evidence.gamma_rad, evidence.stance))
+    return [], (f"foot length uncertain: {length_m * 1e3:.0f} mm, but beyond the foot angles "
+                f"every stance reaches between its first and last samples ({lo:.0f}° to "
+                f"{hi:.0f}°) only those samples place the ends; the part the stances fix, "
+                f"{fixed * 1e3:.0f} mm, is within the human range",)
 
 
 def pivot_spans_rad(profile: FootProfile, gamma_rad: FloatArray

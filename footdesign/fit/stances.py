@@ -88,10 +88,10 @@ def fit_foot_stances(stances: Sequence[Any], params: FitParams | None = None, *,
     evidence = FitEvidence(gamma_rad=fit.gamma_rad, rmse_m=fit.report.rmse_m,
                            free_noise_m=fit.report.free_noise_m or math.nan, side_gap_z=gap,
                            heel_sd_m=_or_nan(uncertainty.heel_sd_m),
-                           toe_sd_m=_or_nan(uncertainty.toe_sd_m))
+                           toe_sd_m=_or_nan(uncertainty.toe_sd_m), stance=fit.stance)
     verdict = assess(fit.profile, evidence, plausibility)
     for line in verdict.warnings:
-        if " end uncertain: " in line:  # said now: a plausible foot's summary shows no warnings
+        if " uncertain: " in line:  # said now: a plausible foot's summary shows no warnings
             warnings.warn(f"foot fit: {line}", FitWarning, stacklevel=2)
     return replace(fit, plausibility=verdict)
 

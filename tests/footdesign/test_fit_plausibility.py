@@ -19,7 +19,9 @@ from footdesign.fit.synthetic import rocker_foot, stance_set
 from footdesign.plausibility import (
     FitEvidence,
     assess,
+    fixed_length_m,
     free_path_noise_m,
+    inner_range_rad,
     rollover_radius_m,
 )
 
@@ -130,3 +132,44 @@ def test_an_end_the_data_cannot_place_is_stated_but_not_implausible():
                                      free_noise_m=1e-3)).warnings == ()
     with pytest.raises(ValueError, match="end_sd_max_m"):
         PlausibilityParams(end_sd_max_m=0.0)
+
+
+def stances_of(*angles_deg):
+    """Foot angles (rad) and stance labels of stances given as lists of angles (deg)."""
+    g = np.radians(np.concatenate([np.asarray(a, dtype=float) for a in angles_deg]))
+    return g, np.concatenate([np.full(len(a), k) for k, a in enumerate(angles_deg)])
+
+
+def test_the_inner_range_leaves_out_each_stances_first_and_last_angle():
+    g, st = stances_of([-20, -12, 0, 25, 30], [18, -15, -9, 5, 28], [-3, 10])
+    # second lowest angles -12, -9 (and -3 of the two-sample stance); second highest 25, 18
+    lo, hi = np.degrees(inner_range_rad(g, st))
+    assert (lo, hi) == pytest.approx((-3.0, 10.0))
+    g, st = stances_of([-20, -12, 0, 25, 30], [18, -15, -9, 5, 28])
+    assert np.degrees(inner_range_rad(g, st)) == pytest.approx((-9.0, 18.0))
+    # a circle of radius r centred at the ankle touches at x = r sin γ
+    assert fixed_length_m(FootProfile.circle(0.1), g, st) == pytest.approx(
+        0.1 * (math.sin(math.radians(18.0)) + math.sin(math.radians(9.0))), rel=1e-3)
+
+
+def test_a_length_only_the_end_samples_place_is_stated_not_implausible():
+    # Issue 9: "a foot whose length the data cannot fix must say so without calling a
+    # plausible walker implausible". The truth is 239 mm long, its contact points over
+    # −10°..20° 216 mm apart; for L = 0.74 m the human range ends at 0.306 L = 226 mm.
+    leg = PlausibilityParams(reference_leg_length_m=0.74)
+    inner = np.linspace(-10.0, 20.0, 8)
+    g, st = stances_of(*[[-20.0, *inner, 30.0]] * 3)
+    verdict = assess(TRUTH, FitEvidence(gamma_rad=g, rmse_m=1e-3, free_noise_m=1e-3,
+                                        stance=st), leg)
+    assert verdict.plausible
+    assert verdict.warnings[0].startswith("foot length uncertain: 239 mm")
+    assert "the part the stances fix, 216 mm" in verdict.warnings[0]
+    # the same foot, stances that reach its ends with their inner samples: implausible
+    g, st = stances_of(*[np.linspace(-20.0, 30.0, 50)] * 3)
+    dense = assess(TRUTH, FitEvidence(gamma_rad=g, rmse_m=1e-3, free_noise_m=1e-3,
+                                      stance=st), leg)
+    assert not dense.plausible
+    assert dense.warnings[0].startswith("foot length fixed by the stances 228 mm is above")
+    # without stance labels the whole length is judged, as before
+    assert not assess(TRUTH, FitEvidence(gamma_rad=g, rmse_m=1e-3, free_noise_m=1e-3),
+                      leg).plausible
