@@ -20,6 +20,7 @@ from dynamics.analysis.floquet import FloquetMultipliers, floquet_multipliers
 from dynamics.analysis.newton import FixedPointResult, solve_fixed_point
 from dynamics.analysis.search_settings import SearchLog, SearchSettings
 from dynamics.analysis.section import Section
+from dynamics.analysis.tangent import tangent_jacobian
 from dynamics.model.state import PSI
 from dynamics.simulation.step import StepResult
 
@@ -143,7 +144,9 @@ def multipliers_at(section: Section, res: FixedPointResult, settings: SearchSett
     if settings.every_step_dg and res.jacobian is not None:
         return floquet_multipliers(res.jacobian, n_structural=section.n_structural)
     if settings.exact_floquet:
-        out = section.with_jacobian(res.x)
+        out = (tangent_jacobian(section, res.x, settings.newton().fd_step)
+               if settings.floquet_directions == "tangent" else None)
+        out = out or section.with_jacobian(res.x)
         return None if out is None else floquet_multipliers(
             out[1], n_structural=section.n_structural)
     return floquet_at(section, res.x, settings.floquet_step())

@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import NDArray
 
 from dynamics.analysis.newton import FloatArray
 
@@ -93,3 +94,32 @@ def floquet_multipliers(jacobian: FloatArray, *, n_structural: int = 0) -> Floqu
     eig = eig[np.argsort(-np.abs(eig), kind="stable")]
     k = jac.shape[0] - n_structural
     return FloquetMultipliers(nontrivial=eig[:k], structural=eig[k:], matrix=jac.copy())
+
+
+def subspace_multipliers(dg_v: FloatArray, basis: FloatArray) -> NDArray[np.complex128]:
+    """Eigenvalues of DG restricted to an invariant subspace, from DG V alone.
+
+    When DG maps into span V (the gait map's image lies on the section's constraint manifold,
+    whose tangent space at the fixed point V spans: :mod:`dynamics.analysis.section`), DG V =
+    V A with A = V⁺ (DG V) (k, k), and the nonzero eigenvalues of DG are those of A: k
+    propagated directions instead of n (``gait_map(..., directions=V)``).
+
+    Parameters
+    ----------
+    dg_v : ndarray, shape (n, k)
+        DG V on the free coordinates.
+    basis : ndarray, shape (n, k)
+        V, full column rank.
+
+    Returns
+    -------
+    ndarray, shape (k,), complex
+        Sorted by decreasing modulus.
+    """
+    dgv, v = np.asarray(dg_v, dtype=float), np.asarray(basis, dtype=float)
+    if dgv.ndim != 2 or dgv.shape != v.shape or v.shape[1] > v.shape[0]:
+        raise ValueError(f"dg_v and basis must both be (n, k), k <= n; got {dgv.shape}, "
+                         f"{v.shape}")
+    a = np.linalg.lstsq(v, dgv, rcond=None)[0]
+    eig = np.linalg.eigvals(a)
+    return np.asarray(eig[np.argsort(-np.abs(eig), kind="stable")], dtype=np.complex128)

@@ -17,6 +17,7 @@ from footdesign import FootProfile
 JACOBIANS = ("fd", "exact", "exact-broyden")
 """The ways to compute DG (:attr:`SearchSettings.jacobian`)."""
 FLOQUETS = ("exact", "richardson")
+DIRECTIONS = ("all", "tangent")
 """The ways to compute the DG of the multipliers with ``jacobian = "fd"``."""
 CONTINUATION_TOL = 1e-5
 """Scaled residual to which intermediate continuation points are corrected."""
@@ -82,6 +83,12 @@ class SearchSettings:
         With ``jacobian = "fd"``: the multipliers' DG from one step with the variational
         equations (default: one map call, within 1e-7 of the Richardson one) or from
         Richardson-extrapolated central differences (4n map calls).
+    floquet_directions : {"all", "tangent"}
+        The exact multipliers' DG after a Newton without DG at every step: all n directions
+        propagated (one map call), or only the n − n_structural of the section manifold's
+        tangent space — the multipliers exactly, the columns off it by forward differences —
+        (:func:`dynamics.analysis.tangent.tangent_jacobian`: 1 + n_structural map calls, about
+        0.8 of the CPU; the slope map's rows).
     """
 
     rtol: float = 1e-9
@@ -101,12 +108,16 @@ class SearchSettings:
     search_further: bool = False
     jacobian: str = "fd"
     floquet: str = "exact"
+    floquet_directions: str = "all"
 
     def __post_init__(self) -> None:
         if self.jacobian not in JACOBIANS:
             raise DynamicsError(f"jacobian = {self.jacobian!r}: must be one of {JACOBIANS}")
         if self.floquet not in FLOQUETS:
             raise DynamicsError(f"floquet = {self.floquet!r}: must be one of {FLOQUETS}")
+        if self.floquet_directions not in DIRECTIONS:
+            raise DynamicsError(f"floquet_directions = {self.floquet_directions!r}: must be one "
+                                f"of {DIRECTIONS}")
         if self.ranked_walks < 1:
             raise DynamicsError(f"ranked_walks = {self.ranked_walks}: must be >= 1")
         if self.start_failures is not None and self.start_failures < 1:

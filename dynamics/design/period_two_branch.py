@@ -35,6 +35,7 @@ from dynamics.analysis.period_two import (
 )
 from dynamics.analysis.search_settings import SearchSettings
 from dynamics.analysis.section import Section
+from dynamics.analysis.tangent import orbit_bases, orbit_jacobian, tangent_rtol
 from dynamics.design.branch_predictor import BranchPoint, predict_jacobian, predict_state
 from dynamics.design.walk_point import GaitPoint, friction_ratio, period_two_gait_point
 from dynamics.model.models import Walker
@@ -192,11 +193,15 @@ def _checked(section: Section, search: SearchSettings, z1: FloatArray, z2: Float
         multipliers = period_two_multipliers(section, z1, z2, search.floquet_step())
         steps = [step for _, step in checks]
     else:
-        steps = section.steps_in_threads([section.lift(z) for z in (z1, z2)], record=True,
-                                         jacobian=True)
+        tangent = search.floquet_directions == "tangent"
+        bases = orbit_bases(section, [z1, z2]) if tangent else None
+        steps = section.steps_in_threads(
+            [section.lift(z) for z in (z1, z2)], record=True, jacobian=True,
+            directions=None if bases is None else [b[0] for b in bases],
+            sensitivity_rtol=tangent_rtol(section) if tangent else None)
         if any(step_verdict(section, step, search) for step in steps):
             return None
-        multipliers = _exact_multipliers(section, steps)
+        multipliers = _exact_multipliers(section, z1, steps, bases, search.newton().fd_step)
     if multipliers is None:
         return None
     return PeriodTwo(True, "", np.stack([section.lift(z1), section.lift(z2)]),
@@ -206,9 +211,19 @@ def _checked(section: Section, search: SearchSettings, z1: FloatArray, z2: Float
                      steps=tuple(steps))
 
 
-def _exact_multipliers(section: Section, steps: list[StepResult]) -> FloquetMultipliers | None:
-    """Eigenvalues of DG(z₂) DG(z₁) from the two steps' own DGs (None when one is not finite)."""
+def _exact_multipliers(section: Section, z1: FloatArray, steps: list[StepResult],
+                       bases: list[tuple[FloatArray, FloatArray]] | None, fd_step: float
+                       ) -> FloquetMultipliers | None:
+    """Eigenvalues of DG(z₂) DG(z₁) from the two steps' own DGs (None when one is not finite).
+
+    ``bases``: the steps propagated these tangent directions only; D(G∘G) from them and
+    forward differences at ``fd_step`` off the manifold at z₁
+    (:func:`dynamics.analysis.tangent.orbit_jacobian`).
+    """
     pair = [section.free_jacobian(s) for s in steps]
     if pair[0] is None or pair[1] is None:
         return None
-    return floquet_multipliers(pair[1][1] @ pair[0][1], n_structural=section.n_structural)
+    matrix = (pair[1][1] @ pair[0][1] if bases is None
+              else orbit_jacobian(section, z1, pair, bases, fd_step))
+    return None if matrix is None else floquet_multipliers(
+        matrix, n_structural=section.n_structural)

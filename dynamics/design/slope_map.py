@@ -20,6 +20,7 @@ from the correction is a jump to another branch and counts as a failure.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ThreadPoolExecutor
@@ -177,7 +178,8 @@ def slope_map(
     tangent, spent = slope_tangent(Section(walker, foot, srch.rtol), cycle.state,
                                    cycle.multipliers.matrix)
     origin = BranchPoint(study, cycle.state, cycle.multipliers.matrix, tangent)
-    jobs = [BranchJob(walker, foot, cycle, origin, d, opts, srch, trail, deferred)
+    rows_search = dataclasses.replace(srch, floquet_directions=opts.floquet_directions)
+    jobs = [BranchJob(walker, foot, cycle, origin, d, opts, rows_search, trail, deferred)
             for d in (down, up)]
     parts = [r for r in map_fn(follow_branch, jobs) if isinstance(r, BranchResult)]
     if source is not None and opts.period_two and (record := source()[0]):

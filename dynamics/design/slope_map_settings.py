@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dynamics.analysis.newton import FloatArray
+from dynamics.analysis.search_settings import DIRECTIONS
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -28,6 +29,10 @@ class SlopeMapSettings:
         Look for the period-2 gait where the period-1 gait is flip-unstable.
     friction_coefficient, friction_normal_fraction : float
         μ and the loaded-stance threshold of the friction ratio (`dynamics.friction_report`).
+    floquet_directions : {"tangent", "all"}
+        The continued period-1 rows' multipliers' DG (``SearchSettings.floquet_directions``):
+        the tangent directions of the section's manifold propagated, forward differences off
+        it (:func:`dynamics.analysis.tangent.tangent_jacobian`), or all directions.
     """
 
     slope_range_deg: tuple[float, float] = (-6.0, -0.25)
@@ -37,6 +42,7 @@ class SlopeMapSettings:
     period_two: bool = True
     friction_coefficient: float = 0.5
     friction_normal_fraction: float = 0.05
+    floquet_directions: str = "tangent"
 
     def __post_init__(self) -> None:
         lo, hi = sorted(self.slope_range_deg)
@@ -44,6 +50,8 @@ class SlopeMapSettings:
             raise ValueError("slope_range_deg must be two different finite slopes within ±90°")
         if self.points < 2 or self.max_halvings < 0 or self.max_jump <= 0:
             raise ValueError("need points >= 2, max_halvings >= 0, max_jump > 0")
+        if self.floquet_directions not in DIRECTIONS:
+            raise ValueError(f"floquet_directions must be one of {DIRECTIONS}")
 
     def grid_deg(self, study_deg: float) -> FloatArray:
         """Return the grid slopes, increasing, with the study slope added when inside the range."""

@@ -293,7 +293,7 @@ def _at_event(phase: int, env: Env, seg: Segment, bufs: tuple[FloatArray, FloatA
 
 @njit(cache=True, error_model="numpy", nogil=True)
 def integrate(phase: int, env: Env, y_start: FloatArray,
-              ctrl: tuple[float, float, float, float, float],
+              ctrl: tuple[float, float, float, float, float, float],
               io: tuple[FloatArray, FloatArray]
               ) -> tuple[int, int, float, FloatArray, FloatArray, int, int, FloatArray]:
     """Integrate a phase from t0 until an event, the time-out or a failure.
@@ -303,7 +303,7 @@ def integrate(phase: int, env: Env, y_start: FloatArray,
     phase, env, y_start : int, tuple, (9,) ndarray
         SSP or DSP; body vector, foot table, ctl = [x₁, x₂, fall height]; the state at t0.
     ctrl : tuple of float
-        (t0 (s), time-out t_max (s), rtol, atol, first step (s)).
+        (t0 (s), time-out t_max (s), rtol, atol, first step (s), the sensitivities' rtol).
     io : tuple of ndarray
         ``rec`` (cap, 14): a buffer for accepted steps' (t, y, λ), cap 0 recording nothing;
         ``sens`` (11, m): sensitivities ∂Y/∂z of the extended state at t0, m = 0 for none
@@ -315,7 +315,7 @@ def integrate(phase: int, env: Env, y_start: FloatArray,
         Status code (ST_*), event index (−1 if none), end time (s), (9,) state, (4,) forces (N),
         rows written to ``rec``, rhs evaluations, (11, m) sensitivities at t (no saltation).
     """
-    (t, t_max, rtol, atol, h), (rec, sens) = ctrl, io
+    (t, t_max, rtol, atol, h, rtol_s), (rec, sens) = ctrl, io
     y, g0, g1 = y_start.copy(), np.empty(N_EVENTS), np.empty(N_EVENTS)
     k, stages = np.empty((7, NY)), np.empty((7, NY))
     ev0, lam = _start(phase, env, y, k, g0)
@@ -331,7 +331,7 @@ def integrate(phase: int, env: Env, y_start: FloatArray,
         en, s_new, k_last = _error_norm(y, ynew, err, (rtol, atol)), carry[0], carry[1]
         if en <= 1.0:
             s_new, en_s, k_last, carry, nfs = _sens_trial(phase, env, (stages, k, taken),
-                                                          carry, rtol)
+                                                          carry, rtol_s)
             en, nf = max(en, en_s), nf + nfs
         nfev += nf
         if not en <= 1.0:  # also catches NaN
@@ -343,7 +343,7 @@ def integrate(phase: int, env: Env, y_start: FloatArray,
         if _any_crossing(g0, g1):
             seg = (y, ynew, k[0].copy(), k[6].copy(), taken)  # copies: _polish reuses k
             ev, dt, yev, lam, s_ev, nf = _at_event(phase, env, seg, (k, stages),
-                                                   (g0, g1, carry, rtol))
+                                                   (g0, g1, carry, rtol_s))
             if ev >= 0:
                 nrec = _record(rec, nrec, t + dt, yev, lam)
                 return ST_EVENT, ev, t + dt, yev, lam, nrec, nfev + nf, s_ev

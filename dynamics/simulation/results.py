@@ -152,7 +152,8 @@ class StepResult:
     jacobian : (12, m) ndarray or None
         Only with ``jacobian=True`` and ok: ∂next_state/∂state[free] over the m free
         coordinates (``free_indices``): variational equations and event corrections
-        (:mod:`dynamics.simulation.monodromy`). NaN where an event grazes.
+        (:mod:`dynamics.simulation.monodromy`). NaN where an event grazes. With
+        ``gait_map(..., directions=V)`` it is that Jacobian times V, (12, k).
     """
 
     ok: bool

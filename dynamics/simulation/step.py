@@ -67,6 +67,7 @@ class _Setup:
     record: bool
     foot_id: int
     rigid: bool
+    sensitivity_rtol: float
 
 
 @dataclass
@@ -84,6 +85,15 @@ class _Acc:
     jacobian: FloatArray | None = None
 
 
+def _directions(directions: ArrayLike, m: int) -> FloatArray:
+    """Return the (m, k) direction matrix of ``gait_map``, checked (ValueError: a bad shape)."""
+    v = np.asarray(directions, dtype=float)
+    if v.ndim != 2 or v.shape[0] != m or v.shape[1] == 0 or not np.all(np.isfinite(v)):
+        raise ValueError(f"gait_map: directions must be a finite ({m}, k) array, k >= 1; "
+                         f"got shape {v.shape}")
+    return v
+
+
 def _setup(walker: Walker, foot: Any, rtol: float, atol: float | None,
            options: dict[str, Any]) -> _Setup:
     """Pack the walker and foot and fill the defaults of the tolerances and limits."""
@@ -94,7 +104,8 @@ def _setup(walker: Walker, foot: Any, rtol: float, atol: float | None,
     fall = options.get("fall_height_m") or 0.5 * length
     tol = (rtol, rtol if atol is None else atol)
     return _Setup(par, fh, fc, tol, float(t_max), float(fall), bool(options.get("record")),
-                  int(options.get("stance_foot", 0)), isinstance(walker, RigidWalker))
+                  int(options.get("stance_foot", 0)), isinstance(walker, RigidWalker),
+                  float(options.get("sensitivity_rtol") or rtol))
 
 
 def _y_from_state(x: FloatArray, rigid: bool, length: float) -> FloatArray:
@@ -119,7 +130,8 @@ def _run(s: _Setup, phase: int, ctl: FloatArray, start: tuple[FloatArray, float]
     h0 = 1e-3 * math.sqrt(s.par[10] / abs(s.par[8]))
     sens = acc.sens if acc.sens is not None else np.empty((NE, 0))
     st, ev, t, yend, lam, nrec, nfev, sens = itg.integrate(
-        phase, (s.par, s.fh, s.fc, ctl), y, (t0, t0 + s.t_max_s, s.tol[0], s.tol[1], h0),
+        phase, (s.par, s.fh, s.fc, ctl), y,
+        (t0, t0 + s.t_max_s, s.tol[0], s.tol[1], h0, s.sensitivity_rtol),
         (rec, sens))
     acc.nfev += int(nfev)
     if acc.sens is not None:
@@ -146,7 +158,8 @@ def _fail(s: _Setup, reason: str, acc: _Acc) -> StepResult:
 def gait_map(walker: Walker, foot: Any, state: ArrayLike, *, rtol: float = 1e-8,
              atol: float | None = None, record: bool = False, stance_foot: int = 0,
              max_step_time_s: float | None = None, fall_height_m: float | None = None,
-             jacobian: bool = False) -> StepResult:
+             jacobian: bool = False, directions: ArrayLike | None = None,
+             sensitivity_rtol: float | None = None) -> StepResult:
     """One step of the gait map G (Eqs. 21–23), failures as results.
 
     Parameters
@@ -173,6 +186,14 @@ def gait_map(walker: Walker, foot: Any, state: ArrayLike, *, rtol: float = 1e-8,
         sensitivities' error (a few more, smaller steps than the plain step takes: the state
         agrees with the plain step's to the integrator's tolerance, not bit for bit); about
         20 times the cost of the plain step for m = 8.
+    directions : (m, k) array_like, optional
+        With ``jacobian``: propagate only the k directions V in the free coordinates, so that
+        ``StepResult.jacobian`` is ∂next_state/∂state[free] · V (12, k) at about (k + 1) / (m + 1)
+        of the variational cost (the multipliers on an invariant subspace: module
+        :mod:`dynamics.simulation.monodromy`). The step control then bounds the error of these
+        k columns only.
+    sensitivity_rtol : float, optional
+        With ``jacobian``: the rtol of the sensitivities' error control (default ``rtol``).
 
     Returns
     -------
@@ -180,7 +201,8 @@ def gait_map(walker: Walker, foot: Any, state: ArrayLike, *, rtol: float = 1e-8,
     """
     x = as_state(state)
     options = {"record": record, "stance_foot": stance_foot,
-               "max_step_time_s": max_step_time_s, "fall_height_m": fall_height_m}
+               "max_step_time_s": max_step_time_s, "fall_height_m": fall_height_m,
+               "sensitivity_rtol": sensitivity_rtol}
     s = _setup(walker, foot, rtol, atol, options)
     y0 = _y_from_state(x, s.rigid, walker.leg_length_m)
     xi0 = float(support4(s.fh, s.fc, float(y0[0]))[3])
@@ -188,6 +210,8 @@ def gait_map(walker: Walker, foot: Any, state: ArrayLike, *, rtol: float = 1e-8,
     acc = _Acc()
     if jacobian:
         acc.sens = start_sensitivity(s.fh, s.fc, float(y0[0]), free_indices(walker))
+        if directions is not None:
+            acc.sens = acc.sens @ _directions(directions, acc.sens.shape[1])
     start = _full(s, SSP, ctl, y0)
     acc.residual_m = _constraint_max(s, start, ctl, 1)
     st, ev, t_hs, y, _ = _run(s, SSP, ctl, (y0, 0.0), acc)

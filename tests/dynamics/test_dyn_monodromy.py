@@ -19,9 +19,12 @@ from dynamics import (
     SearchSettings,
     Section,
     find_limit_cycle,
+    floquet_multipliers,
     gait_map,
 )
 from dynamics.analysis.finite_differences import richardson_jacobian
+from dynamics.analysis.floquet import subspace_multipliers
+from dynamics.analysis.tangent import image_constraints, tangent_basis, tangent_jacobian
 from dynamics.model.constraints import foot_arrays
 from dynamics.simulation.kinks import first_kink
 from footdesign import FootProfile, SupportTable
@@ -123,3 +126,54 @@ def test_kinks_are_the_nodes_where_the_curvature_slope_jumps():
     assert np.isnan(first_kink(fh, fc, -0.3, -0.1))
     circle = foot_arrays(FootProfile.circle(radius_m=0.1))[1]
     assert not np.any(circle[5])  # a circle's ρ is constant: nothing to land on
+
+
+def test_images_of_the_map_lie_on_the_section_manifold(cycle):
+    """c(G(z)) = 0 (the toe-off or heel-strike conditions) at points where c(z) is not."""
+    name, walker, foot, lc = cycle
+    assert lc.found, lc.reason
+    section = Section(walker, foot)
+    z = section.restrict(lc.state)
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        moved = z + 0.02 * rng.standard_normal(z.size) * section.scale
+        image = section(moved)
+        assert image is not None
+        before, after = image_constraints(section, moved), image_constraints(section, image)
+        # c at the event is the integrator's event residual: rounding after the polish
+        assert np.max(np.abs(after)) < 1e-8, name
+        assert np.max(np.abs(before)) > 1e3 * np.max(np.abs(after)), name
+
+
+def test_tangent_directions_give_the_multipliers(cycle):
+    """k = n − n_structural propagated directions: DG V and the nontrivial multipliers.
+
+    V spans the tangent space of the section's manifold at the fixed point (analytic
+    constraints). DG V and the full DG are integrated at rtol 1e-9 with their own step
+    sequences; the tolerances are those of the exact DG against finite differences above
+    (1e-6 of max |DG|) and, for the eigenvalues of this non-normal DG (|λ| from 7 to 1e-3 on the
+    fitted foot, where the full DG's own multipliers move by 2e-7 of max |λ| from rtol 1e-9 to
+    1e-11), 1e-6 of max |λ|.
+    """
+    name, walker, foot, lc = cycle
+    section = Section(walker, foot)
+    z = section.restrict(lc.state)
+    full = section.with_jacobian(z)
+    basis = tangent_basis(section, z)
+    part = section.with_jacobian(z, directions=basis)
+    assert full is not None and part is not None
+    assert basis.shape == (z.size, z.size - section.n_structural)
+    # scaled: diag(scale)⁻¹ DG V, V orthonormal in the scaled coordinates
+    diff = (part[1] - full[1] @ basis) / section.scale[:, None]
+    assert np.max(np.abs(diff)) <= 1e-6 * np.max(np.abs(_scaled(full[1], section.scale))), name
+    ref = floquet_multipliers(full[1], n_structural=section.n_structural).nontrivial
+    lam = subspace_multipliers(part[1], basis)
+    assert np.max(np.abs(lam - ref)) <= 1e-6 * np.max(np.abs(ref)), name
+    est = tangent_jacobian(section, z, 1e-4)
+    assert est is not None
+    mult = floquet_multipliers(est[1], n_structural=section.n_structural)
+    # the projection on T at z drops DG V's part off it (z is a fixed point to Newton's 1e-7)
+    assert np.max(np.abs(mult.nontrivial - ref)) <= 1e-6 * np.max(np.abs(ref)), name
+    assert np.max(np.abs(mult.structural)) < 1e-9 * np.max(np.abs(lam))  # DG maps into T
+    with pytest.raises(ValueError, match="directions"):
+        gait_map(walker, foot, section.lift(z), jacobian=True, directions=basis[:-1])
