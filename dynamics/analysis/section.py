@@ -176,6 +176,14 @@ class Section:
             return None
         return self.restrict(res.next_state), np.asarray(jac, dtype=float)
 
+    def images(self, zs: list[FloatArray]) -> list[FloatArray | None]:
+        """G at each of ``zs`` (free coordinates), the plain steps side by side; None: failed."""
+        steps = self.steps_in_threads([self.lift(z) for z in zs])
+        for res in steps:
+            if not res.ok:
+                self.failures[res.reason or "unknown"] += 1
+        return [self.restrict(res.next_state) if res.ok else None for res in steps]
+
     def __call__(self, z: FloatArray) -> FloatArray | None:
         """G on the free coordinates; ``None`` (and a count in ``failures``) when the step fails."""
         res = self.step(self.lift(z))

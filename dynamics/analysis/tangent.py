@@ -135,20 +135,19 @@ def completed_jacobian(section: Section, z: FloatArray, out: tuple[FloatArray, F
     """DG(z) (n, n) from G(z) and DG V (``out``) and forward differences along N.
 
     DG N = (G(z + h N) − G(z)) / h at the relative ``step`` h (√rtol: error ~√rtol of the
-    column), n_structural plain steps. Both parts are projected on the tangent space at G(z),
-    where every image of G near z lies, so at a fixed point the result has exactly
-    n_structural zero eigenvalues and its others are those of V⁺ DG V
+    column), n_structural plain steps side by side (`Section.images`). Both parts are
+    projected on the tangent space at G(z), where every image of G near z lies, so at a fixed
+    point the result has exactly n_structural zero eigenvalues and its others are those of
+    V⁺ DG V
     (:func:`dynamics.analysis.floquet.subspace_multipliers`). In the scaled coordinates
     ([V N] orthonormal, W the orthonormal tangent basis at G(z)):
     DG = W Wᵀ [DG V, DG N] [V N]ᵀ. None when a difference step fails.
     """
     tangent, normal = bases
-    cols = [out[1]]
-    for n_dir in normal.T:
-        moved = section(z + step * n_dir)
-        if moved is None:
-            return None
-        cols.append(((moved - out[0]) / step)[:, None])
+    moved = section.images([z + step * n_dir for n_dir in normal.T])  # side by side
+    if any(m is None for m in moved):
+        return None
+    cols = [out[1], *(((m - out[0]) / step)[:, None] for m in moved if m is not None)]
     scale = section.scale
     basis = np.hstack([tangent, normal]) / scale[:, None]  # orthonormal
     image = tangent_basis(section, out[0]) / scale[:, None]  # T at G(z), where DG maps

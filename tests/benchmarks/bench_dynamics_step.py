@@ -52,3 +52,30 @@ def test_bench_compass_gait_100_steps(benchmark):
     sim = benchmark(simulate, walker, point, perturbed, 100)
     assert sim.completed == 100
     np.testing.assert_allclose(sim.states[-1][idx], z, atol=1e-8)  # stable: it converges
+
+
+@pytest.fixture(scope="module")
+def fitted_cycle():
+    from pathlib import Path
+
+    from dynamics import Section, find_limit_cycle
+    foot = FootProfile.from_csv(Path(__file__).parents[1] / "dynamics" / "data"
+                                / "foot_example_human.csv")
+    lc = find_limit_cycle(BIPED, foot)
+    assert lc.found
+    section = Section(BIPED, foot)
+    return section, section.restrict(lc.state)
+
+
+@pytest.mark.parametrize("route", ["all directions", "tangent directions", "tangent + normals"])
+def test_bench_dg_step(benchmark, fitted_cycle, route):
+    """One DG step at the bundled example's fixed point (issue 11): 8 directions, 4, 4 + 4 FD."""
+    from dynamics.analysis.tangent import tangent_basis, tangent_jacobian
+    section, z = fitted_cycle
+    basis = tangent_basis(section, z)
+    calls = {"all directions": lambda: section.with_jacobian(z),
+             "tangent directions": lambda: section.with_jacobian(z, directions=basis,
+                                                                 sensitivity_rtol=3e-10),
+             "tangent + normals": lambda: tangent_jacobian(section, z, 3e-5)}
+    out = benchmark(calls[route])
+    assert out is not None
