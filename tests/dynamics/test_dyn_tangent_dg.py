@@ -69,3 +69,35 @@ def test_period_two_multipliers_from_tangent_steps(searches):
     ref = full.multipliers.nontrivial ** 2
     ref = ref[np.argsort(-np.abs(ref), kind="stable")]
     assert np.max(np.abs(out.nontrivial - ref)) <= 2e-6 * np.max(np.abs(ref))
+
+
+def test_slope_map_rows_from_the_tangent_dg_match_the_full_dg(searches):
+    """Rows, events and stable ranges of the slope map do not depend on the rows' DG route.
+
+    Multipliers: each route's error against an rtol-1e-11 DG is ≤ 8.4e-7 of max |λ| on this
+    foot (measured at its rows), so the two agree within 2e-6 of each row's max |λ|; fixed
+    points within 1e-6 scaled (Newton stops at 1e-7, the two routes give it different
+    Jacobians; measured 4.6e-9).
+    """
+    from dynamics.design import SlopeMapSettings, serial_map, slope_map
+
+    full, _ = searches
+    maps = {d: slope_map(BIPED, FOOT, full, map_fn=serial_map,
+                         settings=SlopeMapSettings(slope_range_deg=(-4.0, -1.5), points=11,
+                                                   floquet_directions=d))
+            for d in ("all", "tangent")}
+    ref, out = maps["all"], maps["tangent"]
+    assert ref.events == out.events
+    assert ref.stable_ranges_deg() == out.stable_ranges_deg()
+    assert [(p.slope_deg, p.branch, p.found, p.stable) for p in ref.points] == \
+        [(p.slope_deg, p.branch, p.found, p.stable) for p in out.points]
+    assert sum(p.found and p.branch == "period-2" for p in ref.points) >= 2
+    section = Section(BIPED, FOOT)
+    for a, b in zip(ref.points, out.points, strict=True):
+        if not a.found:
+            continue
+        for name in ("max_abs_multiplier", "min_real_multiplier"):
+            assert abs(getattr(a, name) - getattr(b, name)) <= 2e-6 * a.max_abs_multiplier
+        gap = np.abs(section.restrict(a.state) - section.restrict(b.state)) / section.scale
+        assert np.max(gap) <= 1e-6
+    assert out.jacobian_calls == ref.jacobian_calls
