@@ -17,8 +17,9 @@ from footdesign import FootProfile
 JACOBIANS = ("fd", "exact", "exact-broyden")
 """The ways to compute DG (:attr:`SearchSettings.jacobian`)."""
 FLOQUETS = ("exact", "richardson")
-DIRECTIONS = ("all", "tangent")
 """The ways to compute the DG of the multipliers with ``jacobian = "fd"``."""
+DIRECTIONS = ("all", "tangent")
+"""The directions the exact multipliers' DG propagates (`SearchSettings.floquet_directions`)."""
 CONTINUATION_TOL = 1e-5
 """Scaled residual to which intermediate continuation points are corrected."""
 
