@@ -182,10 +182,8 @@ def gait_map(walker: Walker, foot: Any, state: ArrayLike, *, rtol: float = 1e-8,
     jacobian : bool
         Also return ``StepResult.jacobian`` = ∂next_state/∂state[free] (12, m): variational
         equations along the phases, saltation at heel strike and toe-off
-        (:mod:`dynamics.simulation.monodromy`); the step control then also bounds the
-        sensitivities' error (a few more, smaller steps than the plain step takes: the state
-        agrees with the plain step's to the integrator's tolerance, not bit for bit); about
-        20 times the cost of the plain step for m = 8.
+        (:mod:`dynamics.simulation.monodromy`); the step control also bounds their error (the
+        state agrees with the plain step's to the tolerance, not bit for bit); ≈ 14× its cost.
     directions : (m, k) array_like, optional
         With ``jacobian``: propagate only the k directions V in the free coordinates, so that
         ``StepResult.jacobian`` is ∂next_state/∂state[free] · V (12, k) at about (k + 1) / (m + 1)
