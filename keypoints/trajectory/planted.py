@@ -65,7 +65,7 @@ def forward_fit(x: np.ndarray) -> np.ndarray:
     return fit
 
 
-def _lowest_height(points_m: Mapping[str, np.ndarray], n: int) -> np.ndarray:
+def lowest_height_m(points_m: Mapping[str, np.ndarray], n: int) -> np.ndarray:
     """Return the lowest contact keypoint's height (n,) per sample, NaN where none is seen.
 
     Without a heel point the ankle counts too, lowered by its height on the flat foot
@@ -141,7 +141,7 @@ def unplanted(points_m: Mapping[str, np.ndarray], sigmas: float, floor_m: float)
         Noise SDs, and the smallest height (m), beyond which a sample is off.
     """
     ankle = np.asarray(points_m["ankle"], dtype=float)
-    low = _lowest_height(points_m, len(ankle))
+    low = lowest_height_m(points_m, len(ankle))
     bad = _off_ground(low, sigmas, floor_m)
     seen = np.isfinite(ankle).all(axis=1) & ~bad
     if not bad.any() or seen.sum() < _MIN_SAMPLES:

@@ -17,6 +17,7 @@ import numpy as np
 from keypoints.errors import NoStanceError
 from keypoints.params import TrajectoryParams
 from keypoints.tracking.tracks import KeypointTracks
+from keypoints.trajectory.contact_ends import ContactEndParams, cut_ends, off_contact_ends
 from keypoints.trajectory.events import median3, zeni_check
 from keypoints.trajectory.footfalls import SIDES, Footfall
 from keypoints.trajectory.ground import GroundLine, depth_side
@@ -119,6 +120,7 @@ class _Prepared:
     floor_m: float = 0.0
     nonrigid_dropped: int = 0
     unplanted_dropped: int = 0
+    off_contact_cut: tuple[int, int] = (0, 0)
 
     @property
     def side(self) -> str:
@@ -128,7 +130,11 @@ class _Prepared:
 
 def _prepare(legs: dict[str, LegPoints], fall: Footfall, direction: int, *, ground: GroundLine,
              tracks: KeypointTracks, params: TrajectoryParams) -> _Prepared:
-    """Convert one footfall with its own scale and direction."""
+    """Convert one footfall with its own scale and direction.
+
+    Its foot samples off the planted foot or breaking its rigidity are dropped, and an end
+    sample taken with the foot in the air is cut (`contact_ends`: the events move inward).
+    """
     px, fall = _stance_points(legs, fall)
     scale = stance_px_per_m(segment_length_px(px["hip"], px["knee"], px["ankle"]), params)
     points = _to_metres(px, ground, depth_side(fall.leg, direction), scale, direction)
@@ -136,10 +142,29 @@ def _prepare(legs: dict[str, LegPoints], fall: Footfall, direction: int, *, grou
     points, unplanted = drop_unplanted(lowered(points, floor), params.unplanted_sigmas,
                                        params.unplanted_floor_m)
     points, dropped = drop_nonrigid(points, params.nonrigid_sigmas, params.nonrigid_floor_m)
+    cut = off_contact_ends(points, ContactEndParams())
+    points, confidence, fall = _cut(points, _confidence(legs, fall), fall, cut)
     t_s = tracks.t_s[fall.start:fall.stop].copy()
     return _Prepared(fall, direction, scale, points,
-                     StanceInput(t_s=t_s, points_m=points, confidence=_confidence(legs, fall)),
-                     floor_m=floor, nonrigid_dropped=dropped, unplanted_dropped=unplanted)
+                     StanceInput(t_s=t_s, points_m=points, confidence=confidence),
+                     floor_m=floor, nonrigid_dropped=dropped, unplanted_dropped=unplanted,
+                     off_contact_cut=cut)
+
+
+def _cut(points: dict[str, np.ndarray], confidence: dict[str, np.ndarray], fall: Footfall,
+         cut: tuple[int, int]
+         ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray], Footfall]:
+    """Cut ``cut`` = (first, last) end samples, shown off contact, off a stance's arrays.
+
+    The footfall's heel strike and toe-off move inward with them (`contact_ends`).
+    """
+    first, last = cut
+    if not (first or last):
+        return points, confidence, fall
+    fall = replace(fall, start=fall.start + first, stop=fall.stop - last,
+                   side=cut_ends(fall.side, first, last))
+    return ({k: cut_ends(v, first, last) for k, v in points.items()},
+            {k: cut_ends(v, first, last) for k, v in confidence.items()}, fall)
 
 
 def _seen(p: _Prepared) -> bool:
@@ -198,7 +223,8 @@ def _event_row(p: _Prepared, fused: FusedStance, index: int, zeni: dict[str, int
         **zeni, "px_per_m": p.px_per_m, "noise_sd_m": fused.noise_sd_m,
         "smoothing": fused.method, "footfall_floor_m": p.floor_m,
         "nonrigid_samples_dropped": p.nonrigid_dropped,
-        "unplanted_samples_dropped": p.unplanted_dropped}
+        "unplanted_samples_dropped": p.unplanted_dropped,
+        "off_contact_samples_cut": list(p.off_contact_cut)}
 
 
 def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], *,

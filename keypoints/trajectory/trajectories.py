@@ -140,7 +140,8 @@ class TrajectoryInfo:
         own scale), ``noise_sd_m``, ``smoothing``, ``footfall_floor_m`` (the footfall's own
         floor above the leg's ground line, 0 when consistent with it; `local_ground`) and
         ``nonrigid_samples_dropped`` (foot keypoint samples no rigid foot gives;
-        `rigid_consistency`).
+        `rigid_consistency`), ``off_contact_samples_cut`` ([first, last]: 0 or 1 sample cut at
+        the heel-strike and the toe-off end, taken with the foot in the air; `contact_ends`).
     excluded_stances : list of dict
         Footfalls left out: ``leg``, ``kind`` (``backward``, ``standing``, ``shuffle``,
         ``incomplete``; ``unseen``: walking forward, but its ankle or hip seen in too few

@@ -9,8 +9,9 @@ subject would give them) and compared with its truth. One row per case and seed:
   both events within 0.1 s) per leg;
 - ``hs``, ``to``: the largest |heel-strike| and |toe-off| error in frames over matched stances;
 - ``h mm``: stance ankle height RMS against the truth;
-- ``foot mm``: the fitted foot's length / ankle height (truth in the header line), ``ok``: the
-  plausibility verdict, then the exit code and the one-line error or the warnings' heads.
+- ``foot mm``: the fitted foot's length / ankle height (truth in the header line);
+- ``heel/toe end mm``: how far the fitted foot's heel and toe x pass the true ones (+: longer);
+- ``plausible``: the verdict, then the exit code and the one-line error or the warnings' heads.
 
 Issue 9's targets: every complete stance found and none invented, events within one frame,
 heights ≤ 2 mm at 1.5–2 px (≤ 4 mm at 3 px).
@@ -77,6 +78,9 @@ def run_case(root: Path, name: str, seed: int) -> dict[str, object]:
     if (run / "foot" / "fit.json").is_file():
         info = FootFit.load(run / "foot").fit_json()
         row["foot"] = (1e3 * info["foot_length_m"], 1e3 * info["ankle_height_m"])
+        true = sequence.truth.to_json(spec.fps)["foot"]
+        row["ends"] = (1e3 * (true["heel_xy_m"][0] - info["heel_xy_m"][0]),
+                       1e3 * (info["toe_xy_m"][0] - true["toe_xy_m"][0]))
         row["plausible"] = info["plausible"]
         row["warnings"] = [w.split(":")[0] for w in info["warnings"]]
     return row
@@ -99,6 +103,8 @@ def format_row(row: dict[str, object]) -> str:
     cells.append(f"{height:5.2f}" if isinstance(height, float) else "  -  ")
     foot = row.get("foot")
     cells.append(f"{foot[0]:.0f}/{foot[1]:.0f}" if isinstance(foot, tuple) else "-")
+    ends = row.get("ends")
+    cells.append(f"{ends[0]:+.0f}/{ends[1]:+.0f}" if isinstance(ends, tuple) else "-")
     cells.append(str(row.get("plausible", "-")))
     cells.append(f"exit {row['exit']}")
     cells.append(str(row.get("error", "; ".join(row.get("warnings", []) or []))))  # type: ignore[arg-type]
@@ -111,8 +117,8 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3])
     parser.add_argument("--cases", nargs="+", default=list(STRESS_CASES))
     args = parser.parse_args()
-    print("case           seed | L t/f/m | R t/f/m | hs/to fr | h mm | foot mm | plausible | "
-          "exit | error or warnings")
+    print("case           seed | L t/f/m | R t/f/m | hs/to fr | h mm | foot mm | heel/toe end mm "
+          "| plausible | exit | error or warnings")
     with tempfile.TemporaryDirectory(prefix="bench-stress-") as tmp:
         for name in args.cases:
             print(f"# {name}: true foot {truth_foot(name)} mm", flush=True)
