@@ -18,11 +18,12 @@ worse.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from keypoints.errors import ParameterError
+from keypoints.trajectory.footfalls import Footfall
 from keypoints.trajectory.planted import lowest_height_m, smooth_noise_sd
 
 _MIN_LEFT = 5  # samples a stance keeps at least: the smooth_noise_sd needs five
@@ -100,3 +101,19 @@ def _landing(end_m: float, inner_m: float, limit_m: float) -> int:
 def cut_ends(values: np.ndarray, first: int, last: int) -> np.ndarray:
     """Return ``values`` (m, ...) less ``first`` samples at the start and ``last`` at the end."""
     return values[first:len(values) - last]
+
+
+def cut_stance(points: dict[str, np.ndarray], confidence: dict[str, np.ndarray], fall: Footfall,
+         cut: tuple[int, int]
+         ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray], Footfall]:
+    """Cut ``cut`` = (first, last) end samples, shown off contact, off a stance's arrays.
+
+    The footfall's heel strike and toe-off move inward with them (`contact_ends`).
+    """
+    first, last = cut
+    if not (first or last):
+        return points, confidence, fall
+    fall = replace(fall, start=fall.start + first, stop=fall.stop - last,
+                   side=cut_ends(fall.side, first, last))
+    return ({k: cut_ends(v, first, last) for k, v in points.items()},
+            {k: cut_ends(v, first, last) for k, v in confidence.items()}, fall)

@@ -46,7 +46,7 @@ from keypoints.trajectory.heading import (
     walking_direction,
 )
 from keypoints.trajectory.legs import LegPoints, leg_points, mid_hip
-from keypoints.trajectory.planted import heelless_ankle_m
+from keypoints.trajectory.planted import heelless_ankle_contact
 from keypoints.trajectory.relabel import alternate_legs, swap_lower, swap_mask
 from keypoints.trajectory.scale import Scale, choose_scale, segment_length_px, target_length
 from keypoints.trajectory.stance_build import build_stances, excluded_rows
@@ -67,7 +67,7 @@ def _state(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale, rate_hz
     """Both labelled feet's contact points and ankle x in metres (3-sample median).
 
     Without a heel point (toes only) the ankle is a contact too, at its own floor
-    (`_heelless_ankle`): the toes come down ~0.2 s after the heel.
+    (`planted.heelless_ankle_contact`): the toes come down ~0.2 s after the heel.
     """
     contacts, ankles = [], []
     for leg in SIDES:
@@ -77,27 +77,11 @@ def _state(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale, rate_hz
     points = np.stack(contacts, axis=1)  # (n, 2, P, 2)
     ankle = np.stack(ankles, axis=1)  # (n, 2, 2)
     if legs["L"].has_feet and "Heel" not in legs["L"].contact_names:
-        points = np.concatenate([points, _heelless_ankle(points, ankle, contact_height_m)],
+        points = np.concatenate([points, heelless_ankle_contact(points, ankle, contact_height_m)],
                                 axis=2)
     half = median_half_width(rate_hz)
     return FootState(contact_xy_m=running_median(points, half),
                      ankle_x_m=running_median(ankle[..., 0], half), rate_hz=rate_hz)
-
-
-def _heelless_ankle(toes_m: np.ndarray, ankle_m: np.ndarray, contact_height_m: float
-                    ) -> np.ndarray:
-    """Return the ankle as a contact point (n, 2, 1, 2), lowered by its flat-foot height.
-
-    A heel strike lowers the heel, not the toes, onto the floor; without a heel point the
-    ankle shows it: it stops coming down there, at about the height it keeps while the foot
-    is flat (as the ankle-only layouts' ground line through still ankles assumes;
-    `keypoints.trajectory.planted.heelless_ankle_m`, both feet pooled).
-    """
-    toes = np.moveaxis(toes_m[..., 1], 2, 0).reshape(toes_m.shape[2], -1)  # (P, n·2)
-    lowered = heelless_ankle_m(ankle_m[..., 1].ravel(), toes, contact_height_m)
-    out = ankle_m.copy()
-    out[..., 1] = lowered.reshape(ankle_m.shape[:2])
-    return out[:, :, None, :]
 
 
 def _footfalls(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale, rate_hz: float,

@@ -199,3 +199,19 @@ def drop_unplanted(points_m: Mapping[str, np.ndarray], sigmas: float, floor_m: f
         if key in out:
             out[key] = np.where(bad[:, None], np.nan, out[key])
     return out, int(bad.sum())
+
+
+def heelless_ankle_contact(toes_m: np.ndarray, ankle_m: np.ndarray, contact_height_m: float
+                    ) -> np.ndarray:
+    """Return the ankle as a contact point (n, 2, 1, 2), lowered by its flat-foot height.
+
+    A heel strike lowers the heel, not the toes, onto the floor; without a heel point the
+    ankle shows it: it stops coming down there, at about the height it keeps while the foot
+    is flat (as the ankle-only layouts' ground line through still ankles assumes;
+    `heelless_ankle_m`, both feet pooled).
+    """
+    toes = np.moveaxis(toes_m[..., 1], 2, 0).reshape(toes_m.shape[2], -1)  # (P, n·2)
+    lowered = heelless_ankle_m(ankle_m[..., 1].ravel(), toes, contact_height_m)
+    out = ankle_m.copy()
+    out[..., 1] = lowered.reshape(ankle_m.shape[:2])
+    return out[:, :, None, :]

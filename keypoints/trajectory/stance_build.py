@@ -17,7 +17,7 @@ import numpy as np
 from keypoints.errors import NoStanceError
 from keypoints.params import TrajectoryParams
 from keypoints.tracking.tracks import KeypointTracks
-from keypoints.trajectory.contact_ends import ContactEndParams, cut_ends, off_contact_ends
+from keypoints.trajectory.contact_ends import ContactEndParams, cut_stance, off_contact_ends
 from keypoints.trajectory.events import median3, zeni_check
 from keypoints.trajectory.footfalls import SIDES, Footfall
 from keypoints.trajectory.ground import GroundLine, depth_side
@@ -143,28 +143,12 @@ def _prepare(legs: dict[str, LegPoints], fall: Footfall, direction: int, *, grou
                                        params.unplanted_floor_m)
     points, dropped = drop_nonrigid(points, params.nonrigid_sigmas, params.nonrigid_floor_m)
     cut = off_contact_ends(points, ContactEndParams())
-    points, confidence, fall = _cut(points, _confidence(legs, fall), fall, cut)
+    points, confidence, fall = cut_stance(points, _confidence(legs, fall), fall, cut)
     t_s = tracks.t_s[fall.start:fall.stop].copy()
     return _Prepared(fall, direction, scale, points,
                      StanceInput(t_s=t_s, points_m=points, confidence=confidence),
                      floor_m=floor, nonrigid_dropped=dropped, unplanted_dropped=unplanted,
                      off_contact_cut=cut)
-
-
-def _cut(points: dict[str, np.ndarray], confidence: dict[str, np.ndarray], fall: Footfall,
-         cut: tuple[int, int]
-         ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray], Footfall]:
-    """Cut ``cut`` = (first, last) end samples, shown off contact, off a stance's arrays.
-
-    The footfall's heel strike and toe-off move inward with them (`contact_ends`).
-    """
-    first, last = cut
-    if not (first or last):
-        return points, confidence, fall
-    fall = replace(fall, start=fall.start + first, stop=fall.stop - last,
-                   side=cut_ends(fall.side, first, last))
-    return ({k: cut_ends(v, first, last) for k, v in points.items()},
-            {k: cut_ends(v, first, last) for k, v in confidence.items()}, fall)
 
 
 def _seen(p: _Prepared) -> bool:
