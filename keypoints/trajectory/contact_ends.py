@@ -98,6 +98,16 @@ def _landing(end_m: float, inner_m: float, limit_m: float) -> int:
                     and inner_m <= limit_m))
 
 
+def merged_cut(m: int, *cuts: tuple[int, int]) -> tuple[int, int]:
+    """Return the larger cut at each end of an m-sample stance, (0, 0) if < 5 would be left.
+
+    The height rule (`off_contact_ends`) and the contact-time rule
+    (`keypoints.trajectory.contact_time.time_cut`) each show samples the other misses.
+    """
+    first, last = (max(c[i] for c in cuts) if cuts else 0 for i in (0, 1))
+    return (first, last) if m - first - last >= _MIN_LEFT else (0, 0)
+
+
 def cut_ends(values: np.ndarray, first: int, last: int) -> np.ndarray:
     """Return ``values`` (m, ...) less ``first`` samples at the start and ``last`` at the end."""
     return values[first:len(values) - last]
