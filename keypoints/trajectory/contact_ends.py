@@ -26,7 +26,8 @@ from keypoints.errors import ParameterError
 from keypoints.trajectory.footfalls import Footfall
 from keypoints.trajectory.planted import lowest_height_m, smooth_noise_sd
 
-_MIN_LEFT = 5  # samples a stance keeps at least: the smooth_noise_sd needs five
+MIN_LEFT = 5
+"""Samples a stance keeps at least: the smooth_noise_sd needs five."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -81,7 +82,7 @@ def off_contact_ends(points_m: Mapping[str, np.ndarray], params: ContactEndParam
         return 0, 0
     limit = max(params.sigmas * sd, params.floor_m)
     first, last = (_landing(low[end], low[inner], limit) for end, inner in ((0, 1), (-1, -2)))
-    if m - first - last < _MIN_LEFT:
+    if m - first - last < MIN_LEFT:
         return 0, 0
     return first, last
 
@@ -96,16 +97,6 @@ def _landing(end_m: float, inner_m: float, limit_m: float) -> int:
     """
     return int(bool(np.isfinite(end_m) and end_m > limit_m and np.isfinite(inner_m)
                     and inner_m <= limit_m))
-
-
-def merged_cut(m: int, *cuts: tuple[int, int]) -> tuple[int, int]:
-    """Return the larger cut at each end of an m-sample stance, (0, 0) if < 5 would be left.
-
-    The height rule (`off_contact_ends`) and the contact-time rule
-    (`keypoints.trajectory.contact_time.time_cut`) each show samples the other misses.
-    """
-    first, last = (max(c[i] for c in cuts) if cuts else 0 for i in (0, 1))
-    return (first, last) if m - first - last >= _MIN_LEFT else (0, 0)
 
 
 def cut_ends(values: np.ndarray, first: int, last: int) -> np.ndarray:

@@ -27,7 +27,11 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from keypoints.errors import ParameterError
-from keypoints.trajectory.local_ground import CONTACT_KEYS
+from keypoints.trajectory.contact_ends import MIN_LEFT
+from keypoints.trajectory.footfalls import SIDES, Footfall
+from keypoints.trajectory.ground import GroundLine, depth_side
+from keypoints.trajectory.legs import PART_KEYS, LegPoints
+from keypoints.trajectory.local_ground import CONTACT_KEYS, lowered
 from keypoints.trajectory.planted import lowest_height_m, smooth_noise_sd
 
 _GRID = 64  # hinge positions tried per window before the bounded refinement
@@ -244,6 +248,41 @@ class SwingSide:
     points_m: dict[str, np.ndarray]
 
 
+def swing_side(legs: Mapping[str, LegPoints], fall: Footfall, end: int, *, ground: GroundLine,
+               t_s: np.ndarray, px_per_m: float, direction: int, floor_m: float,
+               samples: int = ContactTimeParams().swing_samples) -> SwingSide:
+    """Return the swing samples before (``end`` 0) or after (-1) a footfall, in its frame.
+
+    Parameters
+    ----------
+    legs : mapping of str to LegPoints
+        The labelled legs (image-up px); the label holding the foot at that end is used.
+    fall : Footfall
+        The footfall (its rows [start, stop), per-sample label ``side``).
+    end : int
+        0 for the heel-strike end, -1 for the toe-off end.
+    ground : GroundLine
+    t_s : ndarray, shape (n,)
+        The recording's sample times (s).
+    px_per_m : float
+        The stance's scale.
+    direction : int
+        Its walking direction (±1, image x).
+    floor_m : float
+        Its footfall's floor (`local_ground.footfall_ground_m`), taken off the heights.
+    samples : int
+        How many (fewer at the recording's edges).
+    """
+    rows = np.arange(max(fall.start - samples, 0), fall.start) if end == 0 else \
+        np.arange(fall.stop, min(fall.stop + samples, len(t_s)))
+    leg = legs[SIDES[int(fall.side[end])]]
+    flip = np.array([float(direction), 1.0])
+    side = depth_side(fall.leg, direction)
+    points = {PART_KEYS[name]: ground.to_ground(leg.contacts[rows, j], side) / px_per_m * flip
+              for j, name in enumerate(leg.contact_names)}
+    return SwingSide(t_s=t_s[rows], points_m=lowered(points, floor_m))
+
+
 def _contact_low_m(points_m: Mapping[str, np.ndarray], m: int) -> np.ndarray:
     """Return the lowest contact keypoint's height (m,), NaN where none is seen (no ankle).
 
@@ -292,3 +331,13 @@ def time_cut(t_s: np.ndarray, points_m: Mapping[str, np.ndarray], before: SwingS
         last = int(_off_floor(tw, yw, j - 1, off, sigma_m=sigma, sigmas=params.sigmas,
                               rising=True))
     return first, last
+
+
+def merged_cut(m: int, *cuts: tuple[int, int]) -> tuple[int, int]:
+    """Return the larger cut at each end of an m-sample stance, (0, 0) if < 5 would be left.
+
+    The height rule (`contact_ends.off_contact_ends`) and the contact-time rule (`time_cut`)
+    each show samples the other misses.
+    """
+    first, last = (max(c[i] for c in cuts) if cuts else 0 for i in (0, 1))
+    return (first, last) if m - first - last >= MIN_LEFT else (0, 0)

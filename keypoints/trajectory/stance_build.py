@@ -17,13 +17,8 @@ import numpy as np
 from keypoints.errors import NoStanceError
 from keypoints.params import TrajectoryParams
 from keypoints.tracking.tracks import KeypointTracks
-from keypoints.trajectory.contact_ends import (
-    ContactEndParams,
-    cut_stance,
-    merged_cut,
-    off_contact_ends,
-)
-from keypoints.trajectory.contact_time import ContactTimeParams, SwingSide, time_cut
+from keypoints.trajectory.contact_ends import ContactEndParams, cut_stance, off_contact_ends
+from keypoints.trajectory.contact_time import ContactTimeParams, merged_cut, swing_side, time_cut
 from keypoints.trajectory.events import median3, zeni_check
 from keypoints.trajectory.footfalls import SIDES, Footfall
 from keypoints.trajectory.ground import GroundLine, depth_side
@@ -139,7 +134,8 @@ def _prepare(legs: dict[str, LegPoints], fall: Footfall, direction: int, *, grou
     """Convert one footfall with its own scale and direction.
 
     Its foot samples off the planted foot or breaking its rigidity are dropped, and an end
-    sample taken with the foot in the air is cut (`contact_ends`: the events move inward).
+    sample taken with the foot in the air is cut (`contact_ends` by its height, `contact_time`
+    by the contact instant the swing samples next to it place: the events move inward).
     """
     px, fall = _stance_points(legs, fall)
     scale = stance_px_per_m(segment_length_px(px["hip"], px["knee"], px["ankle"]), params)
@@ -149,8 +145,8 @@ def _prepare(legs: dict[str, LegPoints], fall: Footfall, direction: int, *, grou
                                        params.unplanted_floor_m)
     points, dropped = drop_nonrigid(points, params.nonrigid_sigmas, params.nonrigid_floor_m)
     t_s = tracks.t_s[fall.start:fall.stop]
-    before, after = (_swing(legs, fall, end, ground=ground, tracks=tracks, px_per_m=scale,
-                            direction=direction, floor_m=floor) for end in (0, -1))
+    before, after = (swing_side(legs, fall, end, ground=ground, t_s=tracks.t_s, px_per_m=scale,
+                                direction=direction, floor_m=floor) for end in (0, -1))
     cut = merged_cut(len(t_s), off_contact_ends(points, ContactEndParams()),
                      time_cut(t_s, points, before, after, ContactTimeParams()))
     points, confidence, fall = cut_stance(points, _confidence(legs, fall), fall, cut)
@@ -159,21 +155,6 @@ def _prepare(legs: dict[str, LegPoints], fall: Footfall, direction: int, *, grou
                      StanceInput(t_s=t_s, points_m=points, confidence=confidence),
                      floor_m=floor, nonrigid_dropped=dropped, unplanted_dropped=unplanted,
                      off_contact_cut=cut)
-
-
-def _swing(legs: dict[str, LegPoints], fall: Footfall, end: int, *, ground: GroundLine,
-           tracks: KeypointTracks, px_per_m: float, direction: int, floor_m: float) -> SwingSide:
-    """Return the swing samples before (``end`` 0) or after (-1) a footfall: its contacts (m).
-
-    The label holding the foot at that end; `contact_time`'s window takes what it needs.
-    """
-    k = ContactTimeParams().swing_samples
-    rows = np.arange(max(fall.start - k, 0), fall.start) if end == 0 else \
-        np.arange(fall.stop, min(fall.stop + k, len(tracks.t_s)))
-    leg = legs[SIDES[int(fall.side[end])]]
-    px = {PART_KEYS[name]: leg.contacts[rows, j] for j, name in enumerate(leg.contact_names)}
-    points = _to_metres(px, ground, depth_side(fall.leg, direction), px_per_m, direction)
-    return SwingSide(t_s=tracks.t_s[rows], points_m=lowered(points, floor_m))
 
 
 def _seen(p: _Prepared) -> bool:
