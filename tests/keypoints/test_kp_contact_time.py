@@ -125,7 +125,7 @@ def test_on_floor_ends_kept_within_the_false_alarm_rate() -> None:
 
 def test_fps_25_cut_samples_are_off_contact(tmp_path: Path) -> None:
     """Round trip on the generator's ``fps_25`` seed 2 (rigid human foot, 25 fps): every end
-    sample cut lies outside its true stance, and at least 4 are cut (5 at this commit; 3 by
+    sample cut lies outside its true stance, and at least 5 are cut (6 at this commit; 3 by
     the height rule alone)."""
     spec = case("fps_25", 2)
     seq = generate(spec)
@@ -145,4 +145,4 @@ def test_fps_25_cut_samples_are_off_contact(tmp_path: Path) -> None:
         assert all(stance.t_s[0] - (i + 1) * dt < t0 for i in range(first))
         assert all(stance.t_s[-1] + (i + 1) * dt > t1 for i in range(last))
         cut += first + last
-    assert cut >= 4
+    assert cut >= 5
