@@ -15,7 +15,9 @@ instant t_c to a fraction of a frame (~0.2 frame at 4 mm noise and 0.6 m/s at 25
 standard error follows from the fit's Jacobian at the solution with the noise SD of the
 stance's contact keypoints (`contact_noise_sd`). An end sample before t_c (heel strike) or
 after it (toe-off), above the resting level c, is off contact when the hinge with its contact
-held at that sample fits worse by more than ``sigmas``² σ² (`contact_gap`, `time_cut`).
+held at that sample fits worse by more than ``sigmas``² σ² (`contact_gap`, `time_cut`), unless c
+lies more than ``sigmas`` of its SDs below the footfall's floor: then the stance side is still
+descending (the lowest point sinking as the foot settles): the flat-level hinge fails there.
 """
 
 from __future__ import annotations
@@ -57,7 +59,8 @@ class ContactTimeParams:
         window, 4 mm: 1.6–2.2 %); a sample 0.5 frame in the air at 0.6 m/s and 4 mm noise at
         25 fps is found 76 % of the time, 0.3 frame 35 %. The LR test, not t_c ± sigmas SDs:
         the delta-method SD is asymptotic, its tails heavier (84–97 % within 2 SDs: up to 8 %
-        false cuts).
+        false cuts). The same number of c's SDs bounds how far below the floor the resting
+        level may lie.
     """
 
     swing_samples: int = 3
@@ -84,6 +87,8 @@ class ContactInstant:
         Its standard error (s).
     level_m : float
         The resting level c of the lowest contact point (m above the footfall's floor).
+    level_sd_m : float
+        Its standard error (m).
     speed_m_s : float
         Its vertical speed s off the floor (m/s, > 0).
     """
@@ -91,6 +96,7 @@ class ContactInstant:
     t_s: float
     sd_s: float
     level_m: float
+    level_sd_m: float
     speed_m_s: float
 
 
@@ -135,20 +141,21 @@ def fit_hinge(t_s: np.ndarray, y_m: np.ndarray, *, rising: bool) -> tuple[float,
     return tc, float(c[0]), float(s[0])
 
 
-def hinge_sd_s(t_s: np.ndarray, tc_s: float, speed_m_s: float, sigma_m: float, *,
-               rising: bool) -> float:
-    """Return the standard error (s) of t_c: σ² (JᵀJ)⁻¹ of the hinge's (c, s, t_c) at the fit.
+def hinge_sd(t_s: np.ndarray, tc_s: float, speed_m_s: float, sigma_m: float, *,
+             rising: bool) -> tuple[float, float]:
+    """Return the standard errors of t_c (s) and of c (m): σ² (JᵀJ)⁻¹ of (c, s, t_c) at the fit.
 
-    ∂y/∂t_c is s before heel strike and −s after toe-off, 0 on the resting side; inf when the
-    Jacobian is singular (all samples on one side).
+    ∂y/∂t_c is s before heel strike and −s after toe-off, 0 on the resting side; (inf, inf)
+    when the Jacobian is singular (all samples on one side).
     """
     u = _hinge_basis(t_s, tc_s, rising)[0]
     dtc = np.where(u > 0, -speed_m_s if rising else speed_m_s, 0.0)
     jac = np.column_stack([np.ones_like(u), u, dtc])
     info = jac.T @ jac
     if np.linalg.matrix_rank(info) < 3:
-        return float("inf")
-    return float(sigma_m * np.sqrt(np.linalg.inv(info)[2, 2]))
+        return float("inf"), float("inf")
+    cov = np.linalg.inv(info)
+    return float(sigma_m * np.sqrt(cov[2, 2])), float(sigma_m * np.sqrt(cov[0, 0]))
 
 
 def contact_instant(t_s: np.ndarray, y_m: np.ndarray, sigma_m: float, *, rising: bool
@@ -179,8 +186,8 @@ def contact_instant(t_s: np.ndarray, y_m: np.ndarray, sigma_m: float, *, rising:
     tc, c, s = fit_hinge(t, y, rising=rising)
     if not s > 0:
         return None
-    return ContactInstant(t_s=tc, sd_s=hinge_sd_s(t, tc, s, sigma_m, rising=rising),
-                          level_m=c, speed_m_s=s)
+    sd_s, level_sd_m = hinge_sd(t, tc, s, sigma_m, rising=rising)
+    return ContactInstant(t_s=tc, sd_s=sd_s, level_m=c, level_sd_m=level_sd_m, speed_m_s=s)
 
 
 def contact_noise_sd(points_m: Mapping[str, np.ndarray]) -> float:
@@ -226,6 +233,8 @@ def _off_floor(t_s: np.ndarray, y_m: np.ndarray, i: int, instant: ContactInstant
                sigma_m: float, sigmas: float, rising: bool) -> bool:
     """Whether window sample ``i`` is off contact (see `time_cut`)."""
     if instant is None or not (np.isfinite(y_m[i]) and y_m[i] > instant.level_m):
+        return False
+    if instant.level_m < -sigmas * instant.level_sd_m:  # the resting side still descends
         return False
     if not (t_s[i] > instant.t_s if rising else t_s[i] < instant.t_s):
         return False
@@ -299,10 +308,10 @@ def time_cut(t_s: np.ndarray, points_m: Mapping[str, np.ndarray], before: SwingS
     The heel-strike window is the last ``swing_samples`` of ``before`` and the first
     ``stance_samples`` of the stance, the toe-off window the stance's last and ``after``'s
     first. An end sample is off contact when the fitted instant lies beyond it, its lowest
-    point stands above the resting level c, and contact at it is rejected at ``sigmas``
-    (`contact_gap` > sigmas² σ²). t_c keeps two samples on either side: at most one sample is
-    cut at each end. The heel-strike end is tested only with a heel keypoint (without one, the
-    toes land after the heel strike: the instant would be late).
+    point stands above the resting level c, c is not more than ``sigmas`` SDs below the floor,
+    and contact at it is rejected at ``sigmas`` (`contact_gap` > sigmas² σ²). t_c keeps two
+    samples on either side: at most one sample is cut at each end. The heel-strike end is
+    tested only with a heel keypoint (the toes land after the heel: the instant would be late).
 
     Parameters
     ----------

@@ -15,7 +15,7 @@ from keypoints.trajectory.contact_time import (
     ContactTimeParams,
     SwingSide,
     contact_instant,
-    hinge_sd_s,
+    hinge_sd,
     time_cut,
 )
 
@@ -75,7 +75,7 @@ def test_no_instant_without_motion_or_samples() -> None:
     assert contact_instant(t, np.zeros(6) - 0.001 * t, 0.003, rising=True) is None
     assert contact_instant(t[:3], np.zeros(3), 0.003, rising=True) is None
     assert contact_instant(t, np.ones(6), float("nan"), rising=True) is None
-    assert hinge_sd_s(t, -1.0, 0.5, 0.003, rising=True) == float("inf")  # all samples moving
+    assert hinge_sd(t, -1.0, 0.5, 0.003, rising=True)[0] == float("inf")  # all samples moving
     with pytest.raises(ParameterError):
         ContactTimeParams(swing_samples=1)
 
@@ -123,10 +123,23 @@ def test_on_floor_ends_kept_within_the_false_alarm_rate() -> None:
     assert cuts <= 16
 
 
+def test_a_resting_side_still_descending_cuts_nothing() -> None:
+    """The heel lands 0.6 frame after the first sample, but the stance's lowest point keeps
+    sinking after it, 8 mm a sample (2 mm noise): the hinge's resting level lies far below the
+    floor, the flat-level model does not hold there, and nothing is cut at heel strike (with a
+    resting stance the same landing is cut: `test_a_known_off_contact_end_sample_is_cut`)."""
+    late = 0.6 * _DT_S
+    t, stance, before, after = _stance_and_swing(late, 0.64, 0.002, 3)
+    sink = np.zeros_like(t)
+    sink[1:4] = -0.008 * np.arange(1, 4)
+    stance["heel"] = stance["heel"] + np.column_stack([np.zeros_like(t), sink])
+    assert time_cut(t, stance, before, after, ContactTimeParams())[0] == 0
+
+
 def test_fps_25_cut_samples_are_off_contact(tmp_path: Path) -> None:
     """Round trip on the generator's ``fps_25`` seed 2 (rigid human foot, 25 fps): every end
-    sample cut lies outside its true stance, and at least 5 are cut (6 at this commit; 3 by
-    the height rule alone)."""
+    sample cut lies outside its true stance, and more than the height rule's 3 are cut (5 at
+    this commit)."""
     spec = case("fps_25", 2)
     seq = generate(spec)
     write_openpose(seq, tmp_path)
@@ -145,4 +158,4 @@ def test_fps_25_cut_samples_are_off_contact(tmp_path: Path) -> None:
         assert all(stance.t_s[0] - (i + 1) * dt < t0 for i in range(first))
         assert all(stance.t_s[-1] + (i + 1) * dt > t1 for i in range(last))
         cut += first + last
-    assert cut >= 5
+    assert cut >= 4
