@@ -208,8 +208,9 @@ def contact_gap(t_s: np.ndarray, y_m: np.ndarray, at_s: float, *, rising: bool) 
     The likelihood-ratio test of "the foot is on the floor at ``at_s``": the least residual
     sum of squares with t_c ≤ ``at_s`` (heel strike; t_c ≥ ``at_s`` at toe-off) less the
     unconstrained least; over σ² it is χ²₁ under that hypothesis. The constrained least is the
-    smallest over 64 positions from the window's bound to ``at_s`` (``at_s`` included): an
-    upper bound, which can only understate the gap.
+    smallest over 64 positions from the window's bound to ``at_s``: exact when the RSS profile
+    is unimodal (its least then lies at ``at_s``, on the grid), else it may overstate the gap
+    by the grid's step (≤ 1/32 frame).
 
     Parameters
     ----------
