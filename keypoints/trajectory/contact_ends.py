@@ -26,7 +26,8 @@ from keypoints.errors import ParameterError
 from keypoints.trajectory.footfalls import Footfall
 from keypoints.trajectory.planted import lowest_height_m, smooth_noise_sd
 
-_MIN_LEFT = 5  # samples a stance keeps at least: the smooth_noise_sd needs five
+MIN_LEFT = 5
+"""Samples a stance keeps at least: the smooth_noise_sd needs five."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -81,7 +82,7 @@ def off_contact_ends(points_m: Mapping[str, np.ndarray], params: ContactEndParam
         return 0, 0
     limit = max(params.sigmas * sd, params.floor_m)
     first, last = (_landing(low[end], low[inner], limit) for end, inner in ((0, 1), (-1, -2)))
-    if m - first - last < _MIN_LEFT:
+    if m - first - last < MIN_LEFT:
         return 0, 0
     return first, last
 

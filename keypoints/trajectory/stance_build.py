@@ -18,6 +18,7 @@ from keypoints.errors import NoStanceError
 from keypoints.params import TrajectoryParams
 from keypoints.tracking.tracks import KeypointTracks
 from keypoints.trajectory.contact_ends import ContactEndParams, cut_stance, off_contact_ends
+from keypoints.trajectory.contact_time import ContactTimeParams, merged_cut, swing_side, time_cut
 from keypoints.trajectory.events import median3, zeni_check
 from keypoints.trajectory.footfalls import SIDES, Footfall
 from keypoints.trajectory.ground import GroundLine, depth_side
@@ -133,7 +134,8 @@ def _prepare(legs: dict[str, LegPoints], fall: Footfall, direction: int, *, grou
     """Convert one footfall with its own scale and direction.
 
     Its foot samples off the planted foot or breaking its rigidity are dropped, and an end
-    sample taken with the foot in the air is cut (`contact_ends`: the events move inward).
+    sample taken with the foot in the air is cut (`contact_ends` by its height, `contact_time`
+    by the contact instant the swing samples next to it place: the events move inward).
     """
     px, fall = _stance_points(legs, fall)
     scale = stance_px_per_m(segment_length_px(px["hip"], px["knee"], px["ankle"]), params)
@@ -142,7 +144,11 @@ def _prepare(legs: dict[str, LegPoints], fall: Footfall, direction: int, *, grou
     points, unplanted = drop_unplanted(lowered(points, floor), params.unplanted_sigmas,
                                        params.unplanted_floor_m)
     points, dropped = drop_nonrigid(points, params.nonrigid_sigmas, params.nonrigid_floor_m)
-    cut = off_contact_ends(points, ContactEndParams())
+    t_s = tracks.t_s[fall.start:fall.stop]
+    before, after = (swing_side(legs, fall, end, ground=ground, t_s=tracks.t_s, px_per_m=scale,
+                                direction=direction, floor_m=floor) for end in (0, -1))
+    cut = merged_cut(len(t_s), off_contact_ends(points, ContactEndParams()),
+                     time_cut(t_s, points, before, after, ContactTimeParams()))
     points, confidence, fall = cut_stance(points, _confidence(legs, fall), fall, cut)
     t_s = tracks.t_s[fall.start:fall.stop].copy()
     return _Prepared(fall, direction, scale, points,
