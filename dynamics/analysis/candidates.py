@@ -144,12 +144,19 @@ def multipliers_at(section: Section, res: FixedPointResult, settings: SearchSett
     if settings.every_step_dg and res.jacobian is not None:
         return floquet_multipliers(res.jacobian, n_structural=section.n_structural)
     if settings.exact_floquet:
-        out = (tangent_jacobian(section, res.x, settings.newton().fd_step)
-               if settings.floquet_directions == "tangent" else None)
+        out = _tangent_route(section, res.x, settings)
         out = out or section.with_jacobian(res.x)
         return None if out is None else floquet_multipliers(
             out[1], n_structural=section.n_structural)
     return floquet_at(section, res.x, settings.floquet_step())
+
+
+def _tangent_route(section: Section, z: FloatArray, settings: SearchSettings
+                   ) -> tuple[FloatArray, FloatArray] | None:
+    """G and DG from the tangent directions (``floquet_directions``), None for ``"all"``."""
+    if settings.floquet_directions == "tangent":
+        return tangent_jacobian(section, z, settings.newton().fd_step, settings.forward_step)
+    return None
 
 
 def refine(section: Section, cand: Candidate, settings: SearchSettings) -> Candidate:

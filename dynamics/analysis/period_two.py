@@ -209,9 +209,10 @@ def period_two_newton(section: Section, start: FloatArray, opts: SearchSettings,
         return None
     checks = [first, plausibility(section, z2, opts)]
     verdict = next((v for v, _ in checks if v), "")
-    tangent = opts.newton().fd_step if opts.floquet_directions == "tangent" else None
+    tangent = opts.newton().fd_step if opts.tangent_floquet else None
     multipliers = None if verdict else period_two_multipliers(
-        section, z1, z2, opts.floquet_step(), exact=opts.exact_floquet, tangent_step=tangent)
+        section, z1, z2, opts.floquet_step(), exact=opts.exact_floquet, tangent_step=tangent,
+        forward_step=opts.forward_step)
     if multipliers is None:
         tried.append(f"rejected: {verdict or 'its Jacobian fails'}")
         return None
@@ -248,18 +249,21 @@ def _jacobian(section: Section, z: FloatArray, step: float, *, exact: bool
 
 def period_two_multipliers(section: Section, z1: FloatArray, z2: FloatArray,
                            step: float, *, exact: bool = False,
-                           tangent_step: float | None = None) -> FloquetMultipliers | None:
+                           tangent_step: float | None = None, forward_step: float | None = None
+                           ) -> FloquetMultipliers | None:
     """Eigenvalues of DG(z₂) DG(z₁), the multipliers of the orbit z₁ → z₂ → z₁ (None on failure).
 
     DG by Richardson central differences at relative ``step``, or ``exact`` (one step each,
     the two side by side: `Section.with_jacobians`). ``tangent_step`` (with ``exact``): the
     two steps propagate the tangent directions of the section's manifold only, DG(z₁)
     completed by forward differences at that relative step off it
-    (:func:`dynamics.analysis.tangent.orbit_jacobian`: 8 of 16 directions, 4 plain steps).
+    (:func:`dynamics.analysis.tangent.orbit_jacobian`: 8 of 16 directions, 4 plain steps),
+    by forward differences at ``forward_step`` when given (``gait_map``).
     """
     if exact and tangent_step is not None:
         bases = orbit_bases(section, [z1, z2])
-        outs = section.with_jacobians([z1, z2], [b[0] for b in bases], tangent_rtol(section))
+        outs = section.with_jacobians([z1, z2], [b[0] for b in bases],
+                                      tangent_rtol(section, forward_step), forward_step)
         dg2 = orbit_jacobian(section, z1, outs, bases, tangent_step)
         if dg2 is not None:  # else (a step grazes) all directions
             return floquet_multipliers(dg2, n_structural=section.n_structural)

@@ -12,6 +12,7 @@ from dynamics.analysis.newton import FixedPointResult, NewtonSettings
 from dynamics.analysis.section import Section
 from dynamics.errors import DynamicsError
 from dynamics.model.models import Walker
+from dynamics.simulation.variational import FORWARD_STEP
 from footdesign import FootProfile
 
 JACOBIANS = ("fd", "exact", "exact-broyden")
@@ -20,6 +21,8 @@ FLOQUETS = ("exact", "richardson")
 """The ways to compute the DG of the multipliers with ``jacobian = "fd"``."""
 DIRECTIONS = ("all", "tangent")
 """The directions the exact multipliers' DG propagates (`SearchSettings.floquet_directions`)."""
+DIFFERENCES = ("central", "forward")
+"""The variational equations' difference rules (`SearchSettings.floquet_differences`)."""
 CONTINUATION_TOL = 1e-5
 """Scaled residual to which intermediate continuation points are corrected."""
 
@@ -90,6 +93,11 @@ class SearchSettings:
         tangent space — the multipliers exactly, the columns off it by forward differences —
         (:func:`dynamics.analysis.tangent.tangent_jacobian`: 1 + n_structural map calls, about
         0.8 of the CPU; the slope map's rows).
+    floquet_differences : {"central", "forward"}
+        With tangent ``floquet_directions``: Df·T of the tangent directions' variational
+        equations by central differences (2 right-hand sides a direction) or forward ones
+        reusing each stage's f (1; `dynamics.simulation.variational.FORWARD_STEP`, their error
+        controlled at the section's rtol: :func:`dynamics.analysis.tangent.tangent_rtol`).
     """
 
     rtol: float = 1e-9
@@ -110,6 +118,7 @@ class SearchSettings:
     jacobian: str = "fd"
     floquet: str = "exact"
     floquet_directions: str = "all"
+    floquet_differences: str = "central"
 
     def __post_init__(self) -> None:
         if self.jacobian not in JACOBIANS:
@@ -119,6 +128,9 @@ class SearchSettings:
         if self.floquet_directions not in DIRECTIONS:
             raise DynamicsError(f"floquet_directions = {self.floquet_directions!r}: must be one "
                                 f"of {DIRECTIONS}")
+        if self.floquet_differences not in DIFFERENCES:
+            raise DynamicsError(f"floquet_differences = {self.floquet_differences!r}: must be "
+                                f"one of {DIFFERENCES}")
         if self.ranked_walks < 1:
             raise DynamicsError(f"ranked_walks = {self.ranked_walks}: must be >= 1")
         if self.start_failures is not None and self.start_failures < 1:
@@ -138,6 +150,16 @@ class SearchSettings:
     def every_step_dg(self) -> bool:
         """Whether every Newton evaluation carries its DG (full Newton, ``"exact"``)."""
         return self.jacobian == "exact"
+
+    @property
+    def tangent_floquet(self) -> bool:
+        """Whether the multipliers' DG propagates the manifold's tangent directions only."""
+        return self.floquet_directions != "all"
+
+    @property
+    def forward_step(self) -> float | None:
+        """The tangent directions' forward-difference step (``gait_map``); None: central."""
+        return FORWARD_STEP if self.floquet_differences == "forward" else None
 
     def floquet_step(self) -> float:
         """Relative central-difference step h of the Floquet Jacobian (also h/2, Richardson)."""

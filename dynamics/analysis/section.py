@@ -111,14 +111,15 @@ class Section:
     def steps_in_threads(self, states: list[FloatArray], *, record: bool = False,
                          jacobian: bool = False,
                          directions: list[FloatArray] | FloatArray | None = None,
-                         sensitivity_rtol: float | None = None) -> list[StepResult]:
+                         sensitivity_rtol: float | None = None,
+                         forward_step: float | None = None) -> list[StepResult]:
         """:meth:`step` from each of ``states`` (stance foot 0), one thread each.
 
         The integrator releases the GIL, so independent steps (the two DG steps of a period-2
         orbit) run side by side; they are counted in ``tally`` here, in the caller's thread,
-        so the counts do not depend on the threads' timing. ``directions`` and
-        ``sensitivity_rtol``: those of ``gait_map`` with ``jacobian`` ((n, k) or a list of one
-        per state).
+        so the counts do not depend on the threads' timing. ``directions``,
+        ``sensitivity_rtol`` and ``forward_step``: those of ``gait_map`` with ``jacobian``
+        (directions (n, k) or a list of one per state).
         """
         self.tally["map calls"] += len(states)
         self.tally["jacobian calls"] += len(states) * int(jacobian)
@@ -127,7 +128,7 @@ class Section:
         def one(job: tuple[FloatArray, FloatArray | None]) -> StepResult:
             return gait_map(self.walker, self.foot, job[0], rtol=self.rtol, record=record,
                             jacobian=jacobian, directions=job[1],
-                            sensitivity_rtol=sensitivity_rtol)
+                            sensitivity_rtol=sensitivity_rtol, forward_step=forward_step)
 
         jobs = list(zip(states, dirs, strict=True))
         if len(jobs) < 2:
@@ -136,13 +137,14 @@ class Section:
             return list(pool.map(one, jobs))
 
     def with_jacobian(self, z: FloatArray, directions: FloatArray | None = None,
-                      sensitivity_rtol: float | None = None
+                      sensitivity_rtol: float | None = None, forward_step: float | None = None
                       ) -> tuple[FloatArray, FloatArray] | None:
         """G(z) and DG(z) (n, n) on the free coordinates from one step; None when it fails.
 
         ``directions`` V (n, k): DG(z) V (n, k) instead, k directions propagated, their error
         controlled at ``sensitivity_rtol`` (default the section's rtol;
-        ``gait_map(..., directions=V)``; :mod:`dynamics.analysis.tangent`).
+        ``gait_map(..., directions=V)``; :mod:`dynamics.analysis.tangent`); ``forward_step``:
+        forward differences of the right-hand side (``gait_map``), default central.
 
         DG comes from the variational equations and event corrections of the step
         (:mod:`dynamics.simulation.monodromy`): x[free] = z in :meth:`lift`, so DG is the
@@ -151,18 +153,19 @@ class Section:
         example's fitted foot DG is then within 1e-7 of Richardson differences at rtol 1e-9;
         a control on the state alone left 5e-3).
         """
-        return self.with_jacobians([z], directions, sensitivity_rtol)[0]
+        return self.with_jacobians([z], directions, sensitivity_rtol, forward_step)[0]
 
     def with_jacobians(self, zs: list[FloatArray],
                        directions: list[FloatArray] | FloatArray | None = None,
-                       sensitivity_rtol: float | None = None
+                       sensitivity_rtol: float | None = None, forward_step: float | None = None
                        ) -> list[tuple[FloatArray, FloatArray] | None]:
         """:meth:`with_jacobian` at each of ``zs``, the steps side by side (`steps_in_threads`).
 
         ``directions``: one (n, k) V for all, or a list of one per point.
         """
         steps = self.steps_in_threads([self.lift(z) for z in zs], jacobian=True,
-                                      directions=directions, sensitivity_rtol=sensitivity_rtol)
+                                      directions=directions, sensitivity_rtol=sensitivity_rtol,
+                                      forward_step=forward_step)
         return [self.free_jacobian(res) for res in steps]
 
     def free_jacobian(self, res: StepResult) -> tuple[FloatArray, FloatArray] | None:

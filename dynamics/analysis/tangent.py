@@ -32,11 +32,16 @@ from dynamics.model.phases import DSP, rhs
 
 CONSTRAINT_STEP = 1e-6
 """Central-difference step of Dc, relative to :attr:`Section.scale`."""
+
 SENSITIVITY_TIGHTENING = 0.3
 """The tangent directions' error is controlled at this fraction of the section's rtol. With 4 of
 the 8 columns the step control lets their error grow: on ``foot_example.csv`` at −2.25° the
 multipliers were 7.4e-5 (of max |λ|) from an rtol-1e-11 reference, against 6.1e-6 for the full
 DG; at 0.3 rtol 5.9e-6, for 6 % more CPU (on the bundled example's foot 3–5e-7 either way)."""
+FORWARD_TIGHTENING = 1.0
+"""The same fraction with forward differences (``SearchSettings.floquet_differences``): their
+rounding noise makes a tighter control take more steps (bundled example's foot: 31 930 right-hand
+sides at 1.0 rtol, 36 550 at 0.3, for the same multipliers' error, 1.0–1.3e-6 of max |λ|)."""
 
 
 def image_constraints(section: Section, z: FloatArray) -> FloatArray:
@@ -95,8 +100,8 @@ def tangent_basis(section: Section, z: FloatArray) -> FloatArray:
     return split_basis(section, z)[0]
 
 
-def tangent_jacobian(section: Section, z: FloatArray, step: float
-                     ) -> tuple[FloatArray, FloatArray] | None:
+def tangent_jacobian(section: Section, z: FloatArray, step: float,
+                     forward_step: float | None = None) -> tuple[FloatArray, FloatArray] | None:
     """G(z) and DG(z) from k = n − n_structural propagated directions and n_s differences.
 
     DG V is exact (variational equations along the tangent basis V of :func:`split_basis`);
@@ -111,6 +116,8 @@ def tangent_jacobian(section: Section, z: FloatArray, step: float
         A fixed point (within Newton's tolerance of the manifold).
     step : float
         Relative forward-difference step along the unit normal directions (scaled).
+    forward_step : float, optional
+        The variational equations' forward-difference rule (``gait_map``); None: central.
 
     Returns
     -------
@@ -118,16 +125,22 @@ def tangent_jacobian(section: Section, z: FloatArray, step: float
         G(z) (n,) and DG (n, n); None when a step fails or an event grazes.
     """
     bases = split_basis(section, z)
-    out = section.with_jacobian(z, directions=bases[0], sensitivity_rtol=tangent_rtol(section))
+    out = section.with_jacobian(z, directions=bases[0],
+                                sensitivity_rtol=tangent_rtol(section, forward_step),
+                                forward_step=forward_step)
     if out is None:
         return None
     dg = completed_jacobian(section, z, out, bases, step)
     return None if dg is None else (out[0], dg)
 
 
-def tangent_rtol(section: Section) -> float:
-    """Return the rtol of the tangent directions' error control (``SENSITIVITY_TIGHTENING``)."""
-    return SENSITIVITY_TIGHTENING * section.rtol
+def tangent_rtol(section: Section, forward_step: float | None = None) -> float:
+    """Return the rtol of the tangent directions' error control.
+
+    ``SENSITIVITY_TIGHTENING`` of the section's rtol, ``FORWARD_TIGHTENING`` with a
+    ``forward_step`` (forward differences).
+    """
+    return (SENSITIVITY_TIGHTENING if forward_step is None else FORWARD_TIGHTENING) * section.rtol
 
 
 def completed_jacobian(section: Section, z: FloatArray, out: tuple[FloatArray, FloatArray],

@@ -193,12 +193,13 @@ def _checked(section: Section, search: SearchSettings, z1: FloatArray, z2: Float
         multipliers = period_two_multipliers(section, z1, z2, search.floquet_step())
         steps = [step for _, step in checks]
     else:
-        tangent = search.floquet_directions == "tangent"
+        tangent = search.tangent_floquet
         bases = orbit_bases(section, [z1, z2]) if tangent else None
         steps = section.steps_in_threads(
             [section.lift(z) for z in (z1, z2)], record=True, jacobian=True,
             directions=None if bases is None else [b[0] for b in bases],
-            sensitivity_rtol=tangent_rtol(section) if tangent else None)
+            sensitivity_rtol=tangent_rtol(section, search.forward_step) if tangent else None,
+            forward_step=search.forward_step if tangent else None)
         if any(step_verdict(section, step, search) for step in steps):
             return None
         multipliers = _exact_multipliers(section, z1, steps, bases, search.newton().fd_step)

@@ -178,7 +178,8 @@ def slope_map(
     tangent, spent = slope_tangent(Section(walker, foot, srch.rtol), cycle.state,
                                    cycle.multipliers.matrix)
     origin = BranchPoint(study, cycle.state, cycle.multipliers.matrix, tangent)
-    rows_search = dataclasses.replace(srch, floquet_directions=opts.floquet_directions)
+    rows_search = dataclasses.replace(srch, floquet_directions=opts.floquet_directions,
+                                      floquet_differences=opts.floquet_differences)
     jobs = [BranchJob(walker, foot, cycle, origin, d, opts, rows_search, trail, deferred)
             for d in (down, up)]
     parts = [r for r in map_fn(follow_branch, jobs) if isinstance(r, BranchResult)]

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dynamics.analysis.newton import FloatArray
-from dynamics.analysis.search_settings import DIRECTIONS
+from dynamics.analysis.search_settings import DIFFERENCES, DIRECTIONS
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -33,6 +33,11 @@ class SlopeMapSettings:
         The continued period-1 rows' multipliers' DG (``SearchSettings.floquet_directions``):
         the tangent directions of the section's manifold propagated, forward differences off
         it (:func:`dynamics.analysis.tangent.tangent_jacobian`), or all directions.
+    floquet_differences : {"central", "forward"}
+        The rows' tangent directions' difference rule (``SearchSettings.floquet_differences``):
+        central (default, the study's and the search's rule) or forward (one right-hand side a
+        direction: the DG step's CPU −30 %, the map's −8 %; rows' multipliers 1–4e-6 of max |λ|
+        from an rtol-1e-11 reference on the bundled example's foot, against 0.2–0.7e-6).
     """
 
     slope_range_deg: tuple[float, float] = (-6.0, -0.25)
@@ -43,6 +48,7 @@ class SlopeMapSettings:
     friction_coefficient: float = 0.5
     friction_normal_fraction: float = 0.05
     floquet_directions: str = "tangent"
+    floquet_differences: str = "central"
 
     def __post_init__(self) -> None:
         lo, hi = sorted(self.slope_range_deg)
@@ -52,6 +58,8 @@ class SlopeMapSettings:
             raise ValueError("need points >= 2, max_halvings >= 0, max_jump > 0")
         if self.floquet_directions not in DIRECTIONS:
             raise ValueError(f"floquet_directions must be one of {DIRECTIONS}")
+        if self.floquet_differences not in DIFFERENCES:
+            raise ValueError(f"floquet_differences must be one of {DIFFERENCES}")
 
     def grid_deg(self, study_deg: float) -> FloatArray:
         """Return the grid slopes, increasing, with the study slope added when inside the range."""

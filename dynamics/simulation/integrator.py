@@ -238,8 +238,10 @@ Carry = tuple[FloatArray, FloatArray, tuple[int, int]]
 
 @njit(cache=True, error_model="numpy")
 def _sens_trial(phase: int, env: Env, data: tuple[FloatArray, FloatArray, float], carry: Carry,
-                rtol: float) -> tuple[FloatArray, float, FloatArray, Carry, int]:
+                control: tuple[float, float]) -> tuple[FloatArray, float, FloatArray, Carry, int]:
     """Sensitivities over a trial step: S_new, error norm, last slope, carry, rhs evaluations.
+
+    ``control``: the sensitivities' rtol and difference rule (`variational.directional_rhs`).
 
     The returned carry holds the start's S and the K_0 used (recomputed when the step's piece
     differs from the one K_0 was taken on: Df jumps at a node the previous step landed on).
@@ -249,15 +251,18 @@ def _sens_trial(phase: int, env: Env, data: tuple[FloatArray, FloatArray, float]
     """
     stages, k, h = data
     s_mat, k_first, first = carry
+    rtol, rule = control
     m = s_mat.shape[1]
     if m == 0:
         return s_mat, 0.0, k_first, carry, 0
     piece = step_piece(phase, env[1], stages)
-    nf = 12 * m
+    per = 1 if rule > 0.0 else 2  # evaluations a direction
+    nf = 6 * per * m
     if piece[0] != first[0] or piece[1] != first[1]:
-        k_first = first_slope(phase, env, (stages[0], k[0]), s_mat, piece)
-        nf += 2 * m
-    s_new, err, k_last = sensitivity_step(phase, env, (stages, k), (s_mat, h, k_first), piece)
+        k_first = first_slope(phase, env, (stages[0], k[0]), s_mat, (piece, rule))
+        nf += per * m
+    s_new, err, k_last = sensitivity_step(phase, env, (stages, k), (s_mat, h, k_first),
+                                          (piece, rule))
     return s_new, sensitivity_error(s_mat, s_new, err, rtol), k_last, (s_mat, k_first, piece), nf
 
 
@@ -274,26 +279,26 @@ def _next_size(taken: float, h: float, en: float, reject: bool) -> float:
 
 @njit(cache=True, error_model="numpy")
 def _at_event(phase: int, env: Env, seg: Segment, bufs: tuple[FloatArray, FloatArray],
-              crossing: tuple[FloatArray, FloatArray, Carry, float]
+              crossing: tuple[FloatArray, FloatArray, Carry, tuple[float, float]]
               ) -> tuple[int, float, FloatArray, FloatArray, FloatArray, int]:
     """Locate the first valid event in an accepted step: (index or −1, Δt, y, λ, S, rhs).
 
     S is propagated over the re-step from the step's start to the event (saltation is the
     caller's).
     """
-    g0, g1, carry, rtol = crossing
+    g0, g1, carry, control = crossing
     ev, th = _first_event(phase, env, seg, g0, g1)
     if ev < 0:
         return ev, 0.0, seg[1], g1, carry[0], 0
     th, yev, lam, nf = _polish(phase, env, seg, bufs, (ev, th))
     s_ev, _en, _kl, _c, nfs = _sens_trial(phase, env, (bufs[1], bufs[0], th * seg[4]), carry,
-                                          rtol)
+                                          control)
     return ev, th * seg[4], yev, lam, s_ev, nf + nfs
 
 
 @njit(cache=True, error_model="numpy", nogil=True)
 def integrate(phase: int, env: Env, y_start: FloatArray,
-              ctrl: tuple[float, float, float, float, float, float],
+              ctrl: tuple[float, float, float, float, float, float, float],
               io: tuple[FloatArray, FloatArray]
               ) -> tuple[int, int, float, FloatArray, FloatArray, int, int, FloatArray]:
     """Integrate a phase from t0 until an event, the time-out or a failure.
@@ -303,7 +308,8 @@ def integrate(phase: int, env: Env, y_start: FloatArray,
     phase, env, y_start : int, tuple, (9,) ndarray
         SSP or DSP; body vector, foot table, ctl = [x₁, x₂, fall height]; the state at t0.
     ctrl : tuple of float
-        (t0 (s), time-out t_max (s), rtol, atol, first step (s), the sensitivities' rtol).
+        (t0 (s), time-out t_max (s), rtol, atol, first step (s), the sensitivities' rtol and
+        difference rule: `variational.CENTRAL` or the forward step).
     io : tuple of ndarray
         ``rec`` (cap, 14): a buffer for accepted steps' (t, y, λ), cap 0 recording nothing;
         ``sens`` (11, m): sensitivities ∂Y/∂z of the extended state at t0, m = 0 for none
@@ -315,7 +321,7 @@ def integrate(phase: int, env: Env, y_start: FloatArray,
         Status code (ST_*), event index (−1 if none), end time (s), (9,) state, (4,) forces (N),
         rows written to ``rec``, rhs evaluations, (11, m) sensitivities at t (no saltation).
     """
-    (t, t_max, rtol, atol, h, rtol_s), (rec, sens) = ctrl, io
+    (t, t_max, rtol, atol, h, rtol_s, rule), (rec, sens) = ctrl, io
     y, g0, g1 = y_start.copy(), np.empty(N_EVENTS), np.empty(N_EVENTS)
     k, stages = np.empty((7, NY)), np.empty((7, NY))
     ev0, lam = _start(phase, env, y, k, g0)
@@ -331,7 +337,7 @@ def integrate(phase: int, env: Env, y_start: FloatArray,
         en, s_new, k_last = _error_norm(y, ynew, err, (rtol, atol)), carry[0], carry[1]
         if en <= 1.0:
             s_new, en_s, k_last, carry, nfs = _sens_trial(phase, env, (stages, k, taken),
-                                                          carry, rtol_s)
+                                                          carry, (rtol_s, rule))
             en, nf = max(en, en_s), nf + nfs
         nfev += nf
         if not en <= 1.0:  # also catches NaN
@@ -343,7 +349,7 @@ def integrate(phase: int, env: Env, y_start: FloatArray,
         if _any_crossing(g0, g1):
             seg = (y, ynew, k[0].copy(), k[6].copy(), taken)  # copies: _polish reuses k
             ev, dt, yev, lam, s_ev, nf = _at_event(phase, env, seg, (k, stages),
-                                                   (g0, g1, carry, rtol_s))
+                                                   (g0, g1, carry, (rtol_s, rule)))
             if ev >= 0:
                 nrec = _record(rec, nrec, t + dt, yev, lam)
                 return ST_EVENT, ev, t + dt, yev, lam, nrec, nfev + nf, s_ev

@@ -32,7 +32,7 @@ from dynamics.simulation.monodromy import (
 )
 from dynamics.simulation.recording import history_from_record
 from dynamics.simulation.results import EnergyAudit, Event, History, StepResult
-from dynamics.simulation.variational import NE
+from dynamics.simulation.variational import CENTRAL, NE
 
 FloatArray = NDArray[np.float64]
 
@@ -68,6 +68,7 @@ class _Setup:
     foot_id: int
     rigid: bool
     sensitivity_rtol: float
+    forward_step: float
 
 
 @dataclass
@@ -105,7 +106,8 @@ def _setup(walker: Walker, foot: Any, rtol: float, atol: float | None,
     tol = (rtol, rtol if atol is None else atol)
     return _Setup(par, fh, fc, tol, float(t_max), float(fall), bool(options.get("record")),
                   int(options.get("stance_foot", 0)), isinstance(walker, RigidWalker),
-                  float(options.get("sensitivity_rtol") or rtol))
+                  float(options.get("sensitivity_rtol") or rtol),
+                  float(options.get("forward_step") or CENTRAL))
 
 
 def _y_from_state(x: FloatArray, rigid: bool, length: float) -> FloatArray:
@@ -131,7 +133,7 @@ def _run(s: _Setup, phase: int, ctl: FloatArray, start: tuple[FloatArray, float]
     sens = acc.sens if acc.sens is not None else np.empty((NE, 0))
     st, ev, t, yend, lam, nrec, nfev, sens = itg.integrate(
         phase, (s.par, s.fh, s.fc, ctl), y,
-        (t0, t0 + s.t_max_s, s.tol[0], s.tol[1], h0, s.sensitivity_rtol),
+        (t0, t0 + s.t_max_s, s.tol[0], s.tol[1], h0, s.sensitivity_rtol, s.forward_step),
         (rec, sens))
     acc.nfev += int(nfev)
     if acc.sens is not None:
@@ -159,7 +161,8 @@ def gait_map(walker: Walker, foot: Any, state: ArrayLike, *, rtol: float = 1e-8,
              atol: float | None = None, record: bool = False, stance_foot: int = 0,
              max_step_time_s: float | None = None, fall_height_m: float | None = None,
              jacobian: bool = False, directions: ArrayLike | None = None,
-             sensitivity_rtol: float | None = None) -> StepResult:
+             sensitivity_rtol: float | None = None, forward_step: float | None = None
+             ) -> StepResult:
     """One step of the gait map G (Eqs. 21–23), failures as results.
 
     Parameters
@@ -191,6 +194,10 @@ def gait_map(walker: Walker, foot: Any, state: ArrayLike, *, rtol: float = 1e-8,
         k columns only.
     sensitivity_rtol : float, optional
         With ``jacobian``: the rtol of the sensitivities' error control (default ``rtol``).
+    forward_step : float, optional
+        With ``jacobian``: Df·S by forward differences at ε‖T‖∞ = this step (one right-hand
+        side a direction instead of two: `dynamics.simulation.variational.FORWARD_STEP`);
+        default central differences.
 
     Returns
     -------
@@ -199,7 +206,7 @@ def gait_map(walker: Walker, foot: Any, state: ArrayLike, *, rtol: float = 1e-8,
     x = as_state(state)
     options = {"record": record, "stance_foot": stance_foot,
                "max_step_time_s": max_step_time_s, "fall_height_m": fall_height_m,
-               "sensitivity_rtol": sensitivity_rtol}
+               "sensitivity_rtol": sensitivity_rtol, "forward_step": forward_step}
     s = _setup(walker, foot, rtol, atol, options)
     y0 = _y_from_state(x, s.rigid, walker.leg_length_m)
     xi0 = float(support4(s.fh, s.fc, float(y0[0]))[3])

@@ -18,6 +18,11 @@ kinks`), on which the integrator lands its steps: a stage on a node is differenc
 one-sidedly, (∓3f(Y) ± 4f(Y ± εT) ∓ f(Y ± 2εT)) / (2ε), on the side of the step's own piece
 (the cell of the step's midpoint), never across the node. Events are corrected outside
 (saltation, :mod:`dynamics.simulation.monodromy`).
+
+A cheaper *rule* (issue 11, the slope map's rows): forward differences (f(Y_s + εT) − f(Y_s)) / ε
+reusing the stage's own f(Y_s), one evaluation a direction instead of two (next to a node on
+the side that stays in the piece, (f(Y_s) − f(Y_s − εT)) / ε), at ε‖T‖∞ = the rule's step
+(``FORWARD_STEP``: truncation ~ε |f″| / 2, rounding ~1e-16 / ε; the rule 0 is the central one).
 """
 
 from __future__ import annotations
@@ -48,6 +53,14 @@ E_WEIGHTS = np.array([71 / 57600, 0, -71 / 16695, 71 / 1920, -17253 / 339200, 22
 """Weights of the embedded error estimate (fifth- minus fourth-order solution)."""
 DIRECTION_STEP = 1e-5
 """ε‖T‖∞ of the directional central differences (state components are O(0.01–1))."""
+CENTRAL = 0.0
+"""The difference rule of the central (and one-sided second-order) differences."""
+FORWARD_STEP = 1e-6
+"""ε‖T‖∞ of the forward rule. Its rounding noise (~1e-16/ε of f) is what the sensitivities' step
+control sees: on the bundled example's foot (4 tangent directions, error at rtol 1e-9) 31 930
+right-hand sides at 1e-6, 35 414 at 3e-7, 39 796 at 1e-7 (about √eps: 66 526 at 3e-8, at 0.3 rtol)
+against 53 384 central; the multipliers 1.0e-6 of max |λ| off an rtol-1e-11 reference at 1e-6
+(central: 6.9e-7), the truncation ~ε |f″| below the integration's own error."""
 
 
 @njit(cache=True, error_model="numpy")
@@ -100,8 +113,18 @@ def _side(fh: FloatArray, y: FloatArray, shift: tuple[FloatArray, float],
 
 
 @njit(cache=True, error_model="numpy")
+def _forward_side(fh: FloatArray, y: FloatArray, shift: tuple[FloatArray, float],
+                  piece: tuple[int, int]) -> float:
+    """+1, or −1 when y + ε T leaves the step's piece and y − ε T does not (forward rule)."""
+    t_dir, eps = shift
+    if _in_piece(fh, y, shift, piece) or not _in_piece(fh, y, (t_dir, -eps), piece):
+        return 1.0
+    return -1.0
+
+
+@njit(cache=True, error_model="numpy")
 def directional_rhs(phase: int, env: Env, point: tuple[FloatArray, FloatArray],
-                    along: tuple[FloatArray, tuple[int, int]],
+                    along: tuple[FloatArray, tuple[int, int], float],
                     io: tuple[FloatArray, tuple[FloatArray, FloatArray, FloatArray]]) -> None:
     """Write Df(Y) T (11,) into ``io[0]``: a central (or, next to a node, one-sided) difference.
 
@@ -112,20 +135,24 @@ def directional_rhs(phase: int, env: Env, point: tuple[FloatArray, FloatArray],
     point : tuple of ndarray
         The integrator state y (9,) and f(y) (9,).
     along : tuple
-        The direction T (11,) in the extended state, and the table cells (piece) of γ₁ = θ
-        and γ₂ = −ψ that the step integrates (γ₂ < −1: not used).
+        The direction T (11,) in the extended state, the table cells (piece) of γ₁ = θ and
+        γ₂ = −ψ that the step integrates (γ₂ < −1: not used), and the rule: ``CENTRAL``, or
+        the forward step ε‖T‖∞ (one evaluation, f(y) reused).
     io : tuple
         The output (11,) (its last two rows, the references' rates, are 0) and the
         :func:`workspace` scratch arrays.
     """
     y, f0 = point
-    t_dir, piece = along
+    t_dir, piece, rule = along
     out, (rows, lam, ctls) = io
     out[:] = 0.0
     size = 0.0
     for i in range(NE):
         size = max(size, abs(t_dir[i]))
     if size == 0.0:
+        return
+    if rule > 0.0:
+        _forward_into(phase, env, (y, f0), (t_dir, rule / size, piece), io)
         return
     eps = DIRECTION_STEP / size
     side = _side(env[1], y, (t_dir, eps), piece)
@@ -143,6 +170,20 @@ def directional_rhs(phase: int, env: Env, point: tuple[FloatArray, FloatArray],
 
 
 @njit(cache=True, error_model="numpy")
+def _forward_into(phase: int, env: Env, point: tuple[FloatArray, FloatArray],
+                  along: tuple[FloatArray, float, tuple[int, int]],
+                  io: tuple[FloatArray, tuple[FloatArray, FloatArray, FloatArray]]) -> None:
+    """Write the forward difference (f(y ± εT) − f(y)) / (±ε) into ``io[0]`` (one rhs call)."""
+    y, f0 = point
+    t_dir, eps, piece = along
+    out, (rows, lam, ctls) = io
+    step = _forward_side(env[1], y, (t_dir, eps), piece) * eps
+    rhs(phase, _shift_into(env, y, (t_dir, step), (rows[0], ctls[0])), rows[0], rows[2], lam)
+    for i in range(NY):
+        out[i] = (rows[2][i] - f0[i]) / step
+
+
+@njit(cache=True, error_model="numpy")
 def step_piece(phase: int, fh: FloatArray, stages: FloatArray) -> tuple[int, int]:
     """Table cells (γ₁, γ₂) of a step's midpoint, the piece its derivatives stay on."""
     c1 = cell_of(fh, 0.5 * (stages[0, 0] + stages[6, 0]))
@@ -152,9 +193,12 @@ def step_piece(phase: int, fh: FloatArray, stages: FloatArray) -> tuple[int, int
 
 @njit(cache=True, error_model="numpy")
 def _stage_slopes(phase: int, env: Env, stage_data: tuple[FloatArray, FloatArray],
-                  start: tuple[FloatArray, float, FloatArray], piece: tuple[int, int]
+                  start: tuple[FloatArray, float, FloatArray], along: tuple[tuple[int, int], float]
                   ) -> FloatArray:
-    """K_s (7, 11, m) of the sensitivities for the stages of one step, K_0 given."""
+    """K_s (7, 11, m) of the sensitivities for the stages of one step, K_0 given.
+
+    ``along``: the step's piece and the difference rule (:func:`directional_rhs`).
+    """
     stages, k = stage_data
     s_mat, h, k_first = start
     m = s_mat.shape[1]
@@ -169,20 +213,20 @@ def _stage_slopes(phase: int, env: Env, stage_data: tuple[FloatArray, FloatArray
                 for q in range(s):
                     acc += a[s, q] * kk[q, i, j]
                 t_dir[i] = s_mat[i, j] + h * acc
-            directional_rhs(phase, env, (stages[s], k[s]), (t_dir, piece), (col, work))
+            directional_rhs(phase, env, (stages[s], k[s]), (t_dir, along[0], along[1]), (col, work))
             kk[s, :, j] = col
     return kk
 
 
 @njit(cache=True, error_model="numpy")
 def first_slope(phase: int, env: Env, point: tuple[FloatArray, FloatArray], s_mat: FloatArray,
-                piece: tuple[int, int]) -> FloatArray:
-    """K_0 = Df(Y) S (11, m) at a step's start, on the step's piece."""
+                along: tuple[tuple[int, int], float]) -> FloatArray:
+    """K_0 = Df(Y) S (11, m) at a step's start, on the step's piece, by the rule of ``along``."""
     out = np.zeros(s_mat.shape)
     t_dir, col, work = np.empty(NE), np.empty(NE), workspace(env)
     for j in range(s_mat.shape[1]):
         t_dir[:] = s_mat[:, j]
-        directional_rhs(phase, env, point, (t_dir, piece), (col, work))
+        directional_rhs(phase, env, point, (t_dir, along[0], along[1]), (col, work))
         out[:, j] = col
     return out
 
@@ -210,7 +254,8 @@ def sensitivity_error(s_mat: FloatArray, s_new: FloatArray, err: FloatArray, rto
 
 @njit(cache=True, error_model="numpy")
 def sensitivity_step(phase: int, env: Env, stage_data: tuple[FloatArray, FloatArray],
-                     start: tuple[FloatArray, float, FloatArray], piece: tuple[int, int]
+                     start: tuple[FloatArray, float, FloatArray],
+                     along: tuple[tuple[int, int], float]
                      ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Propagate S (11, m) over one Runge–Kutta step of size h through its stage states.
 
@@ -225,8 +270,8 @@ def sensitivity_step(phase: int, env: Env, stage_data: tuple[FloatArray, FloatAr
         ``s_mat`` (11, m), ∂Y/∂z at the step's start, the step size ``h`` (s) and K_0 =
         Df(Y_0) S (11, m) (:func:`first_slope`; the previous step's last slope when both
         lie on the same piece: first same as last).
-    piece : tuple of int
-        :func:`step_piece` of the step.
+    along : tuple
+        :func:`step_piece` of the step and the difference rule (:func:`directional_rhs`).
 
     Returns
     -------
@@ -235,7 +280,7 @@ def sensitivity_step(phase: int, env: Env, stage_data: tuple[FloatArray, FloatAr
         slope Df(Y_new) S_new at the end.
     """
     s_mat, h, _k0 = start
-    kk = _stage_slopes(phase, env, stage_data, start, piece)
+    kk = _stage_slopes(phase, env, stage_data, start, along)
     out = s_mat.copy()
     err = np.zeros(s_mat.shape)
     for s in range(7):
