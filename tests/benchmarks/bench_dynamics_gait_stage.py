@@ -12,8 +12,9 @@ example's fitted foot; ``foot_example.csv``: the earlier example's), each test r
 * the limit cycle at the next slope of the slope map: from the neighbour's fixed point alone, and
   with its DG as Newton's starting Jacobian (what the slope map does);
 * the slope map (24 slopes, both branches, in this process): in two threads (the default,
-  `dynamics.design.thread_map`) and serially, given the study's period-2 record and D(G∘G) as
-  the gait stage gives them (a `PeriodTwoSource`);
+  `dynamics.design.thread_map`) and serially, the rows' variational equations by central
+  (default) or forward differences (``SlopeMapSettings.floquet_differences``), given the
+  study's period-2 record and D(G∘G) as the gait stage gives them (a `PeriodTwoSource`);
 * the whole gait analysis of the gait stage (`pipeline.stages.analyse_gait`: search, 100-step
   study from 4 starts, friction, period-2, slope map), with the ``map_fn`` the stage passes;
 * ``run-pipeline --force gait`` on the bundled example, wall time of the whole command (import,
@@ -90,20 +91,22 @@ def test_bench_next_slope_from_the_neighbour(benchmark, cycles, warm):
     assert lc.found
 
 
+@pytest.mark.parametrize("rule", ["central", "forward"])
 @pytest.mark.parametrize("runner", [thread_map, serial_map], ids=["threads", "serial"])
-def test_bench_slope_map(benchmark, cycles, runner):
+def test_bench_slope_map(benchmark, cycles, runner, rule):
     name = FEET[0]
     foot = _foot(name)
     study = study_gait(BIPED, foot, cycle=cycles[name])
     t0 = time.perf_counter()
+    settings = SlopeMapSettings(floquet_differences=rule)
     smap, cpu = benchmark.pedantic(_cpu, args=(slope_map, BIPED, foot, cycles[name]),
-                                   kwargs={"settings": SlopeMapSettings(), "map_fn": runner,
+                                   kwargs={"settings": settings, "map_fn": runner,
                                            "period_two": lambda: (study.period_two,
                                                                   study.period_two_matrix)},
                                    rounds=1, iterations=1)
     wall = time.perf_counter() - t0
     benchmark.extra_info["wall_s"] = round(wall, 2)
-    _record(benchmark, f"slope map on {name} ({runner.__name__}, {wall:.2f} s wall)",
+    _record(benchmark, f"slope map on {name} ({runner.__name__}, {rule}, {wall:.2f} s wall)",
             smap.map_calls, smap.jacobian_calls, cpu)
     assert smap.jacobian_calls >= sum(p.found for p in smap.points)  # one DG a found row
     assert any(p.found for p in smap.points)

@@ -67,15 +67,28 @@ def fitted_cycle():
     return section, section.restrict(lc.state)
 
 
-@pytest.mark.parametrize("route", ["all directions", "tangent directions", "tangent + normals"])
+@pytest.mark.parametrize("route", ["all directions", "tangent directions", "tangent + normals",
+                                   "tangent directions, forward", "tangent + normals, forward"])
 def test_bench_dg_step(benchmark, fitted_cycle, route):
-    """One DG step at the bundled example's fixed point (issue 11): 8 directions, 4, 4 + 4 FD."""
-    from dynamics.analysis.tangent import tangent_basis, tangent_jacobian
+    """One DG step at the bundled example's fixed point (issue 11): 8 directions, 4, 4 + 4 FD.
+
+    ", forward": the variational equations by forward differences (the rows' opt-in
+    ``floquet_differences = "forward"``); ``n_rhs`` of the step goes to ``extra_info``.
+    """
+    from dynamics.analysis.tangent import tangent_basis, tangent_jacobian, tangent_rtol
+    from dynamics.simulation.variational import FORWARD_STEP
     section, z = fitted_cycle
     basis = tangent_basis(section, z)
+    fwd = FORWARD_STEP if route.endswith("forward") else None
+    rtol = tangent_rtol(section, fwd)
     calls = {"all directions": lambda: section.with_jacobian(z),
-             "tangent directions": lambda: section.with_jacobian(z, directions=basis,
-                                                                 sensitivity_rtol=3e-10),
-             "tangent + normals": lambda: tangent_jacobian(section, z, 3e-5)}
-    out = benchmark(calls[route])
+             "tangent directions": lambda: section.with_jacobian(
+                 z, directions=basis, sensitivity_rtol=rtol, forward_step=fwd),
+             "tangent + normals": lambda: tangent_jacobian(section, z, 3e-5, fwd)}
+    out = benchmark(calls[route.removesuffix(", forward")])
     assert out is not None
+    step = section.steps_in_threads([section.lift(z)], jacobian=True,
+                                    directions=None if route == "all directions" else basis,
+                                    sensitivity_rtol=rtol, forward_step=fwd)[0]
+    benchmark.extra_info["n_rhs"] = step.n_rhs
+    print(f"\n{route}: {step.n_rhs} right-hand sides (the DG step's own)")
