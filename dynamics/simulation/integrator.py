@@ -22,7 +22,12 @@ from numpy.typing import NDArray
 
 from dynamics.model.phases import DSP, SSP, Env, rhs
 from dynamics.simulation.events import HEEL_STRIKE, N_EVENTS, event_values
-from dynamics.simulation.kinks import node_fraction
+from dynamics.simulation.kinks import (
+    LANDED_RAD,
+    PLAIN_LANDED_RAD,
+    node_fraction,
+    predicted_landing,
+)
 from dynamics.simulation.variational import (
     A_TABLEAU,
     E_WEIGHTS,
@@ -178,18 +183,27 @@ def _polish(phase: int, env: Env, seg: Segment, bufs: tuple[FloatArray, FloatArr
 
 
 @njit(cache=True, error_model="numpy")
-def _trial(phase: int, env: Env, y: FloatArray, bufs: tuple[FloatArray, FloatArray], h: float
-           ) -> tuple[FloatArray, FloatArray, FloatArray, float, int]:
+def _trial(phase: int, env: Env, y: FloatArray, bufs: tuple[FloatArray, FloatArray],
+           size: tuple[float, bool]) -> tuple[FloatArray, FloatArray, FloatArray, float, int]:
     """Take a trial step of size h, shortened to land on the first kink of the foot it crosses.
 
+    ``size`` = (h, plain).
     Returns y_new, error, λ(y_new), the size taken and the right-hand-side evaluations
-    (:mod:`dynamics.simulation.kinks`: every step then integrates one smooth piece).
+    (:mod:`dynamics.simulation.kinks`: every step then integrates one smooth piece). ``plain``
+    (no sensitivities): the step aims at the next kink first (`kinks.predicted_landing`) and
+    one within ``PLAIN_LANDED_RAD`` of its end is landed on, so that most landings take one
+    Runge–Kutta step instead of a trial and a re-step.
     """
     k = bufs[0]
+    h, plain = size
+    dsp = phase == DSP
+    landed = (PLAIN_LANDED_RAD, PLAIN_LANDED_RAD) if plain else (LANDED_RAD, 0.0)
+    if plain:
+        h = predicted_landing(dsp, env[1], env[2], (y, k[0]), h)
     ynew, err, lam1 = _dopri_step(phase, env, y, bufs, h)
     if not np.all(np.isfinite(ynew)):
         return ynew, err, lam1, h, 6
-    thn = node_fraction(phase == DSP, env[1], env[2], (y, ynew, k[0], k[6], h))
+    thn = node_fraction(dsp, env[1], env[2], (y, ynew, k[0], k[6], h), landed)
     if thn >= 1.0:
         return ynew, err, lam1, h, 6
     ynew, err, lam1 = _dopri_step(phase, env, y, bufs, thn * h)
@@ -333,7 +347,7 @@ def integrate(phase: int, env: Env, y_start: FloatArray,
         if t >= t_max:
             return ST_TIMEOUT, -1, t, y, lam, nrec, nfev, carry[0]
         h = min(h, t_max - t, 0.05)
-        ynew, err, lam1, taken, nf = _trial(phase, env, y, (k, stages), h)
+        ynew, err, lam1, taken, nf = _trial(phase, env, y, (k, stages), (h, sens.shape[1] == 0))
         en, s_new, k_last = _error_norm(y, ynew, err, (rtol, atol)), carry[0], carry[1]
         if en <= 1.0:
             s_new, en_s, k_last, carry, nfs = _sens_trial(phase, env, (stages, k, taken),

@@ -31,6 +31,12 @@ FloatArray = NDArray[np.float64]
 #: A step starting this close to a node (rad) has landed on it (the landing is accurate to the
 #: interpolant's error): the node is not crossed again.
 LANDED_RAD = 1e-9
+#: Plain steps (no sensitivities) aim at the next node by a Taylor prediction
+#: (:func:`predicted_landing`) and count a node within this of a step's start or end (rad) as
+#: landed on: the state's error from integrating past a kink by δ/γ̇ is ~ Δh‴ γ̇³ (δ/γ̇)³
+#: (≈ 1e-18 at δ = 1e-6), while the sensitivities' would be first order in it (Df jumps), so
+#: steps with them keep ``LANDED_RAD`` and the re-step.
+PLAIN_LANDED_RAD = 1e-6
 
 
 @njit(cache=True, error_model="numpy")
@@ -101,11 +107,14 @@ def crossing_fraction(y0: FloatArray, y1: FloatArray, f0h: tuple[FloatArray, Flo
 
 @njit(cache=True, error_model="numpy")
 def node_fraction(dsp: bool, fh: FloatArray, fc: FloatArray,
-                  seg: tuple[FloatArray, FloatArray, FloatArray, FloatArray, float]) -> float:
+                  seg: tuple[FloatArray, FloatArray, FloatArray, FloatArray, float],
+                  landed: tuple[float, float]) -> float:
     """Fraction of an accepted step at which it first crosses a kink of the foot; 2 if none.
 
     ``seg`` = (y0, y1, f0, f1, h) of the step (integrator states, :mod:`dynamics.model.phases`);
-    γ₁ = θ = y[0] always, γ₂ = −ψ = −y[2] in double stance.
+    γ₁ = θ = y[0] always, γ₂ = −ψ = −y[2] in double stance. ``landed`` = (start, end) (rad):
+    a node within ``start`` of γ at the step's start has been landed on and is not crossed
+    again; one within ``end`` of γ at its end counts as landed on by this step (0: none).
     """
     y0, y1, f0, f1, h = seg
     best = 2.0
@@ -113,11 +122,47 @@ def node_fraction(dsp: bool, fh: FloatArray, fc: FloatArray,
         if idx == 2 and not dsp:
             continue
         g0, g1 = sgn * y0[idx], sgn * y1[idx]
-        node = first_kink(fh, fc, g0, g1)
-        if not math.isnan(node) and abs(node - g0) < LANDED_RAD:  # just short of a node landed on
-            node = first_kink(fh, fc, node + math.copysign(2.0 * LANDED_RAD, g1 - g0), g1)
-        if math.isnan(node):
+        node = _next_kink(fh, fc, (g0, g1), landed[0])
+        if math.isnan(node) or abs(node - g1) < landed[1]:
             continue
         th = crossing_fraction(y0, y1, (h * f0, h * f1), (idx, sgn), node)
         best = min(best, th)
+    return best
+
+
+@njit(cache=True, error_model="numpy")
+def _next_kink(fh: FloatArray, fc: FloatArray, span: tuple[float, float], start: float
+               ) -> float:
+    """Return the first kink from γ₀ to γ₁ (``span``) not within ``start`` of γ₀ (NaN: none)."""
+    g0, g1 = span
+    node = first_kink(fh, fc, g0, g1)
+    if not math.isnan(node) and abs(node - g0) < start:  # just short of a node landed on
+        node = first_kink(fh, fc, node + math.copysign(2.0 * start, g1 - g0), g1)
+    return node
+
+
+@njit(cache=True, error_model="numpy")
+def predicted_landing(dsp: bool, fh: FloatArray, fc: FloatArray,
+                      start: tuple[FloatArray, FloatArray], h: float) -> float:
+    """Time (s) to the first kink on the quadratic Taylor path γ + γ̇t + γ̈t²/2 within h; h if none.
+
+    ``start`` = (y, f(y)) (integrator state and rate: γ̇₁ = f[0], γ̈₁ = f[4], γ₂ = −ψ from f[2],
+    f[6]); nodes within ``PLAIN_LANDED_RAD`` of the start are landed on already.
+    """
+    y, f = start
+    best = h
+    for idx, sgn in ((0, 1.0), (2, -1.0)):
+        if idx == 2 and not dsp:
+            continue
+        g0, v, a = sgn * y[idx], sgn * f[idx], sgn * f[idx + 4]
+        node = _next_kink(fh, fc, (g0, g0 + v * h + 0.5 * a * h * h), PLAIN_LANDED_RAD)
+        if math.isnan(node):
+            continue
+        d = node - g0
+        disc = v * v + 2.0 * a * d
+        if disc < 0.0 or v == 0.0:
+            continue
+        t = 2.0 * d / (v + math.copysign(math.sqrt(disc), v))  # the root nearest 0
+        if 0.0 < t < best:
+            best = t
     return best
