@@ -53,7 +53,8 @@ def leg_points(gait: Gait, leg: int, t_s: np.ndarray, hip: np.ndarray
         raise ParameterError(f"GaitSpec: leg {leg} would have to be {reach.max():.4f} m long, "
                              f"more than thigh + shank (change theta_start_rad or the knees)")
     feet = motion.ankle_m[:, None, :] + to_world(
-        foot_keypoints_cs2(spec.foot, (gait.theta0, gait.theta1)), motion.gamma_rad)
+        foot_keypoints_cs2(spec.foot, (gait.theta0, gait.theta1), spec.keypoint_offsets_m),
+        motion.gamma_rad)
     return {"Hip": hip, "Knee": _knee(hip, motion.ankle_m, spec.thigh_m, spec.shank_m),
             "Ankle": motion.ankle_m, "Heel": feet[:, 0], "BigToe": feet[:, 1],
             "SmallToe": feet[:, 2]}
@@ -132,4 +133,34 @@ def bystander_points(t_s: np.ndarray, x_m: float, z_m: float, height_m: float = 
         for part in ("Eye", "Ear"):
             out[side + part] = out[part] + [0, 0, lateral * (0.03 if part == "Eye" else 0.07)]
     out["Hip"] = out["MidHip"]
+    return out
+
+
+#: Keypoints above the hip (trunk, head, arms): they stay upright on a ramp.
+_UPPER = ("Neck", "UpperNeck", "Nose", "HeadTop", "Head", "REye", "LEye", "REar", "LEar", "Eye",
+          "Ear", "RShoulder", "LShoulder", "RElbow", "LElbow", "RWrist", "LWrist")
+
+
+def on_ramp(world: dict[str, np.ndarray], slope_rad: float, centre_x_m: float
+            ) -> dict[str, np.ndarray]:
+    """Put a walker on a ramp rising ``slope_rad`` toward +X, the trunk kept upright.
+
+    The whole walk (m, 3 each, Y up) turns by the slope about the Z axis through
+    (``centre_x_m``, 0): the legs and feet roll on the ramp as on a level floor (the truth, in
+    the ramp's frame, is unchanged); the trunk, head and arms then turn back about the hip
+    centre, so the walker stands upright in the world.
+    """
+    c, s = np.cos(slope_rad), np.sin(slope_rad)
+
+    def turn(p: np.ndarray, centre: np.ndarray, cos: float, sin: float) -> np.ndarray:
+        d = p[:, :2] - centre
+        return np.column_stack([centre[:, 0] + cos * d[:, 0] - sin * d[:, 1],
+                                centre[:, 1] + sin * d[:, 0] + cos * d[:, 1], p[:, 2]])
+
+    origin = np.array([[centre_x_m, 0.0]])
+    out = {name: turn(p, origin, c, s) for name, p in world.items()}
+    hip = out["MidHip"][:, :2]
+    for name in _UPPER:
+        if name in out:
+            out[name] = turn(out[name], hip, c, -s)
     return out

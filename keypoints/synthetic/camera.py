@@ -1,7 +1,8 @@
-"""Pinhole camera (OpenCV `cv2.projectPoints`) with yaw, roll, distance, height, distortion.
+"""Pinhole camera (OpenCV `cv2.projectPoints`) with yaw, pitch, roll, distance, height, distortion.
 
 Barrel distortion is a wide action camera's: radial k1 < 0, so straight lines bow across the
-picture.
+picture. A camera pitched down (mounted high, looking at the walker) sees the floor as a plane at
+an angle: the near and far legs' footfalls lie at different image heights.
 """
 
 from __future__ import annotations
@@ -25,6 +26,9 @@ class CameraSpec:
         Camera height above the ground.
     yaw_rad, roll_rad : float
         Rotation about the camera's vertical axis and about its optical axis.
+    pitch_rad : float
+        Rotation about the camera's horizontal axis, positive looking down (a high camera:
+        give it ``height_m`` = hip height + distance · tan(pitch) to keep the walker centred).
     image_size_px : tuple of int
         (width, height); the principal point is the centre.
     k1 : float
@@ -38,6 +42,7 @@ class CameraSpec:
     height_m: float = 0.9
     yaw_rad: float = 0.0
     roll_rad: float = 0.0
+    pitch_rad: float = 0.0
     image_size_px: tuple[int, int] = (1920, 1080)
     k1: float = 0.0
 
@@ -50,7 +55,9 @@ class CameraSpec:
         cr, sr = np.cos(self.roll_rad), np.sin(self.roll_rad)
         yaw = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
         roll = np.array([[cr, -sr, 0], [sr, cr, 0], [0, 0, 1]])
-        rot = roll @ yaw @ base
+        cp, sp = np.cos(self.pitch_rad), np.sin(self.pitch_rad)
+        pitch = np.array([[1, 0, 0], [0, cp, -sp], [0, sp, cp]])
+        rot = roll @ pitch @ yaw @ base
         centre = np.array([0.0, self.height_m, self.distance_m])
         rvec, _ = cv2.Rodrigues(rot)
         focal = self.px_per_m * self.distance_m

@@ -21,7 +21,7 @@ import numpy as np
 
 from keypoints.errors import ParameterError
 from keypoints.synthetic.camera import CameraSpec
-from keypoints.synthetic.foot import FOOT_VARIANTS, human_foot
+from keypoints.synthetic.foot import DETECTOR_OFFSETS_M, FOOT_VARIANTS, human_foot
 from keypoints.synthetic.motion import Motion
 from keypoints.synthetic.rolling import circle_profile
 from keypoints.synthetic.sequence import SequenceSpec
@@ -117,6 +117,22 @@ _CHANGES: dict[str, dict[str, Any]] = {
     "limp": {"motion": Motion.human(), "warp": Warp(limp=0.26), "duration_s": 5.0},
     "frames_missing": {"gap_frames": (60, 8)},
     "unpadded_names": {"name_digits": 0},
+    # Issue 9's fourth round: OpenPose's other outputs, detectors' feet, cameras, frame timing.
+    "coco_18": {"layout": "COCO_18"},
+    "normalised_01": {"keypoint_scale": 3},
+    "normalised_pm1": {"keypoint_scale": 4},
+    "detector_feet": {"foot_keypoint_offsets_m": DETECTOR_OFFSETS_M},
+    "oblique_25": {"camera": CameraSpec(px_per_m=_PX_PER_M, yaw_rad=np.radians(25.0))},
+    # a camera 2.7 m up looking down 17° at the hip: the legs ±0.1 m off the line
+    "high_camera": {"leg_depth_m": 0.1, "camera": CameraSpec(
+        px_per_m=_PX_PER_M, pitch_rad=np.radians(17.0),
+        height_m=0.9 + 6.0 * np.tan(np.radians(17.0)))},
+    "fps_15": {"fps": 15.0},
+    "fps_15_doubled": {"repeat_frames": 2},
+    "stutter": {"duplicate_rate": 0.08},
+    "ghost_leg": {"motion": Motion.human(), "leg_depth_m": 0.1, "ghost_frames": (3, 8)},
+    "panning": {"pan_follow": 1.0},
+    "ramp": {"ramp_rad": np.radians(4.0)},
     "everything": {"motion": Motion.human(), "leg_depth_m": 0.1, "direction": -1,
                    "camera": CameraSpec(px_per_m=_PX_PER_M, yaw_rad=np.radians(6.0),
                                         roll_rad=np.radians(2.0)),

@@ -126,19 +126,36 @@ FOOT_VARIANTS: dict[str, FootSpec] = {
 }
 
 
-def foot_keypoints_cs2(foot: Any, theta_range_rad: tuple[float, float]) -> np.ndarray:
+#: Where the heel, big toe and small toe keypoints sit (m, CS-2 x forward, y up) from the foot's
+#: heel end and toe tip (`foot_keypoints_cs2`).
+KEYPOINT_OFFSETS_M: tuple[tuple[float, float], ...] = ((0.0, 0.015), (0.0, 0.010),
+                                                       (-0.030, 0.012))
+#: Where real detectors put them (OpenPose, MediaPipe), for the default human foot: the heel
+#: point on the back of the heel, 10 mm behind its end and 28 mm above the floor at flat foot;
+#: the toe points on the toes, not at the tip: the big toe 35 mm behind it and 20 mm above
+#: the floor, the small toe 60 mm behind it and 15 mm above (5 mm above the sole there).
+DETECTOR_OFFSETS_M: tuple[tuple[float, float], ...] = ((-0.010, 0.0184), (-0.035, -0.0082),
+                                                       (-0.060, -0.0132))
+
+
+def foot_keypoints_cs2(foot: Any, theta_range_rad: tuple[float, float],
+                       offsets_m: tuple[tuple[float, float], ...] | None = None) -> np.ndarray:
     """Heel, big toe and small toe keypoints (3, 2) in CS-2, fixed in the foot.
 
     A foot with heel and toe pivots (a human-like `FootProfile`): the heel keypoint at the back
     of the heel, 15 mm above the heel end; the big toe 10 mm above the toe tip; the small toe
-    30 mm behind and 12 mm above it (a shorter toe). A foot that never pivots in stance (a
-    circle or an ellipse): the contacts at heel strike, toe-off and 0.1 rad before toe-off.
+    30 mm behind and 12 mm above it (a shorter toe) (`KEYPOINT_OFFSETS_M`; ``offsets_m``
+    replaces them, e.g. `DETECTOR_OFFSETS_M`). A foot that never pivots in stance (a circle
+    or an ellipse): the contacts at heel strike, toe-off and 0.1 rad before toe-off, moved by
+    ``offsets_m`` when given.
 
     Parameters
     ----------
     foot : footdesign.FootProfile or ndarray (n, 2)
     theta_range_rad : (float, float)
         Foot angles at heel strike and toe-off.
+    offsets_m : ((float, float),) * 3 or None
+        Heel, big toe and small toe offsets (m, CS-2) from the heel end, toe tip, toe tip.
     """
     from keypoints.synthetic.rolling import roll
 
@@ -146,6 +163,8 @@ def foot_keypoints_cs2(foot: Any, theta_range_rad: tuple[float, float]) -> np.nd
         start, end = foot.roll_range_rad
         heel, toe = (np.asarray(foot.contact_point(g), dtype=float) for g in (start - 0.01,
                                                                                end + 0.01))
-        return np.array([heel + [0.0, 0.015], toe + [0.0, 0.010], toe + [-0.030, 0.012]])
+        shift = np.asarray(KEYPOINT_OFFSETS_M if offsets_m is None else offsets_m)
+        return np.array([heel, toe, toe]) + shift
     lo, hi = theta_range_rad
-    return roll(foot, np.array([lo, hi, hi - 0.1])).contact_cs2_m
+    points = roll(foot, np.array([lo, hi, hi - 0.1])).contact_cs2_m
+    return points if offsets_m is None else points + np.asarray(offsets_m)

@@ -60,6 +60,9 @@ class GaitSpec:
         Step time T: heel strike to the other leg's heel strike.
     motion : Motion
         Knees, double support, impact.
+    keypoint_offsets_m : ((float, float),) * 3 or None
+        Where the heel, big toe and small toe keypoints sit in the foot
+        (`foot.foot_keypoints_cs2`); None: `foot.KEYPOINT_OFFSETS_M`.
     """
 
     foot: Any
@@ -67,6 +70,7 @@ class GaitSpec:
     theta_start_rad: float = -0.3
     step_s: float = 0.6
     motion: Motion = Motion()
+    keypoint_offsets_m: tuple[tuple[float, float], ...] | None = None
 
     def __post_init__(self) -> None:
         """Check the ranges."""

@@ -7,10 +7,11 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from keypoints.reading.layouts import get_layout
-from keypoints.synthetic.body import bystander_points, walker_points
-from keypoints.synthetic.camera import CameraSpec
+from keypoints.synthetic.body import bystander_points, on_ramp, walker_points
 from keypoints.synthetic.corruption import Jitter, apply_swaps, corrupt, swap_mask
+from keypoints.synthetic.frames import shown_frames
 from keypoints.synthetic.gait import Gait
+from keypoints.synthetic.panning import Projector, pan_yaw_rad
 from keypoints.synthetic.passers import crosser_m, hidden_by, second_walker_m
 from keypoints.synthetic.recording import (
     blur_foot_confidence,
@@ -20,7 +21,7 @@ from keypoints.synthetic.recording import (
     shake_offsets_px,
 )
 from keypoints.synthetic.sequence_spec import SequenceSpec
-from keypoints.synthetic.sticking import stick_to_swing
+from keypoints.synthetic.sticking import ghost_far_leg, stick_to_swing
 from keypoints.synthetic.truth import StanceTruth, Truth
 from keypoints.synthetic.warp import turn_angle_rad
 
@@ -50,6 +51,10 @@ class Sequence:
         The walker's 3-D keypoints (world frame, m) by name.
     name_digits : int
         Zero-padding of the frame index in the file names (0: none).
+    keypoint_scale : int
+        How the writer scales the coordinates (OpenPose ``--keypoint_scale``: 0 px, 3, 4).
+    image_size_px : (int, int)
+        The picture's width and height (px), for the normalised scales.
     """
 
     frame: np.ndarray
@@ -60,6 +65,8 @@ class Sequence:
     walker_px: np.ndarray = field(repr=False)
     walker_m: dict[str, np.ndarray] = field(repr=False, default_factory=dict)
     name_digits: int = 12
+    keypoint_scale: int = 0
+    image_size_px: tuple[int, int] = (1920, 1080)
 
 
 def _forward_stances(gait: Gait, clock: np.ndarray, phase: np.ndarray, window: tuple[float,
@@ -113,7 +120,7 @@ def _turned(spec: SequenceSpec, world: dict[str, np.ndarray], t: np.ndarray
     return out
 
 
-def _scale_per_frame(cam: CameraSpec, points: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+def _scale_per_frame(cam: Projector, points: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """Per leg: image length (px) of hip → knee → ankle over its 3-D length (m)."""
     out = {}
     for side in ("L", "R"):
@@ -141,7 +148,9 @@ def generate(spec: SequenceSpec) -> Sequence:
     phase_clock = spec.warp.phase(clock, length, spec._phase0(), spec.step_s,
                                   spec.motion.double_support_s)
     world = _world(spec, gait, t, np.interp(t, clock, phase_clock))
-    people, clean, swapped, hidden = _people(spec, world, t, rng)
+    proj = Projector(spec.camera, pan_yaw_rad(world["MidHip"][:, 0], spec.camera, spec.fps,
+                                              spec.pan_follow, rng) if spec.pan_follow else None)
+    people, clean, swapped, hidden = _people(spec, world, t, rng, proj)
     events = _complete(spec, _events(spec, gait, clock, phase_clock, t), clean, hidden)
     cam = spec.camera
     truth = Truth(px_per_m=cam.px_per_m,
@@ -149,12 +158,13 @@ def generate(spec: SequenceSpec) -> Sequence:
                   theta_range_rad=(gait.theta0, gait.theta1), direction=spec.direction,
                   leg_length_m=spec.leg_length_m, swapped_frames=int(swapped.sum()),
                   foot=spec.foot_used(), gait=gait, clock_s=clock, phase_s=phase_clock,
-                  events=events, px_per_m_frame=_scale_per_frame(cam, world),
+                  events=events, px_per_m_frame=_scale_per_frame(proj, world),
                   segments=_segments(spec, t))
     written = _written_frames(spec, len(t))
     return Sequence(frame=written, people=[people[i] for i in written], layout=spec.layout,
                     fps=spec.fps, truth=truth, walker_px=clean, walker_m=world,
-                    name_digits=spec.name_digits)
+                    name_digits=spec.name_digits, keypoint_scale=spec.keypoint_scale,
+                    image_size_px=cam.image_size_px)
 
 
 def _written_frames(spec: SequenceSpec, n: int) -> np.ndarray:
@@ -188,32 +198,34 @@ def _world(spec: SequenceSpec, gait: Gait, t: np.ndarray, phase: np.ndarray
         shift -= 0.5 * (world["MidHip"][:, 0].min() + world["MidHip"][:, 0].max())
     belt = shift - spec.direction * spec.treadmill_m_s * (t - t.mean())
     offset = np.column_stack([belt, np.zeros((len(t), 2))])
-    return {name: p + offset for name, p in world.items()}
+    world = {name: p + offset for name, p in world.items()}
+    return on_ramp(world, spec.ramp_rad, shift) if spec.ramp_rad else world
 
 
 def _people(spec: SequenceSpec, world: dict[str, np.ndarray], t: np.ndarray,
-            rng: np.random.Generator
+            rng: np.random.Generator, proj: Projector
             ) -> tuple[list[np.ndarray], np.ndarray, np.ndarray, np.ndarray]:
     """Return the people per frame as a pose estimator gives them, the clean walker, swaps.
 
     And the walker's points (n, K) a passer hides.
     """
     cam, names = spec.camera, get_layout(spec.layout).names
-    clean = cam.project(np.stack([world[name] for name in names], axis=1))
+    clean = proj.project(np.stack([world[name] for name in names], axis=1))
     shake = shake_offsets_px(len(t), spec.fps, spec.shake_px, spec.drift_px, rng) if \
         spec.shake_px or spec.drift_px else np.zeros((len(t), 2))
     clean = clean + shake[:, None]
     stuck, _ = stick_to_swing(clean, names, world, spec.stick_m)
+    stuck, _ = ghost_far_leg(stuck, names, world, spec.ghost_frames, rng)
     walker, swapped = _swapped(spec, world, stuck, names, rng)
     jitter = Jitter(sd_px=spec.noise_px, foot_factor=spec.foot_noise_factor,
                     tail_dof=spec.noise_tail_dof)
     walker = corrupt(walker, names, jitter, spec.dropout, rng)
     if spec.foot_confidence is not None:
         blur_foot_confidence(walker, names, spec.foot_confidence, rng)
-    others = [cam.project(np.stack([bystander_points(t, 0.8, -1.5)[name] for name in names],
-                                   axis=1)) + shake[:, None]] if spec.bystander else []
+    others = [proj.project(np.stack([bystander_points(t, 0.8, -1.5)[name] for name in names],
+                                    axis=1)) + shake[:, None]] if spec.bystander else []
     others = [corrupt(p, names, Jitter(sd_px=spec.noise_px), 0.0, rng) for p in others]
-    passers, hidden = _passers(spec, world, t, clean, rng)
+    passers, hidden = _passers(spec, world, t, clean, rng, proj=proj)
     walker[hidden] = 0.0
     others += passers
     for p in [walker, *others] if spec.clip_to_image else []:
@@ -223,11 +235,14 @@ def _people(spec: SequenceSpec, world: dict[str, np.ndarray], t: np.ndarray,
     keep = rng.random(len(t)) >= spec.frame_dropout
     people = [_frame_people([walker[i]] * bool(keep[i]) + [p[i] for p in others], rng)
               for i in range(len(t))]
+    if spec.repeat_frames > 1 or spec.duplicate_rate > 0:  # the same picture, the same points
+        people = [people[j] for j in shown_frames(len(t), spec.repeat_frames,
+                                                  spec.duplicate_rate, rng)]
     return people, clean, swapped, hidden
 
 
 def _passers(spec: SequenceSpec, world: dict[str, np.ndarray], t: np.ndarray,
-             walker_px: np.ndarray, rng: np.random.Generator
+             walker_px: np.ndarray, rng: np.random.Generator, *, proj: Projector
              ) -> tuple[list[np.ndarray], np.ndarray]:
     """Return the second walker and the passer as detected, and the walker's points hidden.
 
@@ -238,13 +253,13 @@ def _passers(spec: SequenceSpec, world: dict[str, np.ndarray], t: np.ndarray,
     people, fronts = [], [walker_px]
     if spec.crosser:
         near = crosser_m(spec.gait_spec(), t, spec.direction, cam, world["MidHip"])
-        near_px = cam.project(np.stack([near[name] for name in names], axis=1))
+        near_px = proj.project(np.stack([near[name] for name in names], axis=1))
         hidden = hidden_by(near_px, walker_px, names)
         fronts.append(near_px)
         people.append(corrupt(near_px, names, Jitter(sd_px=spec.noise_px), 0.0, rng))
     if spec.second_walker:
         far = second_walker_m(spec.gait_spec(), t, spec.direction, cam)
-        far_px = cam.project(np.stack([far[name] for name in names], axis=1))
+        far_px = proj.project(np.stack([far[name] for name in names], axis=1))
         person = corrupt(far_px, names, Jitter(sd_px=spec.noise_px), spec.dropout, rng)
         for front in fronts:
             person[hidden_by(front, far_px, names)] = 0.0

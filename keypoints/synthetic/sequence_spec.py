@@ -87,6 +87,26 @@ class SequenceSpec:
     name_digits : int
         The frame index in the file names is zero-padded to this many digits (OpenPose: 12);
         0: not padded (``synthetic_7_keypoints.json``).
+    foot_keypoint_offsets_m : ((float, float),) * 3 or None
+        Where the heel, big toe and small toe keypoints sit in the foot (`GaitSpec`;
+        `foot.DETECTOR_OFFSETS_M`: where real detectors put them); None: the default.
+    keypoint_scale : int
+        OpenPose ``--keypoint_scale``: 0 pixels, 3 x and y in [0, 1] (divided by the picture's
+        width and height), 4 in [−1, 1]; written with 6 significant digits.
+    repeat_frames : int
+        Each picture shown this many times (a 15 fps clip up-sampled to 30 fps: 2).
+    duplicate_rate : float
+        Probability that a frame repeats the previous picture, its own moment lost
+        (`keypoints.synthetic.frames`).
+    ghost_frames : (int, int)
+        At each crossing of the ankles the far leg's labels lie on the near leg for a run of
+        this many frames (shortest, longest; `sticking.ghost_far_leg`); (0, 0): never.
+    pan_follow : float
+        A handheld camera turning to follow the hip (`keypoints.synthetic.panning`): the
+        fraction of the angle it follows (1: the hip stays centred); 0: a still camera.
+    ramp_rad : float
+        The ground rises this much toward +X in the world (a ramp), the walker's trunk upright
+        (`body.on_ramp`); the truth is in the ramp's frame.
     layout : str
         Keypoint layout written.
     seed : int
@@ -126,6 +146,13 @@ class SequenceSpec:
     crosser: bool = False
     gap_frames: tuple[int, int] = (0, 0)
     name_digits: int = 12
+    foot_keypoint_offsets_m: tuple[tuple[float, float], ...] | None = None
+    keypoint_scale: int = 0
+    repeat_frames: int = 1
+    duplicate_rate: float = 0.0
+    ghost_frames: tuple[int, int] = (0, 0)
+    pan_follow: float = 0.0
+    ramp_rad: float = 0.0
     layout: str = "BODY_25"
     seed: int = 0
 
@@ -136,6 +163,9 @@ class SequenceSpec:
         if self.quantise_px < 0 or min(self.gap_frames) < 0 or self.name_digits < 0:
             raise ParameterError("SequenceSpec: quantise_px, gap_frames and name_digits "
                                  "must be >= 0")
+        if self.keypoint_scale not in (0, 3, 4) or self.repeat_frames < 1:
+            raise ParameterError("SequenceSpec: keypoint_scale must be 0, 3 or 4 and "
+                                 "repeat_frames >= 1")
         lo, hi = self.foot_confidence or (0.5, 0.95)
         if not 0 < lo <= hi <= 1:
             raise ParameterError("SequenceSpec.foot_confidence must be (lo, hi), 0 < lo <= hi <= 1")
@@ -148,7 +178,7 @@ class SequenceSpec:
         """Return the walker's `GaitSpec`."""
         return GaitSpec(foot=self.foot_used(), leg_length_m=self.leg_length_m,
                         theta_start_rad=self.theta_start_rad, step_s=self.step_s,
-                        motion=self.motion)
+                        motion=self.motion, keypoint_offsets_m=self.foot_keypoint_offsets_m)
 
     def placed_segments(self) -> tuple[tuple[str, float], ...]:
         """Return the warp's segments as placed (`Warp.placed`), or one walk."""

@@ -73,3 +73,49 @@ def stick_to_swing(points_px: np.ndarray, names: tuple[str, ...], world: dict[st
                         if f >= stop else points_px[f, j]
             stuck[f] = True
     return out, stuck
+
+
+_GHOST = ("Knee", "Ankle", "Heel", "BigToe", "SmallToe")
+
+
+def ghost_far_leg(points_px: np.ndarray, names: tuple[str, ...], world: dict[str, np.ndarray],
+                  frames: tuple[int, int], rng: np.random.Generator
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """Snap the far leg's labels onto the near leg where the legs cross (OpenPose's "ghost").
+
+    In a side view the far leg is hidden behind the near one around each crossing of the
+    ankles (one leg in mid-stance, the other in mid-swing); the pose estimator then puts the
+    far leg's knee, ankle, heel and toes on the near leg, for a run of ``frames`` (lo, hi)
+    frames (uniform, centred on the crossing), and snaps back without a glide.
+
+    Parameters
+    ----------
+    points_px : ndarray, shape (n, K, 2)
+        Clean image points of keypoints ``names``.
+    names : tuple of str
+    world : dict of str to ndarray, shape (n, 3)
+        The walker's 3-D keypoints (Z toward the camera: the near leg has the larger Z).
+    frames : (int, int)
+        Shortest and longest run (frames); (0, 0): never.
+    rng : numpy Generator
+
+    Returns
+    -------
+    points_px : ndarray, shape (n, K, 2)
+    ghost : ndarray of bool, shape (n,)
+        The frames whose far-leg labels lie on the near leg.
+    """
+    out = points_px.copy()
+    ghost = np.zeros(len(points_px), dtype=bool)
+    if max(frames) <= 0:
+        return out, ghost
+    for c in crossings(world["RAnkle"][:, 0], world["LAnkle"][:, 0]):
+        near, far = ("R", "L") if world["RAnkle"][c, 2] > world["LAnkle"][c, 2] else ("L", "R")
+        length = int(rng.integers(frames[0], frames[1] + 1))
+        first = max(c - length // 2, 0)
+        run = slice(first, min(first + length, len(out)))
+        for part in _GHOST:
+            if near + part in names and far + part in names:
+                out[run, names.index(far + part)] = points_px[run, names.index(near + part)]
+        ghost[run] = True
+    return out, ghost

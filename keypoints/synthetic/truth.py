@@ -155,7 +155,8 @@ class Truth:
             "foot_xy_m": profile_points(self.foot).tolist(),
             "foot": {**foot_summary(self.foot), "keypoints_cs2_m": dict(zip(
                 ("Heel", "BigToe", "SmallToe"),
-                foot_keypoints_cs2(self.foot, self.theta_range_rad).tolist(), strict=True))},
+                foot_keypoints_cs2(self.foot, self.theta_range_rad, None if self.gait is None else
+                                   self.gait.spec.keypoint_offsets_m).tolist(), strict=True))},
         }
 
 

@@ -14,11 +14,26 @@ from keypoints.synthetic.sequence import Sequence, SequenceSpec, generate
 TRUTH_NAME = "truth.json"
 
 
-def _person_json(points: np.ndarray) -> str:
-    """One OpenPose person object, coordinates with 3 decimals like OpenPose."""
-    values = ",".join(f"{v:.3f}" for v in points.ravel())
+def _person_json(points: np.ndarray, scaled: bool = False) -> str:
+    """One OpenPose person object: pixels with 3 decimals, scaled ones with 6 digits."""
+    values = ",".join(f"{v:.6g}" if scaled else f"{v:.3f}" for v in points.ravel())
     return ('{"person_id":[-1],"pose_keypoints_2d":[' + values + '],"face_keypoints_2d":[],'
             '"hand_left_keypoints_2d":[],"hand_right_keypoints_2d":[]}')
+
+
+def scale_keypoints(points: np.ndarray, keypoint_scale: int,
+                    image_size_px: tuple[int, int]) -> np.ndarray:
+    """Scale pixel keypoints (..., 3) as OpenPose ``--keypoint_scale`` does; missing stay 0, 0, 0.
+
+    0: pixels; 3: x / width, y / height in [0, 1]; 4: 2 x / width − 1, 2 y / height − 1.
+    """
+    if keypoint_scale == 0:
+        return points
+    out = points.astype(float)
+    size = np.asarray(image_size_px, dtype=float)
+    xy = out[..., :2] / size if keypoint_scale == 3 else 2.0 * out[..., :2] / size - 1.0
+    out[..., :2] = np.where(out[..., 2:] > 0, xy, 0.0)
+    return out
 
 
 def write_openpose(sequence: Sequence, folder: Path | str, stem: str = "synthetic") -> Path:
@@ -43,9 +58,11 @@ def write_openpose(sequence: Sequence, folder: Path | str, stem: str = "syntheti
     """
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    digits = sequence.name_digits
+    digits, scaled = sequence.name_digits, sequence.keypoint_scale > 0
     for index, people in zip(sequence.frame, sequence.people, strict=True):
-        body = ",".join(_person_json(p) for p in people)
+        body = ",".join(_person_json(scale_keypoints(p, sequence.keypoint_scale,
+                                                     sequence.image_size_px), scaled)
+                        for p in people)
         text = '{"version":1.3,"people":[' + body + "]}"
         name = f"{stem}_{int(index):0{digits}d}_keypoints.json" if digits else \
             f"{stem}_{int(index)}_keypoints.json"

@@ -37,7 +37,11 @@ STRESS_CASES = ("fps_24", "fps_25", "far", "close", "entering_leaving", "shake",
                 "short_walker", "blurred_feet", "frame_step_2", "long", "turning", "turning_depth",
                 "mediapipe_no_small_toe", "no_heel", "ankles_only", "low_res", "uhd_4k",
                 "barrel", "second_walker", "crossing", "long_stride", "shuffle",
-                "limp", "frames_missing", "unpadded_names", "treadmill")
+                "limp", "frames_missing", "unpadded_names", "treadmill",
+                "coco_18", "normalised_01", "normalised_pm1", "detector_feet", "oblique_25",
+                "high_camera", "fps_15", "fps_15_doubled", "stutter", "ghost_leg", "panning",
+                "ramp")
+ROUND_4 = STRESS_CASES[-12:]
 
 
 def per_leg(traj: kp.StanceTrajectories | None, truth: ks.Truth) -> dict[str, tuple[int, ...]]:
@@ -116,7 +120,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3])
     parser.add_argument("--cases", nargs="+", default=list(STRESS_CASES))
+    parser.add_argument("--round4", action="store_true", help="the fourth round's cases only")
     args = parser.parse_args()
+    if args.round4:
+        args.cases = list(ROUND_4)
     print("case           seed | L t/f/m | R t/f/m | hs/to fr | h mm | foot mm | heel/toe end mm "
           "| plausible | exit | error or warnings")
     with tempfile.TemporaryDirectory(prefix="bench-stress-") as tmp:

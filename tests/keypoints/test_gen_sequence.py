@@ -45,9 +45,10 @@ def test_every_case_generates_complete_stances_on_both_legs(name: str) -> None:
     assert 1 <= len(seq.walker_px) - seq.frame[-1] <= case(name).frame_step
     first, count = case(name).gap_frames
     assert not np.isin(seq.frame, np.arange(first, first + count)).any()
-    camera = case(name).camera
+    camera, names = case(name).camera, get_layout(case(name).layout).names
     for e in truth.events:  # the stances are in the picture
-        legs = [NAMES.index(e.leg + p) for p in ("Hip", "Knee", "Ankle", "Heel", "BigToe")]
+        legs = [names.index(e.leg + p) for p in ("Hip", "Knee", "Ankle", "Heel", "BigToe")
+                if e.leg + p in names]
         frames = slice(e.heel_strike_frame, e.toe_off_frame + 1)
         assert camera.inside(seq.walker_px[frames][:, legs]).all()
 
