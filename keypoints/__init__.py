@@ -23,6 +23,7 @@ from footdesign.lazy import lazy_exports
 if TYPE_CHECKING:
     from keypoints.errors import (
         ArtifactError,
+        CameraMotionError,
         FrameFileError,
         FrameRateError,
         InputFolderError,
@@ -57,9 +58,9 @@ if TYPE_CHECKING:
 
 _EXPORTS = {
     "keypoints.errors": (
-        "ArtifactError", "FrameFileError", "FrameRateError", "InputFolderError",
-        "KeypointCountError", "KeypointsError", "LayoutError", "MarkerFileError", "NoPersonError",
-        "NoStanceError", "NoWalkerError", "ParameterError"
+        "ArtifactError", "CameraMotionError", "FrameFileError", "FrameRateError",
+        "InputFolderError", "KeypointCountError", "KeypointsError", "LayoutError",
+        "MarkerFileError", "NoPersonError", "NoStanceError", "NoWalkerError", "ParameterError"
     ),
     "keypoints.params": ("CleanParams", "FilterParams", "ReadParams", "TrajectoryParams"),
     "keypoints.reading.c3d": ("read_c3d",),
@@ -83,9 +84,9 @@ _EXPORTS = {
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
-    "ArtifactError", "CleanParams", "FilterParams", "FrameFileError", "FrameRateError",
-    "InputFolderError", "KeypointCountError", "KeypointTracks", "KeypointsError", "Layout",
-    "LayoutError", "MarkerData", "MarkerFileError", "MeanTrajectory", "NoPersonError",
+    "ArtifactError", "CameraMotionError", "CleanParams", "FilterParams", "FrameFileError",
+    "FrameRateError", "InputFolderError", "KeypointCountError", "KeypointTracks", "KeypointsError",
+    "Layout", "LayoutError", "MarkerData", "MarkerFileError", "MeanTrajectory", "NoPersonError",
     "NoStanceError", "NoWalkerError", "ParameterError", "RawFrames", "ReadParams", "Stance",
     "StanceTrajectories", "SuspectCounts", "TrackInfo", "TrajectoryInfo", "TrajectoryParams",
     "all_layouts", "extract_trajectories", "get_layout", "is_marker_file", "list_frame_files",

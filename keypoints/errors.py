@@ -43,6 +43,10 @@ class NoStanceError(KeypointsError):
     """No complete stance phase was found."""
 
 
+class CameraMotionError(KeypointsError):
+    """The camera moves (pans to follow the walker): the planted feet slide in the picture."""
+
+
 class ParameterError(KeypointsError):
     """A parameter value is out of its valid range."""
 

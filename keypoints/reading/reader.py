@@ -24,6 +24,8 @@ import numpy as np
 from keypoints.errors import FrameFileError, InputFolderError, KeypointCountError, NoPersonError
 from keypoints.reading.framerate import resolve_fps
 from keypoints.reading.layouts import Layout, detect_layout, get_layout
+from keypoints.reading.normalised import to_pixels
+from keypoints.reading.repeats import repeated_files, warn_repeated
 from keypoints.reading.suspect import SuspectCounts, flag_suspect, warn_suspect
 
 _NAME = re.compile(r"^(?:(?P<stem>.*)_)?(?P<index>\d+)_keypoints\.json$")
@@ -60,7 +62,11 @@ class RawFrames:
     source_px_per_m : float or None
         The pseudo-pixel scale of a 3-D source (known, no perspective); None for 2-D.
     source_notes : tuple of str
-        How a 3-D source was mapped (markers used, units, vertical and walking direction).
+        How a 3-D source was mapped (markers used, units, vertical and walking direction), or
+        how normalised 2-D coordinates were put back on pixels (`keypoints.reading.normalised`).
+    repeated : tuple of int
+        Frame indices of the files left out because they repeat the previous file's keypoints
+        exactly (a repeated picture, `keypoints.reading.repeats`).
     """
 
     frame: np.ndarray
@@ -74,6 +80,7 @@ class RawFrames:
     source_kind: str = "openpose"
     source_px_per_m: float | None = None
     source_notes: tuple[str, ...] = ()
+    repeated: tuple[int, ...] = ()
 
     @property
     def frame_step(self) -> int:
@@ -260,6 +267,11 @@ def read_openpose(folder: Path | str, *, fps: float | None = None,
     if not sum(len(a) for a in arrays):
         raise NoPersonError(f"{folder}: no person in any of {len(files)} frames")
     arrays, kept, odd = _drop_odd_widths(arrays, files, kept, strict)
+    again = repeated_files(arrays)
+    repeated = index[np.asarray(kept, dtype=np.int64)[again]]
+    warn_repeated(str(folder), repeated, len(kept))
+    arrays, kept = [a for a, r in zip(arrays, again, strict=True) if not r], \
+        [k for k, r in zip(kept, again, strict=True) if not r]
     counts = np.array([len(a) for a in arrays], dtype=np.int64)
     points = _to_points(arrays)
     del arrays
@@ -267,10 +279,15 @@ def read_openpose(folder: Path | str, *, fps: float | None = None,
     suspect = _mask_suspect(points, owner, max_coordinate_px, max_offset_ratio, str(folder))
     _mask_missing(points, min_confidence)
     chosen = _choose_layout(points, layout, folder)
+    points, note = to_pixels(points, chosen, video)
+    if note:
+        warnings.warn(f"{folder}: {note}", stacklevel=2)
     position = {f.name: i for i, f in enumerate(files)}
     names = sorted([*skipped, *odd], key=position.__getitem__)
     return RawFrames(frame=index[kept], points=points, person_file=owner, layout=chosen,
-                     fps=rate, fps_source=source, skipped=tuple(names), suspect=suspect)
+                     fps=rate, fps_source=source, skipped=tuple(names), suspect=suspect,
+                     repeated=tuple(int(i) for i in repeated),
+                     source_notes=(note,) if note else ())
 
 
 def _mask_suspect(points: np.ndarray, owner: np.ndarray, max_coordinate_px: float,

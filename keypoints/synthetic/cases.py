@@ -132,6 +132,7 @@ _CHANGES: dict[str, dict[str, Any]] = {
     "stutter": {"duplicate_rate": 0.08},
     "ghost_leg": {"motion": Motion.human(), "leg_depth_m": 0.1, "ghost_frames": (3, 8)},
     "panning": {"pan_follow": 1.0},
+    "panning_lag": {"pan_follow": 0.4},  # an operator following 40 % of the way
     "ramp": {"ramp_rad": np.radians(4.0)},
     "everything": {"motion": Motion.human(), "leg_depth_m": 0.1, "direction": -1,
                    "camera": CameraSpec(px_per_m=_PX_PER_M, yaw_rad=np.radians(6.0),

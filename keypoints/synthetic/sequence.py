@@ -274,7 +274,7 @@ def _events(spec: SequenceSpec, gait: Gait, clock: np.ndarray, phase_clock: np.n
     Complete: the heel strike and the toe-off at least ``EDGE_S`` (or 1.5 frames) inside the
     recording, so that the foot is seen in the air on both sides.
     """
-    margin = max(1.5 * spec.frame_step / spec.fps, EDGE_S)
+    margin = max(1.5 * spec.frame_step * spec.repeat_frames / spec.fps, EDGE_S)
     events = _forward_stances(gait, clock, phase_clock, (margin, t[-1] - margin), spec.fps)
     turns = [b for _, b in spec.warp.turns(spec.placed_segments())]
     return [replace(e, direction=spec.direction * (-1) ** sum(b < e.heel_strike_s
@@ -284,7 +284,7 @@ def _events(spec: SequenceSpec, gait: Gait, clock: np.ndarray, phase_clock: np.n
 
 def _margin_frames(spec: SequenceSpec) -> int:
     """Frames around a stance that must be seen for it to be complete (``EDGE_S``, ≥ 2)."""
-    return max(2 * spec.frame_step, int(np.ceil(EDGE_S * spec.fps)))
+    return max(2 * spec.frame_step * spec.repeat_frames, int(np.ceil(EDGE_S * spec.fps)))
 
 
 def _swapped(spec: SequenceSpec, world: dict[str, np.ndarray], clean: np.ndarray,

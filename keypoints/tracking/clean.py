@@ -134,4 +134,4 @@ def _info(raw: RawFrames, sel: Selection, n_swaps: int, outliers: int) -> TrackI
                      skipped_files=raw.skipped, frame_step=raw.frame_step,
                      filter=NO_FILTER, suspect_values=raw.suspect.as_dict(),
                      source_kind=raw.source_kind, source_px_per_m=raw.source_px_per_m,
-                     source_notes=raw.source_notes)
+                     source_notes=raw.source_notes, repeated_frames=len(raw.repeated))

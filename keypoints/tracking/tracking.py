@@ -189,8 +189,9 @@ def select_walker(points: np.ndarray, track_of: np.ndarray, person_file: np.ndar
     if not travel >= min_travel_heights * body:
         raise NoWalkerError(f"no walker that moves: the furthest track travels {travel:.0f} px, "
                             f"less than {min_travel_heights:g} of its height ({body:.0f} px); "
-                            f"standing, or walking in place or on a treadmill: the feet must "
-                            f"roll over the ground in the picture")
+                            f"standing, walking in place or on a treadmill, or filmed by a camera "
+                            f"panning to follow the walker (a fixed camera is needed): the feet "
+                            f"must roll over the ground in the picture")
     reason = (f"track {best}: travels {travel:.0f} px over {files / fps:.2f} s "
               f"({files} frames)")
     if len(order) > 1:

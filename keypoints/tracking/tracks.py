@@ -68,6 +68,10 @@ class TrackInfo:
     camera_shake_px : float
         RMS (px) of the per-frame image offset shared by all keypoints that was taken out
         (`keypoints.tracking.shake`); 0.0: no camera shake found.
+    repeated_frames : int
+        Frame files left out because they repeat the previous file's keypoints exactly (a
+        repeated picture: an up-sampled or variable-frame-rate video,
+        `keypoints.reading.repeats`).
     """
 
     layout: str
@@ -87,6 +91,7 @@ class TrackInfo:
     source_px_per_m: float | None = None
     source_notes: tuple[str, ...] = ()
     camera_shake_px: float = 0.0
+    repeated_frames: int = 0
 
     @property
     def frames_skipped(self) -> int:

@@ -24,6 +24,7 @@ from keypoints.params import TrajectoryParams
 from keypoints.reading.layouts import get_layout
 from keypoints.tracking.tracks import KeypointTracks
 from keypoints.trajectory.bearing import assigned, bearing_points, point_speed, still_points
+from keypoints.trajectory.camera_motion import check_fixed_camera, planted_drift_m_s
 from keypoints.trajectory.events import (
     ground_speed_noise_m_s,
     median_half_width,
@@ -31,10 +32,12 @@ from keypoints.trajectory.events import (
     white_speed_noise_m_s,
 )
 from keypoints.trajectory.footfalls import (
+    SAME_FOOT_M,
     SIDES,
     Footfall,
     FootState,
     find_footfalls,
+    one_foot,
 )
 from keypoints.trajectory.ground import GroundLine, depth_side, fit_ground, with_vertical
 from keypoints.trajectory.heading import (
@@ -80,8 +83,12 @@ def _state(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale, rate_hz
         points = np.concatenate([points, heelless_ankle_contact(points, ankle, contact_height_m)],
                                 axis=2)
     half = median_half_width(rate_hz)
+    same = one_foot(np.stack([legs[leg].contacts_raw for leg in SIDES], axis=1),
+                    np.stack([legs[leg].ankle for leg in SIDES], axis=1),
+                    SAME_FOOT_M * scale.px_per_m)
     return FootState(contact_xy_m=running_median(points, half),
-                     ankle_x_m=running_median(ankle[..., 0], half), rate_hz=rate_hz)
+                     ankle_x_m=running_median(ankle[..., 0], half), rate_hz=rate_hz,
+                     one_foot=same)
 
 
 def _footfalls(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale, rate_hz: float,
@@ -267,6 +274,8 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
         raise NoStanceError(f"no complete stance in {len(tracks.frame)} frames "
                             f"({tracks.t_s[-1] - tracks.t_s[0]:.2f} s) walking forward; "
                             f"footfalls: {_kinds_text(kinds)}")
+    check_fixed_camera(planted_drift_m_s(legs, used, ground, scale.px_per_m, rate),
+                       walk / scale.px_per_m)
     walking = np.zeros(len(pelvis), dtype=bool)
     for f, _ in used:
         walking[f.start:f.stop] = True

@@ -22,6 +22,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from keypoints.nanstats import nanmedian
+
 _CLOSE_S = 0.06
 _REAPPEAR_S = 0.25
 _BLIND_S = 0.35  # shorter than any walking swing (0.43 s at 1.7 m/s): no step hides in it
@@ -29,6 +31,7 @@ _SPEED_BASE_S = 0.05
 _LINK_M = 0.2
 _REFINE_S = 0.035
 _SAME_M = 0.05
+SAME_FOOT_M = _SAME_M  # two labels' points closer than this are one foot (`one_foot`)
 _ANCHOR_M = 0.25
 _BORDER_SAMPLES = 3  # a short footfall cut by the data's edge is reported from 3 samples
 SIDES = ("L", "R")
@@ -77,11 +80,14 @@ class FootState:
     ankle_x_m : ndarray, shape (n, 2)
         Ankle x along the ground line.
     rate_hz : float
+    one_foot : ndarray of bool, shape (n,), or None
+        Samples whose two labels lie on one foot (`one_foot`); None: not known.
     """
 
     contact_xy_m: np.ndarray
     ankle_x_m: np.ndarray
     rate_hz: float
+    one_foot: np.ndarray | None = None
 
     @property
     def height_m(self) -> np.ndarray:
@@ -97,6 +103,38 @@ class FootState:
                          axis=2)
         lowest = np.argmin(np.where(np.isnan(y), np.inf, y), axis=2)
         return np.take_along_axis(speed, lowest[..., None], axis=2)[..., 0]
+
+    def two_feet_seen(self) -> np.ndarray:
+        """Whether each sample (n,) shows two feet: both labels seen, not on one foot."""
+        both = np.isfinite(self.height_m).all(axis=1)
+        return both if self.one_foot is None else both & ~self.one_foot
+
+
+def one_foot(contacts_px: np.ndarray, ankles_px: np.ndarray, same_px: float) -> np.ndarray:
+    """Whether both labels (n,) lie on one foot, in the image.
+
+    OpenPose's "ghost" puts the far leg's labels on the near leg while it is hidden behind it
+    (3–8 frames around a crossing): both labels are seen, on one foot. They are on one foot
+    when the median of their contact points' and ankles' distances is below ``same_px`` (two
+    real feet passing each other differ by the swing foot's lift; a rare false "one foot" only
+    lets a footfall bridge a crossing, no swing). In pixels: the legs' ground frames differ by
+    their scales and lines, so the same pixel is not the same metre for both labels.
+
+    Parameters
+    ----------
+    contacts_px : ndarray, shape (n, 2, P, 2)
+        Both labels' contact points (L, R), px, before outlier removal (the Hampel filter
+        fills a ghost's first frame between the feet); NaN where unseen.
+    ankles_px : ndarray, shape (n, 2, 2)
+        Both labels' ankles, px.
+    same_px : float
+        The distance below which two points are one.
+    """
+    apart = np.concatenate([np.linalg.norm(contacts_px[:, 0] - contacts_px[:, 1], axis=-1),
+                            np.linalg.norm(ankles_px[:, 0] - ankles_px[:, 1], axis=-1)[:, None]],
+                           axis=1)
+    with np.errstate(invalid="ignore"):
+        return np.asarray(nanmedian(apart, axis=1) < same_px)
 
 
 def tolerant_speed(x_m: np.ndarray, rate_hz: float) -> np.ndarray:
@@ -153,12 +191,12 @@ def _link(planted: np.ndarray, near: np.ndarray, state: FootState, gap: int,
     ``_SAME_M`` of the recent ankle x continues it: a planted foot does not move while a pose
     estimator puts both its labels on the passing swing foot (sports2d_demo4: ~5 frames), and
     no foot lifts off and lands again on the same spot that fast while walking. A hole where
-    at most one foot is seen (absent frames, a passer hiding a leg) says nothing against the
-    rolling foot (both labels on the other foot show as two feet seen): up to ``_BLIND_S`` it
-    is bridged by the ordinary rules.
+    at most one foot is seen (absent frames, a passer hiding a leg, or both labels on one
+    foot: `FootState.two_feet_seen`) says nothing against the rolling foot: up to
+    ``_BLIND_S`` it is bridged by the ordinary rules.
     """
     x_m, height = state.ankle_x_m, state.height_m
-    seen = np.isfinite(height).all(axis=1)  # both feet: the only sign of labels elsewhere
+    seen = state.two_feet_seen()  # two feet: the only sign of labels elsewhere
     blind = max(int(round(_BLIND_S * state.rate_hz)), reappear)
     done: list[list[tuple[int, int]]] = []
     open_: list[list[tuple[int, int]]] = []

@@ -137,7 +137,9 @@ def fit_ground(samples: dict[str, np.ndarray], per_leg: bool, bend: bool = False
         which.append(np.full(len(pts), i if per_leg else 0))
     x, y, w = np.concatenate(xs), np.concatenate(ys), np.concatenate(which)
     if x.size < 3 or np.ptp(x) == 0:
-        raise NoWalkerError("no walker that moves: too few still foot points to find the ground")
+        raise NoWalkerError("no walker that moves: too few still foot points to find the ground "
+                            "(a foot at rest is still in the picture of a fixed camera; a "
+                            "panning one moves them)")
     centre = float(np.median(x)) if bend else 0.0
     curve = (x - centre) ** 2 if bend and x.size > 5 else None
     coef, keep = _robust_fit(x, y, w, curve)

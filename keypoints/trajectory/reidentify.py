@@ -5,7 +5,12 @@ swapped for a frame or two, both labels put between the feet for a frame. The st
 ankle moves smoothly (a roll of a few cm): a robust quadratic in time through the linked
 samples' ankles is its path; each sample takes the label whose ankle lies nearer that path, and
 a sample where neither lies within ``_SIGMAS`` robust SDs of it (nor 3 % of the leg) is
-dropped: its knee, ankle and foot points become NaN for the fusion to bridge.
+dropped: its knee, ankle and foot points become NaN for the fusion to bridge. The path is
+fitted without the samples whose two labelled ankles lie within 5 % of the leg of each other:
+both labels on one foot (OpenPose's "ghost" leg, MediaPipe's sticky feet) say nothing about
+where the other foot is, and 8 such samples of a stance's 18 on the passing swing foot pulled
+the quadratic off the planted foot (`ghost_leg` seed 1: a foot angle of −6.8 rad fused over
+the hole). A real crossing within 5 % only leaves a sample or two out of the path fit.
 """
 
 from __future__ import annotations
@@ -14,6 +19,7 @@ import numpy as np
 
 _SIGMAS = 4.0
 _FLOOR_LEGS = 0.03
+_ONE_FOOT_LEGS = 0.05
 _MAD_TO_SD = 1.4826
 
 
@@ -55,7 +61,9 @@ def reidentify(side: np.ndarray, ankles: np.ndarray, leg_px: float
     """
     m = len(side)
     t = np.arange(m, dtype=float)
-    path = _robust_quadratic(t, ankles[side, np.arange(m)])
+    one_foot = np.linalg.norm(ankles[0] - ankles[1], axis=-1) < _ONE_FOOT_LEGS * leg_px
+    linked = np.where(one_foot[:, None], np.nan, ankles[side, np.arange(m)])
+    path = _robust_quadratic(t, linked)
     if not np.isfinite(path).all():
         return side, np.zeros(m, dtype=bool)
     cost = np.linalg.norm(ankles - path[None], axis=-1)  # (2, m)

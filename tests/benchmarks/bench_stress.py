@@ -40,8 +40,8 @@ STRESS_CASES = ("fps_24", "fps_25", "far", "close", "entering_leaving", "shake",
                 "limp", "frames_missing", "unpadded_names", "treadmill",
                 "coco_18", "normalised_01", "normalised_pm1", "detector_feet", "oblique_25",
                 "high_camera", "fps_15", "fps_15_doubled", "stutter", "ghost_leg", "panning",
-                "ramp")
-ROUND_4 = STRESS_CASES[-12:]
+                "panning_lag", "ramp")
+ROUND_4 = STRESS_CASES[-13:]
 
 
 def per_leg(traj: kp.StanceTrajectories | None, truth: ks.Truth) -> dict[str, tuple[int, ...]]:

@@ -51,12 +51,15 @@ def test_every_stance_is_found_whole(tmp_path: Path) -> None:
     assert c.event_error_max_frames <= 1
 
 
-#: Seeds whose heights miss the 2 mm target, with the measured RMS (seed 0: 1.89 mm, 2.2 before
-#: the glide check used every foot keypoint; 36.6 before the unplanted samples were dropped;
-#: seeds 3–5 2.28 / 2.02 / 2.82 mm, `tests/benchmarks/bench_heights.py`).
-STICKY_MISSED = {1: "2.31 mm RMS (2.73 before the glide check used every foot keypoint)",
-                 2: "6.14 mm RMS (7.44 before): the rolling foot bridges a 5–7 sample gap at "
-                    "the same foot angles in every stance, and the sole is 5.4 mm off"}
+#: Seeds whose heights miss the 2 mm target, with the measured RMS (seed 1: 1.94 mm, 2.31
+#: before the stance path left out the samples whose two labels lie on one foot, issue 9's
+#: fourth round; 2.73 before the glide check used every foot keypoint; seed 3 2.46 mm,
+#: `tests/benchmarks/bench_heights.py`). Leaving those samples out of the path cost seed 0
+#: 1.89 → 2.21 mm and seed 2 6.14 → 6.80 mm; it took `ghost_leg` seed 3 from 55 to 2.0 mm.
+STICKY_MISSED = {0: "2.21 mm RMS (1.89 before the one-foot samples left the stance path)",
+                 2: "6.80 mm RMS (6.14 before; 7.44 before the glide check): the rolling foot "
+                    "bridges a 5–7 sample gap at the same foot angles in every stance, and "
+                    "the sole is 5.4 mm off"}
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])

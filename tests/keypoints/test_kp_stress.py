@@ -37,7 +37,13 @@ HEIGHT_M = {"fps_24": 0.002, "fps_25": 0.002, "far": 0.002 * 250 / 180, "close":
             "mediapipe_no_small_toe": 0.002, "no_heel": 0.002, "ankles_only": 0.002,
             "low_res": 0.002 * 250 / 70, "uhd_4k": 0.002, "barrel": 0.002,
             "second_walker": 0.002, "crossing": 0.002, "long_stride": 0.002,
-            "shuffle": 0.002, "limp": 0.002, "frames_missing": 0.002}
+            "shuffle": 0.002, "limp": 0.002, "frames_missing": 0.002,
+            # the fourth round (test_kp_stress_round4.py): COCO-18, detectors' foot points, a
+            # 25° oblique walk, a camera 2.7 m up pitched 17°, 15 fps, 15 fps up-sampled to
+            # 30, a stuttering frame rate, the far leg's ghost, a ramp
+            "coco_18": 0.002, "detector_feet": 0.002, "oblique_25": 0.002,
+            "high_camera": 0.002, "fps_15": 0.002, "fps_15_doubled": 0.002, "stutter": 0.002,
+            "ghost_leg": 0.002, "ramp": 0.002}
 MISSED = {  # measured at this commit (seed 0)
     ("fast", "events"): "2 frames: one heel strike +2, the others +1 (the 0.3 m/s contact "
                         "speed at a 1.74 m/s walk)",
@@ -62,6 +68,22 @@ MISSED = {  # measured at this commit (seed 0)
     ("barrel", "height"): "9.37 mm RMS, biased -9 mm (the lens is not undistorted; seeds "
                           "1-3: 6.16 / 5.24 / 6.37)",
     ("frames_missing", "height"): "2.20 mm RMS (the base case without the gap: 2.04)",
+    ("coco_18", "stances"): "found, none matched: toe-offs 6 frames early (no foot points: "
+                            "heel-off is all the ankle shows, as ankles_only)",
+    ("coco_18", "events"): "toe-offs 6 frames early (heel-off)",
+    ("coco_18", "height"): "5.38 mm RMS (the toe rocker is not in the stances)",
+    ("oblique_25", "height"): "11.96 mm RMS, biased -11 mm: the walk's horizontal is "
+                              "foreshortened by cos 25° (9 %), which the picture cannot give "
+                              "without the focal length (seeds 1-3: 8.5 / 9.6 / 4.7)",
+    ("high_camera", "height"): "2.48 mm RMS (seeds 1-3: 4.1 / 3.8 / 5.0)",
+    ("fps_15", "height"): "2.05 mm RMS (seeds 1-3: 3.4 / 3.3 / 3.8): 1 px at 15 fps",
+    ("fps_15_doubled", "stances"): "the last right stance (toe-off 2 samples before the end "
+                                   "at 15 fps) called incomplete",
+    ("fps_15_doubled", "events"): "one stance short (the others' events within a sample)",
+    ("fps_15_doubled", "height"): "2.80 mm RMS (seeds 1-3: 1.8 / 2.1 / 2.7; 6.0-6.9 before "
+                                  "the repeated pictures were left out)",
+    ("stutter", "height"): "2.66 mm RMS (seeds 1-3: 1.4 / 2.0 / 1.9; 3.4 / 1.8 / 2.5 / 2.8 "
+                           "before the repeated pictures were left out)",
 }
 
 
@@ -102,8 +124,9 @@ def test_events_within_one_frame(runs, name, request) -> None:
     _xfail_if_missed(request, name, "events")
     c, _, _ = runs[name]
     assert len(c.heel_strike_errors) == c.n_true
-    # in the data's own frames: with --frame_step 2 a sample is 2 video frames
-    assert c.event_error_max_frames <= case(name).frame_step
+    # in the data's own frames: with --frame_step 2 (or every picture twice) a sample is 2
+    # video frames
+    assert c.event_error_max_frames <= case(name).frame_step * case(name).repeat_frames
 
 
 @pytest.mark.parametrize("name", list(HEIGHT_M))
