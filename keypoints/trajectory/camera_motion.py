@@ -6,7 +6,9 @@ slip about its contact, so a point above the contact moves at ẋ = ω (y_P − 
 follow the walker (handheld, or a tracking shot) moves the whole picture against the walk: a
 planted foot then slides backward at the pan's speed, and no rolling foot explains its ankle
 path (a foot fitted to it came out 19–22 mm RMS off in height at 30–50 % of the walking speed
-followed). The pipeline needs a fixed camera; a moving one is said, not fitted.
+followed, and one run called it plausible). The pipeline needs a fixed camera; a moving one is
+said, not fitted. Feet that slide on a fixed camera (bad keypoints, a slippery floor) look the
+same and are refused the same way.
 
 The drift: per forward footfall, over its middle third (flat foot), each contact keypoint's
 Theil–Sen slope of x against time, the median over the keypoints; the median over the
@@ -74,7 +76,7 @@ def check_fixed_camera(drift_m_s: float, walk_m_s: float) -> None:
     if np.isfinite(drift_m_s) and np.isfinite(walk_m_s) and \
             drift_m_s < -MAX_BACKWARD_RATIO * walk_m_s:
         raise CameraMotionError(
-            f"the camera moves: the planted feet slide backward at {-drift_m_s:.2f} m/s "
-            f"({-drift_m_s / walk_m_s:.0%} of the walker's speed in the picture); a camera "
-            f"panning or travelling to follow the walker is not supported: film with a fixed "
-            f"camera")
+            f"the camera moves, or the feet slide: the planted feet slide backward at "
+            f"{-drift_m_s:.2f} m/s ({-drift_m_s / walk_m_s:.0%} of the walker's speed in the "
+            f"picture), which no foot rolling on a floor does; a camera panning or travelling "
+            f"to follow the walker is not supported: film with a fixed camera")

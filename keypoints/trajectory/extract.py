@@ -13,6 +13,7 @@ clip may walk both ways.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import replace
 from typing import Any
 
@@ -257,6 +258,7 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
     layout = get_layout(tracks.info.layout)
     rate = tracks.rate_hz
     legs = {leg: leg_points(tracks, layout, leg) for leg in SIDES}
+    _warn_without_toes(legs["L"].contact_names, layout.name)
     pelvis = mid_hip(tracks, layout) * np.array([1.0, -1.0])
     hip_speed = float(nanmedian(point_speed(pelvis, rate)))
     walk = walking_speed_px_s(pelvis, rate)
@@ -292,6 +294,16 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
                  excluded=excluded_rows(falls + cut, kinds + [("border", 0)] * len(cut), tracks))
     return StanceTrajectories(stances=stances, mean=mean_trajectory(stances, params.n_phase),
                               info=info)
+
+
+def _warn_without_toes(contact_names: tuple[str, ...], layout: str) -> None:
+    """Say that without toe keypoints the toe-off is early and the toe rocker unseen."""
+    if not {"BigToe", "SmallToe"} & set(contact_names):
+        warnings.warn(f"{layout}: no toe keypoints in the data: toe-off is taken when the "
+                      f"{'heel' if 'Heel' in contact_names else 'ankle'} leaves the floor "
+                      f"(~0.2 s before the toe does) and the toe "
+                      f"rocker is not in the stances: the foot's front is not measured",
+                      stacklevel=3)
 
 
 def _kinds_text(kinds: list[tuple[str, int]]) -> str:

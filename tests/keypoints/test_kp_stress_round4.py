@@ -8,6 +8,7 @@ the walker is refused in one line instead of fitted.
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +20,7 @@ from keypoints.reading.repeats import repeated_files
 from keypoints.synthetic import generate, write_openpose
 from keypoints.synthetic.cases import case
 from keypoints.trajectory.camera_motion import check_fixed_camera
+from keypoints.trajectory.extract import _warn_without_toes
 from keypoints.trajectory.footfalls import one_foot
 from keypoints.trajectory.reidentify import reidentify
 
@@ -142,3 +144,15 @@ def test_fixed_camera_drift_rule() -> None:
     check_fixed_camera(float("nan"), 1.15)
     with pytest.raises(kp.CameraMotionError, match="17%"):
         check_fixed_camera(-0.2, 1.15)
+
+
+def test_without_toe_points_the_early_toe_off_is_said() -> None:
+    """COCO-18 (or converters' zeros for the feet): toe-off is heel-off or the ankle's lift,
+    6 frames early at 30 fps on the generator: said in a warning; with toes nothing is said."""
+    with pytest.warns(UserWarning, match="no toe keypoints.*ankle leaves"):
+        _warn_without_toes(("Ankle",), "COCO_18")
+    with pytest.warns(UserWarning, match="heel leaves"):
+        _warn_without_toes(("Heel",), "BODY_25")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        _warn_without_toes(("Heel", "BigToe", "SmallToe"), "BODY_25")
