@@ -272,10 +272,12 @@ def _events(spec: SequenceSpec, gait: Gait, clock: np.ndarray, phase_clock: np.n
     """Return the complete forward stances of the recording with their image directions.
 
     Complete: the heel strike and the toe-off at least ``EDGE_S`` (or 1.5 frames) inside the
-    recording, so that the foot is seen in the air on both sides.
+    recording (up to its last picture taken: a repeated one shows an earlier moment), so that
+    the foot is seen in the air on both sides.
     """
     margin = max(1.5 * spec.frame_step * spec.repeat_frames / spec.fps, EDGE_S)
-    events = _forward_stances(gait, clock, phase_clock, (margin, t[-1] - margin), spec.fps)
+    last = t[-1 - (len(t) - 1) % spec.repeat_frames]  # the last picture taken, not repeated
+    events = _forward_stances(gait, clock, phase_clock, (margin, last - margin), spec.fps)
     turns = [b for _, b in spec.warp.turns(spec.placed_segments())]
     return [replace(e, direction=spec.direction * (-1) ** sum(b < e.heel_strike_s
                                                                for b in turns))

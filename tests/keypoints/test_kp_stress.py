@@ -77,9 +77,6 @@ MISSED = {  # measured at this commit (seed 0)
                               "without the focal length (seeds 1-3: 8.5 / 9.6 / 4.7)",
     ("high_camera", "height"): "2.48 mm RMS (seeds 1-3: 4.1 / 3.8 / 5.0)",
     ("fps_15", "height"): "2.05 mm RMS (seeds 1-3: 3.4 / 3.3 / 3.8): 1 px at 15 fps",
-    ("fps_15_doubled", "stances"): "the last right stance (toe-off 2 samples before the end "
-                                   "at 15 fps) called incomplete",
-    ("fps_15_doubled", "events"): "one stance short (the others' events within a sample)",
     ("fps_15_doubled", "height"): "2.80 mm RMS (seeds 1-3: 1.8 / 2.1 / 2.7; 6.0-6.9 before "
                                   "the repeated pictures were left out)",
     ("stutter", "height"): "2.66 mm RMS (seeds 1-3: 1.4 / 2.0 / 1.9; 3.4 / 1.8 / 2.5 / 2.8 "
