@@ -13,6 +13,7 @@ clip may walk both ways.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import replace
 from typing import Any
 
@@ -24,6 +25,7 @@ from keypoints.params import TrajectoryParams
 from keypoints.reading.layouts import get_layout
 from keypoints.tracking.tracks import KeypointTracks
 from keypoints.trajectory.bearing import assigned, bearing_points, point_speed, still_points
+from keypoints.trajectory.camera_motion import check_fixed_camera, planted_drift_m_s
 from keypoints.trajectory.events import (
     ground_speed_noise_m_s,
     median_half_width,
@@ -31,10 +33,12 @@ from keypoints.trajectory.events import (
     white_speed_noise_m_s,
 )
 from keypoints.trajectory.footfalls import (
+    SAME_FOOT_M,
     SIDES,
     Footfall,
     FootState,
     find_footfalls,
+    one_foot,
 )
 from keypoints.trajectory.ground import GroundLine, depth_side, fit_ground, with_vertical
 from keypoints.trajectory.heading import (
@@ -80,8 +84,12 @@ def _state(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale, rate_hz
         points = np.concatenate([points, heelless_ankle_contact(points, ankle, contact_height_m)],
                                 axis=2)
     half = median_half_width(rate_hz)
+    same = one_foot(np.stack([legs[leg].contacts_raw for leg in SIDES], axis=1),
+                    np.stack([legs[leg].ankle for leg in SIDES], axis=1),
+                    SAME_FOOT_M * scale.px_per_m)
     return FootState(contact_xy_m=running_median(points, half),
-                     ankle_x_m=running_median(ankle[..., 0], half), rate_hz=rate_hz)
+                     ankle_x_m=running_median(ankle[..., 0], half), rate_hz=rate_hz,
+                     one_foot=same)
 
 
 def _footfalls(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale, rate_hz: float,
@@ -250,6 +258,7 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
     layout = get_layout(tracks.info.layout)
     rate = tracks.rate_hz
     legs = {leg: leg_points(tracks, layout, leg) for leg in SIDES}
+    _warn_without_toes(legs["L"].contact_names, layout.name)
     pelvis = mid_hip(tracks, layout) * np.array([1.0, -1.0])
     hip_speed = float(nanmedian(point_speed(pelvis, rate)))
     walk = walking_speed_px_s(pelvis, rate)
@@ -267,6 +276,8 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
         raise NoStanceError(f"no complete stance in {len(tracks.frame)} frames "
                             f"({tracks.t_s[-1] - tracks.t_s[0]:.2f} s) walking forward; "
                             f"footfalls: {_kinds_text(kinds)}")
+    check_fixed_camera(planted_drift_m_s(legs, used, ground, scale.px_per_m, rate),
+                       walk / scale.px_per_m)
     walking = np.zeros(len(pelvis), dtype=bool)
     for f, _ in used:
         walking[f.start:f.stop] = True
@@ -283,6 +294,16 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
                  excluded=excluded_rows(falls + cut, kinds + [("border", 0)] * len(cut), tracks))
     return StanceTrajectories(stances=stances, mean=mean_trajectory(stances, params.n_phase),
                               info=info)
+
+
+def _warn_without_toes(contact_names: tuple[str, ...], layout: str) -> None:
+    """Say that without toe keypoints the toe-off is early and the toe rocker unseen."""
+    if not {"BigToe", "SmallToe"} & set(contact_names):
+        warnings.warn(f"{layout}: no toe keypoints in the data: toe-off is taken when the "
+                      f"{'heel' if 'Heel' in contact_names else 'ankle'} leaves the floor "
+                      f"(~0.2 s before the toe does) and the toe "
+                      f"rocker is not in the stances: the foot's front is not measured",
+                      stacklevel=3)
 
 
 def _kinds_text(kinds: list[tuple[str, int]]) -> str:
