@@ -87,7 +87,10 @@ def test_trajectory_no_rigid_foot_can_produce(runner, tmp_path):
     """The feet slide backwards during every stance: no foot rolling forward does that.
 
     The whole foot slides (ankle, heel, toes): an ankle keypoint sliding alone is outvoted by
-    the rigid foot's other keypoints (the stance fusion), which is what it is for.
+    the rigid foot's other keypoints (the stance fusion), which is what it is for. Planted feet
+    sliding back faster than a tenth of the walker's speed are what a camera panning after the
+    walker shows too, so the trajectory stage refuses them (`keypoints.trajectory.camera_motion`)
+    with one line, and the keypoints stage's result is kept as it was.
     """
     spec = replace(example_spec(0), bystander=False, swap_rate=0.0, frame_dropout=0.0)
     sequence = generate(spec)
@@ -102,12 +105,13 @@ def test_trajectory_no_rigid_foot_can_produce(runner, tmp_path):
                 moved = people[:, j, 2] > 0
                 people[moved, j, 0] -= 0.4 * (t_s[k] - start_s) * truth.px_per_m
     folder = write_openpose(sequence, tmp_path / "moonwalk")
-    first = run(runner, tmp_path, str(folder), "--until", "trajectory")
+    first = run(runner, tmp_path, str(folder), "--until", "keypoints")
     assert first.exit_code == 0, first.output
-    kept = (tmp_path / "data" / "moonwalk" / "trajectory" / "manifest.json").read_text()
+    kept = (tmp_path / "data" / "moonwalk" / "keypoints" / "manifest.json").read_text()
     result = run(runner, tmp_path, str(folder))
     assert_one_line_error(result, "backward")
-    assert (tmp_path / "data" / "moonwalk" / "trajectory" / "manifest.json").read_text() == kept
+    assert (tmp_path / "data" / "moonwalk" / "keypoints" / "manifest.json").read_text() == kept
+    assert not (tmp_path / "data" / "moonwalk" / "trajectory").exists()
     assert not (tmp_path / "data" / "moonwalk" / "foot").exists()
 
 
