@@ -52,7 +52,7 @@ GAIT_PHASES = 4
 period-2 search, when it runs, with the bar already full); the slope map is the fourth."""
 # Each stage's version is part of its cache key: bump it when its output changes
 # (the history: docs/ARCHITECTURE.md, "Stage versions").
-VERSIONS = {"keypoints": "6", "trajectory": "12", "foot": "6", "foot-given": "2",
+VERSIONS = {"keypoints": "6", "trajectory": "13", "foot": "6", "foot-given": "2",
             "gait": "11", "design": "4"}
 
 

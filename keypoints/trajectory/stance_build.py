@@ -30,6 +30,7 @@ from keypoints.trajectory.reidentify import reidentify
 from keypoints.trajectory.rigid_consistency import drop_nonrigid
 from keypoints.trajectory.rigid_foot import FusedStance, StanceInput, fuse_stances
 from keypoints.trajectory.scale import segment_length_px, stance_px_per_m
+from keypoints.trajectory.toe_rocker import toe_off
 from keypoints.trajectory.trajectories import Stance
 
 _MIN_SEEN = 4
@@ -122,6 +123,9 @@ class _Prepared:
     nonrigid_dropped: int = 0
     unplanted_dropped: int = 0
     off_contact_cut: tuple[int, int] = (0, 0)
+    source: Footfall | None = None  # the footfall as found (before the events moved)
+    toe_off_method: str | None = None  # without a toe point (`toe_rocker`)
+    zeni: dict[str, int | None] | None = None  # without a toe point: on the ankle
 
     @property
     def side(self) -> str:
@@ -130,13 +134,18 @@ class _Prepared:
 
 
 def _prepare(legs: dict[str, LegPoints], fall: Footfall, direction: int, *, ground: GroundLine,
-             tracks: KeypointTracks, params: TrajectoryParams) -> _Prepared:
+             tracks: KeypointTracks, params: TrajectoryParams, pelvis: np.ndarray) -> _Prepared:
     """Convert one footfall with its own scale and direction.
 
     Its foot samples off the planted foot or breaking its rigidity are dropped, and an end
     sample taken with the foot in the air is cut (`contact_ends` by its height, `contact_time`
     by the contact instant the swing samples next to it place: the events move inward).
+    Without a toe point the toe-off is placed past the footfall's end first (`toe_rocker`).
     """
+    source, toe = fall, None
+    if not {"BigToe", "SmallToe"} & set(legs["L"].contact_names):
+        toe = toe_off(legs, fall, direction, ground=ground, pelvis=pelvis, rate_hz=tracks.rate_hz)
+        fall = toe.fall
     px, fall = _stance_points(legs, fall)
     scale = stance_px_per_m(segment_length_px(px["hip"], px["knee"], px["ankle"]), params)
     points = _to_metres(px, ground, depth_side(fall.leg, direction), scale, direction)
@@ -154,7 +163,11 @@ def _prepare(legs: dict[str, LegPoints], fall: Footfall, direction: int, *, grou
     return _Prepared(fall, direction, scale, points,
                      StanceInput(t_s=t_s, points_m=points, confidence=confidence),
                      floor_m=floor, nonrigid_dropped=dropped, unplanted_dropped=unplanted,
-                     off_contact_cut=cut)
+                     off_contact_cut=cut, source=source,
+                     toe_off_method=None if toe is None else toe.method,
+                     zeni=None if toe is None else {
+                         "zeni_heel_strike_offset_frames": toe.zeni.heel_strike_frames,
+                         "zeni_toe_off_offset_frames": toe.zeni.toe_off_frames})
 
 
 def _seen(p: _Prepared) -> bool:
@@ -209,7 +222,8 @@ def _event_row(p: _Prepared, fused: FusedStance, index: int, zeni: dict[str, int
         "heel_strike_frame": int(tracks.frame[fall.start]),
         "toe_off_frame": int(tracks.frame[fall.stop - 1]),
         "heel_strike_method": f"foot contact: {_lowest_part(p.points, 0)} reaches the ground",
-        "toe_off_method": f"foot contact: {_lowest_part(p.points, -1)} leaves the ground",
+        "toe_off_method": p.toe_off_method
+        or f"foot contact: {_lowest_part(p.points, -1)} leaves the ground",
         **zeni, "px_per_m": p.px_per_m, "noise_sd_m": fused.noise_sd_m,
         "smoothing": fused.method, "footfall_floor_m": p.floor_m,
         "nonrigid_samples_dropped": p.nonrigid_dropped,
@@ -251,7 +265,8 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
         For the times and frame numbers.
     params : TrajectoryParams
     """
-    ready = [_prepare(legs, f, d, ground=ground, tracks=tracks, params=params) for f, d in used]
+    ready = [_prepare(legs, f, d, ground=ground, tracks=tracks, params=params, pelvis=pelvis)
+             for f, d in used]
     prepared = [p for p in ready if _seen(p)]
     fused = _fuse_legs(prepared)
     stances: list[Stance] = []
@@ -260,17 +275,18 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
     lines = {leg: _rolling_line_m(v) for leg, v in by_leg.items()}
     sole = float(np.mean([v for v in lines.values() if v < 0] or [0.0]))  # NaN: never rolled
     floors = _leg_floors_m(sole, by_leg)
-    unseen = [p.fall for p in ready if not _seen(p)]
+    unseen = [p.source or p.fall for p in ready if not _seen(p)]
     for i, p in enumerate(prepared):
         f = fused[i]
         if f is None:
-            unseen.append(p.fall)
+            unseen.append(p.source or p.fall)
             continue
         floor = floors[p.side] if floors is not None else sole
         lift = params.ankle_height_m if not legs["L"].has_feet else \
             (lines[p.side] - floor if f.method == _ROLLING else -sole)
         stances.append(_stance(p, f, len(stances), lift))
-        zeni = _zeni(legs, p.fall, pelvis, ground, px_per_m=p.px_per_m, direction=p.direction)
+        zeni = p.zeni or _zeni(legs, p.fall, pelvis, ground, px_per_m=p.px_per_m,
+                               direction=p.direction)
         row = _event_row(p, f, len(stances) - 1, zeni, tracks)
         events.append({**row, "rolling_line_m": f.ground_m, "sole_offset_m": sole,
                        "leg_floor_m": floor if f.method == _ROLLING else sole})
