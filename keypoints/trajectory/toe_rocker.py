@@ -185,13 +185,16 @@ def _last_contact(ahead: np.ndarray, j: int) -> int:
     The departure grows as ½ a (t − t_c)² (the ankle's forward acceleration jumps at toe-off;
     the generator's: 25 m/s² with the velocity continuous), so √D is linear in t through
     samples j and j + 1: their line meets 0 at the toe-off t_c. The last sample at or before
-    t_c, within the two before ``j``; j − 1 when the two do not place it.
+    t_c, within the two before ``j`` (j − 1 when the two do not place it): as with a toe
+    point, the toe-off is the last sample in contact. The nearest one instead (up to half a
+    frame in the air, 3.5 mm forward and up) ran the fitted feet 63 mm long at the toe on
+    ``ankles_only`` seed 0 (`contact_ends`: an end sample in the air bends the path's end).
     """
     if len(ahead) < 2 or not np.isfinite(ahead[:2]).all():
         return j - 1
     root = np.sqrt(ahead[:2])
     tau = float(root[0] / (root[1] - root[0]))  # frames from t_c to sample j, > 0
-    return int(np.clip(np.round(j - tau), j - 2, j - 1))
+    return int(np.clip(np.floor(j - tau), j - 2, j - 1))
 
 
 def residual_sd(residual: np.ndarray, ankle_x_px: np.ndarray, fit: int, floor_px: float

@@ -48,9 +48,9 @@ MISSED = {  # measured at this commit (seed 0)
     ("blurred_feet", "height"): "7.35 mm RMS (seed 1: 2.84 mm; 6.3 mm with ordinary "
                                 "confidences: the 3 px foot noise)",
     ("no_heel", "height"): "3.22 mm RMS (seeds 1-3: 1.93 / 2.18 / 2.09)",
-    ("ankles_only", "height"): "4.05 mm RMS (4.34 before the toe rocker was kept; the "
-                               "ankle alone, smoothed without a foot: seeds 1-3 5.19 / 4.78 / "
-                               "5.40)",
+    ("ankles_only", "height"): "3.91 mm RMS (4.34 before the toe rocker was kept; the "
+                               "ankle alone, smoothed without a foot: seeds 1-3 5.15 / 4.83 / "
+                               "5.38)",
     ("low_res", "stances"): "the last right stance, 3 frames before the recording's end, "
                             "called incomplete (one coordinate step is 14 mm)",
     ("low_res", "events"): "one stance short (the events of the others within a frame)",

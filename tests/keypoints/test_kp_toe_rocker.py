@@ -81,9 +81,11 @@ def test_noise_free_toe_off_is_the_last_rolling_sample_or_the_next(offset: float
 def test_noisy_toe_off_within_one_frame() -> None:
     """1 px white noise on ankle and hip (the generator's base case): over 200 draws and
     toe-off offsets uniform in a frame, the toe-off sample lies within one sample of the
-    true one's nearest in ≥ 96 % (measured 98.6 % over 500: the √D extrapolation's scatter,
-    and this swing's 0.15 m/s velocity jump bends √D and places t_c early), never more than
-    two early (a noise sample taken for the departure would be 3–7 early) nor late."""
+    true one's nearest in ≥ 96 % (measured 97.6 % over 500; the last sample in contact is
+    taken, so −1 where the toe leaves in a frame's second half; −2 from the √D
+    extrapolation's scatter, and this swing's 0.15 m/s velocity jump bends √D and places
+    t_c early), never more than two early (a noise sample taken for the departure would be
+    3–7 early) nor late."""
     rng = np.random.default_rng(0)
     errors = []
     for _ in range(200):
