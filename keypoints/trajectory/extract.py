@@ -297,12 +297,11 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
 
 
 def _warn_without_toes(contact_names: tuple[str, ...], layout: str) -> None:
-    """Say that without toe keypoints the toe-off is early and the toe rocker unseen."""
+    """Say that without toe keypoints toe-off and the foot's front come from the ankle alone."""
     if not {"BigToe", "SmallToe"} & set(contact_names):
-        warnings.warn(f"{layout}: no toe keypoints in the data: toe-off is taken when the "
-                      f"{'heel' if 'Heel' in contact_names else 'ankle'} leaves the floor "
-                      f"(~0.2 s before the toe does) and the toe "
-                      f"rocker is not in the stances: the foot's front is not measured",
+        warnings.warn(f"{layout}: no toe keypoints in the data: toe-off is placed where the "
+                      "ankle leaves its rolling path (`toe_rocker`), not seen at the toe, and "
+                      "the foot's front is inferred from the ankle alone (less certain)",
                       stacklevel=3)
 
 

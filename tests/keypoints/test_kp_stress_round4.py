@@ -146,12 +146,13 @@ def test_fixed_camera_drift_rule() -> None:
         check_fixed_camera(-0.2, 1.15)
 
 
-def test_without_toe_points_the_early_toe_off_is_said() -> None:
-    """COCO-18 (or converters' zeros for the feet): toe-off is heel-off or the ankle's lift,
-    6 frames early at 30 fps on the generator: said in a warning; with toes nothing is said."""
-    with pytest.warns(UserWarning, match="no toe keypoints.*ankle leaves"):
+def test_without_toe_points_the_ankle_toe_off_is_said() -> None:
+    """COCO-18 (or converters' zeros for the feet): toe-off comes from the ankle's rolling path
+    (`toe_rocker`) and the foot's front from the ankle alone: said in a warning, with or
+    without a heel point; with toes nothing is said."""
+    with pytest.warns(UserWarning, match="no toe keypoints.*ankle leaves its rolling path"):
         _warn_without_toes(("Ankle",), "COCO_18")
-    with pytest.warns(UserWarning, match="heel leaves"):
+    with pytest.warns(UserWarning, match="BODY_25: no toe keypoints.*front is inferred"):
         _warn_without_toes(("Heel",), "BODY_25")
     with warnings.catch_warnings():
         warnings.simplefilter("error")
