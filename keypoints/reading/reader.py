@@ -226,6 +226,20 @@ def _mask_missing(points: np.ndarray, min_confidence: float) -> None:
     points[missing] = np.nan
 
 
+def _drop_repeated(arrays: list[np.ndarray], kept: list[int], index: np.ndarray, where: str
+                   ) -> tuple[list[np.ndarray], list[int], np.ndarray]:
+    """Leave out the frames whose picture repeats the previous one (`repeated_files`), said.
+
+    Returns the arrays and file positions kept and the frame indices left out.
+    """
+    again = repeated_files(arrays)
+    repeated = index[np.asarray(kept, dtype=np.int64)[again]]
+    warn_repeated(where, repeated, len(kept))
+    keep = [not r for r in again]
+    return ([a for a, k in zip(arrays, keep, strict=True) if k],
+            [i for i, k in zip(kept, keep, strict=True) if k], repeated)
+
+
 def read_openpose(folder: Path | str, *, fps: float | None = None,
                   video: Path | str | None = None, layout: str | None = None,
                   min_confidence: float = 0.1, strict: bool = False,
@@ -267,11 +281,7 @@ def read_openpose(folder: Path | str, *, fps: float | None = None,
     if not sum(len(a) for a in arrays):
         raise NoPersonError(f"{folder}: no person in any of {len(files)} frames")
     arrays, kept, odd = _drop_odd_widths(arrays, files, kept, strict)
-    again = repeated_files(arrays)
-    repeated = index[np.asarray(kept, dtype=np.int64)[again]]
-    warn_repeated(str(folder), repeated, len(kept))
-    arrays, kept = [a for a, r in zip(arrays, again, strict=True) if not r], \
-        [k for k, r in zip(kept, again, strict=True) if not r]
+    arrays, kept, repeated = _drop_repeated(arrays, kept, index, str(folder))
     counts = np.array([len(a) for a in arrays], dtype=np.int64)
     points = _to_points(arrays)
     del arrays

@@ -278,10 +278,7 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
                             f"footfalls: {_kinds_text(kinds)}")
     check_fixed_camera(planted_drift_m_s(legs, used, ground, scale.px_per_m, rate),
                        walk / scale.px_per_m)
-    walking = np.zeros(len(pelvis), dtype=bool)
-    for f, _ in used:
-        walking[f.start:f.stop] = True
-    ground = with_vertical(ground, pelvis[walking])
+    ground = with_vertical(ground, pelvis[_walking_frames(used, len(pelvis))])
     stances, events, unseen = build_stances(legs, used, pelvis=pelvis, ground=ground,
                                             tracks=tracks, params=params)
     if not stances:
@@ -294,6 +291,14 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
                  excluded=excluded_rows(falls + cut, kinds + [("border", 0)] * len(cut), tracks))
     return StanceTrajectories(stances=stances, mean=mean_trajectory(stances, params.n_phase),
                               info=info)
+
+
+def _walking_frames(used: list[tuple[Footfall, int]], frames: int) -> np.ndarray:
+    """Return which frames (bool, (frames,)) lie in a forward-walking footfall used."""
+    walking = np.zeros(frames, dtype=bool)
+    for f, _ in used:
+        walking[f.start:f.stop] = True
+    return walking
 
 
 def _warn_without_toes(contact_names: tuple[str, ...], layout: str) -> None:
