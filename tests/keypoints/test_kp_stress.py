@@ -67,10 +67,8 @@ MISSED = {  # measured at this commit (seed 0)
     ("barrel", "height"): "9.37 mm RMS, biased -9 mm (the lens is not undistorted; seeds "
                           "1-3: 6.16 / 5.24 / 6.37)",
     ("frames_missing", "height"): "2.20 mm RMS (the base case without the gap: 2.04)",
-    ("coco_18", "stances"): "found, none matched: toe-offs 6 frames early (no foot points: "
-                            "heel-off is all the ankle shows, as ankles_only)",
-    ("coco_18", "events"): "toe-offs 6 frames early (heel-off)",
-    ("coco_18", "height"): "5.38 mm RMS (the toe rocker is not in the stances)",
+    ("coco_18", "height"): "4.40 mm RMS (the ankle alone: no foot points to fuse; 5.38 mm "
+                           "before toe_rocker)",
     ("oblique_25", "height"): "11.96 mm RMS, biased -11 mm: the walk's horizontal is "
                               "foreshortened by cos 25° (9 %), which the picture cannot give "
                               "without the focal length (seeds 1-3: 8.5 / 9.6 / 4.7)",
