@@ -38,6 +38,15 @@ class SlopeMapSettings:
         central (default, the study's and the search's rule) or forward (one right-hand side a
         direction: the DG step's CPU −30 %, the map's −8 %; rows' multipliers 1–4e-6 of max |λ|
         from an rtol-1e-11 reference on the bundled example's foot, against 0.2–0.7e-6).
+    rtol : float or None
+        Integrator tolerance of the continued rows (opt-in; None, the default: the search's
+        rtol): their Newton, DG, plausibility, friction and period-2 steps, the difference
+        steps following from it (√rtol), Newton's tolerance staying the search's (100 × the
+        search's rtol: the rows' fixed points as converged as before). The study slope's row
+        is always the search's. At 1e-8 on the pipeline's fitted feet: the map's right-hand
+        sides −28 %, the same map calls, flags, events and stable ranges; multipliers within
+        7e-6 (bundled example) / 2.1e-5 (``human_foot``) of max |λ| of the search-rtol rows
+        (ARCHITECTURE §dynamics, "The slope map's rows at a map's tolerance").
     """
 
     slope_range_deg: tuple[float, float] = (-6.0, -0.25)
@@ -49,6 +58,7 @@ class SlopeMapSettings:
     friction_normal_fraction: float = 0.05
     floquet_directions: str = "tangent"
     floquet_differences: str = "central"
+    rtol: float | None = None
 
     def __post_init__(self) -> None:
         lo, hi = sorted(self.slope_range_deg)
@@ -60,6 +70,8 @@ class SlopeMapSettings:
             raise ValueError(f"floquet_directions must be one of {DIRECTIONS}")
         if self.floquet_differences not in DIFFERENCES:
             raise ValueError(f"floquet_differences must be one of {DIFFERENCES}")
+        if self.rtol is not None and not (math.isfinite(self.rtol) and 0 < self.rtol < 1e-3):
+            raise ValueError("rtol must be None or a finite tolerance in (0, 1e-3)")
 
     def grid_deg(self, study_deg: float) -> FloatArray:
         """Return the grid slopes, increasing, with the study slope added when inside the range."""
