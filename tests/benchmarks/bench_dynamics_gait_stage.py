@@ -13,8 +13,10 @@ example's fitted foot; ``foot_example.csv``: the earlier example's), each test r
   with its DG as Newton's starting Jacobian (what the slope map does);
 * the slope map (24 slopes, both branches, in this process): in two threads (the default,
   `dynamics.design.thread_map`) and serially, the rows' variational equations by central
-  (default) or forward differences (``SlopeMapSettings.floquet_differences``), given the
-  study's period-2 record and D(G∘G) as the gait stage gives them (a `PeriodTwoSource`);
+  (default) or forward differences (``SlopeMapSettings.floquet_differences``), the rows at the
+  search's rtol (default) or at 1e-8 (``SlopeMapSettings.rtol``), given the study's period-2
+  record and D(G∘G) as the gait stage gives them (a `PeriodTwoSource`); also the right-hand
+  sides of its plain and DG steps;
 * the whole gait analysis of the gait stage (`pipeline.stages.analyse_gait`: search, 100-step
   study from 4 starts, friction, period-2, slope map), with the ``map_fn`` the stage passes;
 * ``run-pipeline --force gait`` on the bundled example, wall time of the whole command (import,
@@ -91,23 +93,46 @@ def test_bench_next_slope_from_the_neighbour(benchmark, cycles, warm):
     assert lc.found
 
 
+def _count_rhs(monkeypatch):
+    """Count the right-hand sides of every gait-map step of the slope map (plain, with DG)."""
+    import threading
+
+    import dynamics.analysis.section
+    import dynamics.design.walk_point
+    import dynamics.simulation.simulate
+
+    lock, counts = threading.Lock(), {"plain": 0, "dg": 0}
+    for module in (dynamics.analysis.section, dynamics.design.walk_point,
+                   dynamics.simulation.simulate):
+        def counted(*args, _step=module.gait_map, **kwargs):
+            res = _step(*args, **kwargs)
+            with lock:
+                counts["dg" if kwargs.get("jacobian") else "plain"] += int(res.n_rhs)
+            return res
+        monkeypatch.setattr(module, "gait_map", counted)
+    return counts
+
+
+@pytest.mark.parametrize("rows_rtol", [None, 1e-8], ids=["search-rtol", "rows-1e-8"])
 @pytest.mark.parametrize("rule", ["central", "forward"])
 @pytest.mark.parametrize("runner", [thread_map, serial_map], ids=["threads", "serial"])
-def test_bench_slope_map(benchmark, cycles, runner, rule):
+def test_bench_slope_map(benchmark, cycles, runner, rule, rows_rtol, monkeypatch):
     name = FEET[0]
     foot = _foot(name)
     study = study_gait(BIPED, foot, cycle=cycles[name])
+    rhs = _count_rhs(monkeypatch)
     t0 = time.perf_counter()
-    settings = SlopeMapSettings(floquet_differences=rule)
+    settings = SlopeMapSettings(floquet_differences=rule, rtol=rows_rtol)
     smap, cpu = benchmark.pedantic(_cpu, args=(slope_map, BIPED, foot, cycles[name]),
                                    kwargs={"settings": settings, "map_fn": runner,
                                            "period_two": lambda: (study.period_two,
                                                                   study.period_two_matrix)},
                                    rounds=1, iterations=1)
     wall = time.perf_counter() - t0
-    benchmark.extra_info["wall_s"] = round(wall, 2)
-    _record(benchmark, f"slope map on {name} ({runner.__name__}, {rule}, {wall:.2f} s wall)",
-            smap.map_calls, smap.jacobian_calls, cpu)
+    benchmark.extra_info.update(wall_s=round(wall, 2), plain_rhs=rhs["plain"], dg_rhs=rhs["dg"])
+    _record(benchmark, f"slope map on {name} ({runner.__name__}, {rule}, rows' rtol "
+            f"{rows_rtol or 'of the search'}, {wall:.2f} s wall; right-hand sides: plain "
+            f"{rhs['plain']}, DG {rhs['dg']})", smap.map_calls, smap.jacobian_calls, cpu)
     assert smap.jacobian_calls >= sum(p.found for p in smap.points)  # one DG a found row
     assert any(p.found for p in smap.points)
 
