@@ -53,7 +53,7 @@ period-2 search, when it runs, with the bar already full); the slope map is the 
 # Each stage's version is part of its cache key: bump it when its output changes
 # (the history: docs/ARCHITECTURE.md, "Stage versions").
 VERSIONS = {"keypoints": "6", "trajectory": "12", "foot": "6", "foot-given": "2",
-            "gait": "12", "design": "4"}
+            "gait": "13", "design": "4"}
 
 
 def bind_stage(

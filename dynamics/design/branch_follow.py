@@ -129,7 +129,8 @@ def _rows_along(job: BranchJob, solved: Queue[tuple[float, LimitCycle] | None]
     while (item := solved.get()) is not None:
         slope, lc = item
         rows = evaluate_row(_at_slope(job.walker, slope), job.foot, lc, job.settings, job.search,
-                         trail=trail, search_p2=bool(trail) or not flipped)
+                            trail=trail, search_p2=bool(trail) or not flipped,
+                            period_one=job.settings.period_one_search(job.search))
         p2 = next((r for r in rows if r.branch == "period-2"), None)
         if p2 is not None and not p2.found and trail:
             events.append(f"period-2 branch lost between {trail[-1][0]:.4g} and {slope:.4g} deg")
@@ -141,13 +142,15 @@ def _rows_along(job: BranchJob, solved: Queue[tuple[float, LimitCycle] | None]
 
 
 def evaluate_row(walker: Walker, foot: FootProfile, lc: LimitCycle, opts: SlopeMapSettings,
-              search: SearchSettings, *, trail: Trail, search_p2: bool) -> list[GaitPoint]:
+                 search: SearchSettings, *, trail: Trail, search_p2: bool,
+                 period_one: SearchSettings | None = None) -> list[GaitPoint]:
     """Return the rows of one solved slope: period-1, and period-2 when flip-unstable.
 
-    ``search_p2`` False (the period-2 branch was lost and no new flip since): no period-2 row.
+    ``search_p2`` False (the period-2 branch was lost and no new flip since): no period-2 row;
+    ``period_one``: the period-1 row's settings (its friction steps' rtol; default ``search``).
     """
     mu = (opts.friction_coefficient, opts.friction_normal_fraction)
-    rows = [evaluate_cycle(walker, foot, lc, search=search, mu_fraction=mu)]
+    rows = [evaluate_cycle(walker, foot, lc, search=period_one or search, mu_fraction=mu)]
     if opts.period_two and search_p2 and lc.multipliers.has_flip:
         rows.append(period_two_row(walker, foot, lc.state, search, mu, trail=trail))
     return rows
@@ -187,12 +190,13 @@ def _corrected(job: BranchJob, trail: Sequence[_Solved], slope: float, tally: Co
     walker = _at_slope(job.walker, slope)
     points = [t.point for t in trail]
     guess = predict_state(points, slope)
-    lc = find_limit_cycle(walker, job.foot, guess, settings=job.search,
+    search = job.settings.period_one_search(job.search)
+    lc = find_limit_cycle(walker, job.foot, guess, settings=search,
                           jacobian=predict_jacobian(points, slope))
     tally.update({"map calls": lc.map_calls, "jacobian calls": lc.jacobian_calls})
     if not lc.found:
         return lc.reason.removeprefix("no plausible period-1 gait: from the guess: ")
-    section = Section(walker, job.foot, job.search.rtol)
+    section = Section(walker, job.foot, search.rtol)
     jump = np.abs(section.restrict(lc.state) - section.restrict(guess)) / section.scale
     if float(np.max(jump)) > job.settings.max_jump:
         return f"jumped to another branch ({float(np.max(jump)):.2g} scaled from the prediction)"

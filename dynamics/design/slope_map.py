@@ -176,11 +176,9 @@ def slope_map(
     start = evaluate_row(walker, foot, cycle, opts, srch, trail=(), search_p2=period_two is None)
     source, trail, deferred = _period_two_start(study, start, period_two, opts.period_two)
     rows_search = dataclasses.replace(srch, floquet_directions=opts.floquet_directions,
-                                      floquet_differences=opts.floquet_differences,
-                                      rtol=opts.rtol or srch.rtol, tol=srch.newton().tol)
-    # (Newton's tolerance stays the search's whatever the rows' rtol: SlopeMapSettings.rtol)
-    tangent, spent = slope_tangent(Section(walker, foot, rows_search.rtol), cycle.state,
-                                   cycle.multipliers.matrix)
+                                      floquet_differences=opts.floquet_differences)
+    tangent, spent = slope_tangent(Section(walker, foot, opts.period_one_search(srch).rtol),
+                                   cycle.state, cycle.multipliers.matrix)
     origin = BranchPoint(study, cycle.state, cycle.multipliers.matrix, tangent)
     jobs = [BranchJob(walker, foot, cycle, origin, d, opts, rows_search, trail, deferred)
             for d in (down, up)]

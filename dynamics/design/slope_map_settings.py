@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from dynamics.analysis.newton import FloatArray
-from dynamics.analysis.search_settings import DIFFERENCES, DIRECTIONS
+from dynamics.analysis.search_settings import DIFFERENCES, DIRECTIONS, SearchSettings
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -58,7 +59,7 @@ class SlopeMapSettings:
     friction_normal_fraction: float = 0.05
     floquet_directions: str = "tangent"
     floquet_differences: str = "central"
-    rtol: float | None = None
+    rtol: float | None = 1e-8
 
     def __post_init__(self) -> None:
         lo, hi = sorted(self.slope_range_deg)
@@ -72,6 +73,16 @@ class SlopeMapSettings:
             raise ValueError(f"floquet_differences must be one of {DIFFERENCES}")
         if self.rtol is not None and not (math.isfinite(self.rtol) and 0 < self.rtol < 1e-3):
             raise ValueError("rtol must be None or a finite tolerance in (0, 1e-3)")
+
+    def period_one_search(self, search: SearchSettings) -> SearchSettings:
+        """Return the continued period-1 rows' settings: ``search`` at :attr:`rtol`.
+
+        Newton's tolerance stays the search's (100 × its rtol unless it sets one), the
+        difference steps follow from the rows' rtol; ``search`` itself when :attr:`rtol` is None.
+        """
+        if self.rtol is None:
+            return search
+        return dataclasses.replace(search, rtol=self.rtol, tol=search.newton().tol)
 
     def grid_deg(self, study_deg: float) -> FloatArray:
         """Return the grid slopes, increasing, with the study slope added when inside the range."""
