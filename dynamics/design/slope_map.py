@@ -175,11 +175,9 @@ def slope_map(
     up = tuple(s for s in grid if s > study)
     start = evaluate_row(walker, foot, cycle, opts, srch, trail=(), search_p2=period_two is None)
     source, trail, deferred = _period_two_start(study, start, period_two, opts.period_two)
+    origin, spent = _origin(walker, foot, cycle, (opts, srch), study)
     rows_search = dataclasses.replace(srch, floquet_directions=opts.floquet_directions,
                                       floquet_differences=opts.floquet_differences)
-    tangent, spent = slope_tangent(Section(walker, foot, opts.period_one_search(srch).rtol),
-                                   cycle.state, cycle.multipliers.matrix)
-    origin = BranchPoint(study, cycle.state, cycle.multipliers.matrix, tangent)
     jobs = [BranchJob(walker, foot, cycle, origin, d, opts, rows_search, trail, deferred)
             for d in (down, up)]
     parts = [r for r in map_fn(follow_branch, jobs) if isinstance(r, BranchResult)]
@@ -187,6 +185,19 @@ def slope_map(
         mu = (opts.friction_coefficient, opts.friction_normal_fraction)
         start.append(period_two_from_record(walker, foot, record, srch, mu))
     return _assembled(study, start, parts, cycle, spent)
+
+
+def _origin(walker: Walker, foot: FootProfile, cycle: LimitCycle,
+            settings: tuple[SlopeMapSettings, SearchSettings], study_deg: float
+            ) -> tuple[BranchPoint, int]:
+    """Return the branches' first point and the map calls its slope tangent spent.
+
+    The point is the study slope's cycle with its slope tangent, at the period-1 rows' rtol.
+    """
+    opts, srch = settings
+    section = Section(walker, foot, opts.period_one_search(srch).rtol)
+    tangent, spent = slope_tangent(section, cycle.state, cycle.multipliers.matrix)
+    return BranchPoint(study_deg, cycle.state, cycle.multipliers.matrix, tangent), spent
 
 
 PeriodTwoSource = Callable[[], tuple[dict[str, Any], FloatArray | None]]

@@ -325,9 +325,8 @@ def integrate(phase: int, env: Env, y_start: FloatArray,
         (t0 (s), time-out t_max (s), rtol, atol, first step (s), the sensitivities' rtol and
         difference rule: `variational.CENTRAL` or the forward step).
     io : tuple of ndarray
-        ``rec`` (cap, 14): a buffer for accepted steps' (t, y, λ), cap 0 recording nothing;
-        ``sens`` (11, m): sensitivities ∂Y/∂z of the extended state at t0, m = 0 for none
-        (:mod:`~dynamics.simulation.variational`; the step control also bounds their error).
+        ``rec`` (cap, 14): accepted steps' (t, y, λ), cap 0 recording nothing; ``sens`` (11, m):
+        ∂Y/∂z at t0, m = 0 for none (`variational`; the step control bounds their error too).
 
     Returns
     -------

@@ -187,11 +187,9 @@ def gait_map(walker: Walker, foot: Any, state: ArrayLike, *, rtol: float = 1e-8,
         (:mod:`dynamics.simulation.monodromy`); the step control also bounds their error (the
         state agrees with the plain step's to the tolerance, not bit for bit); ≈ 14× its cost.
     directions : (m, k) array_like, optional
-        With ``jacobian``: propagate only the k directions V in the free coordinates, so that
-        ``StepResult.jacobian`` is ∂next_state/∂state[free] · V (12, k) at about (k + 1) / (m + 1)
-        of the variational cost (the multipliers on an invariant subspace: module
-        :mod:`dynamics.simulation.monodromy`). The step control then bounds the error of these
-        k columns only.
+        With ``jacobian``: only the k directions V of the free coordinates, ``jacobian`` =
+        ∂next_state/∂state[free] · V (12, k) at ≈ (k + 1) / (m + 1) of the cost, their error
+        alone controlled (multipliers on an invariant subspace: `monodromy`).
     sensitivity_rtol : float, optional
         With ``jacobian``: the rtol of the sensitivities' error control (default ``rtol``).
     forward_step : float, optional
@@ -213,15 +211,20 @@ def gait_map(walker: Walker, foot: Any, state: ArrayLike, *, rtol: float = 1e-8,
     ctl = np.array([x[0] - xi0, 0.0, s.fall_height_m])
     acc = _Acc()
     if jacobian:
-        acc.sens = start_sensitivity(s.fh, s.fc, float(y0[0]), free_indices(walker))
-        if directions is not None:
-            acc.sens = acc.sens @ _directions(directions, acc.sens.shape[1])
+        acc.sens = _start_sensitivity(s, walker, float(y0[0]), directions)
     start = _full(s, SSP, ctl, y0)
     acc.residual_m = _constraint_max(s, start, ctl, 1)
     st, ev, t_hs, y, _ = _run(s, SSP, ctl, (y0, 0.0), acc)
     if st != itg.ST_EVENT or ev != 0:
         return _fail(s, str(_SSP_FAIL.get(st) if st != itg.ST_EVENT else _SSP_EVENT[ev]), acc)
     return _heel_strike(s, acc, (start, y, t_hs), ctl)
+
+
+def _start_sensitivity(s: _Setup, walker: Walker, theta_rad: float,
+                       directions: ArrayLike | None) -> FloatArray:
+    """Return ∂Y/∂z (11, m) at the step's start, or ∂Y/∂z · V (11, k) along ``directions``."""
+    sens = start_sensitivity(s.fh, s.fc, theta_rad, free_indices(walker))
+    return sens if directions is None else sens @ _directions(directions, sens.shape[1])
 
 
 def _heel_strike(s: _Setup, acc: _Acc, ssp: tuple[FloatArray, FloatArray, float],
