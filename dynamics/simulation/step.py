@@ -179,8 +179,7 @@ def gait_map(walker: Walker, foot: Any, state: ArrayLike, *, rtol: float = 1e-8,
     stance_foot : int
         Which physical foot (0/1) is the stance foot, for ``History.force_n``.
     max_step_time_s, fall_height_m : float, optional
-        Time-out of each phase (s; default 20 √(L/g)); the walker has fallen when its hip is
-        lower than this (m; default L/2).
+        Each phase's time-out (s; default 20 √(L/g)); fallen when the hip is below (m; L/2).
     jacobian : bool
         Also return ``StepResult.jacobian`` = ∂next_state/∂state[free] (12, m): variational
         equations along the phases, saltation at heel strike and toe-off
