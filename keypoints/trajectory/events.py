@@ -14,7 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from keypoints.trajectory.footfalls import _SPEED_BASE_S, Footfall, FootState
+from keypoints.trajectory.foot_state import SPEED_BASE_S, FootState
+from keypoints.trajectory.footfalls import Footfall
 
 _WINDOW_FRACTION = 0.35
 
@@ -76,7 +77,7 @@ def white_speed_noise_m_s(state: FootState) -> float:
     if d2.size == 0:
         return 0.0
     sigma = 1.4826 * float(np.median(np.abs(d2))) / np.sqrt(6.0)
-    k = max(int(round(_SPEED_BASE_S * state.rate_hz)), 1)
+    k = max(int(round(SPEED_BASE_S * state.rate_hz)), 1)
     return sigma * np.sqrt(2.0) * state.rate_hz / (2 * k)
 
 

@@ -32,20 +32,18 @@ from keypoints.trajectory.events import (
     running_median,
     white_speed_noise_m_s,
 )
+from keypoints.trajectory.foot_state import one_foot
 from keypoints.trajectory.footfalls import (
     SAME_FOOT_M,
     SIDES,
     Footfall,
     FootState,
     find_footfalls,
-    one_foot,
 )
 from keypoints.trajectory.ground import GroundLine, depth_side, fit_ground, with_vertical
 from keypoints.trajectory.heading import (
     FORWARD,
-    FootfallMotion,
     classify,
-    facing_sign,
     frame_direction,
     walking_direction,
 )
@@ -55,8 +53,7 @@ from keypoints.trajectory.relabel import alternate_legs, swap_lower, swap_mask
 from keypoints.trajectory.scale import Scale, choose_scale, segment_length_px, target_length
 from keypoints.trajectory.stance_build import build_stances, excluded_rows
 from keypoints.trajectory.trajectories import StanceTrajectories, TrajectoryInfo, mean_trajectory
-
-_WALK_HALF_S = 0.25  # walking speed over ±0.25 s (about a step)
+from keypoints.trajectory.walk_motion import footfall_motion, walking_speed_px_s
 
 
 def _sided(ground: GroundLine, xy: np.ndarray, leg: str, reverse: np.ndarray) -> np.ndarray:
@@ -114,20 +111,6 @@ def _footfalls(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale, rat
                           min_stance_s=params.min_stance_s, strict_speed_m_s=strict)
 
 
-def walking_speed_px_s(pelvis_px: np.ndarray, rate_hz: float) -> float:
-    """Return the walker's speed (px/s): the median of the pelvis's x travel over 0.5 s.
-
-    Over about a step, so that neither the keypoint noise (which a frame-to-frame speed
-    turns into a bias that grows with the frame rate) nor the speed's swing within the step
-    counts; standing and turning samples lower the median as they should.
-    """
-    k = max(int(round(_WALK_HALF_S * rate_hz)), 1)
-    x = pelvis_px[:, 0]
-    if len(x) <= 2 * k:
-        return float("nan")
-    return float(nanmedian(np.abs(x[2 * k:] - x[:-2 * k]))) * rate_hz / (2 * k)
-
-
 def _contact_speed_m_s(params: TrajectoryParams, walk_m_s: float) -> float:
     """Return the contact speed: ``contact_speed_m_s``, at most the fraction of the walk's."""
     if params.contact_speed_fraction is None or not np.isfinite(walk_m_s) or walk_m_s <= 0:
@@ -139,31 +122,6 @@ def _stance_lengths(legs: dict[str, LegPoints], falls: list[Footfall]) -> list[f
     """Return each footfall's median thigh + shank length (px)."""
     return [float(nanmedian(segment_length_px(assigned(legs, f, "hip"), assigned(legs, f, "knee"),
                                               assigned(legs, f, "ankle")))) for f in falls]
-
-
-def _motion(legs: dict[str, LegPoints], falls: list[Footfall], pelvis: np.ndarray, *,
-            ground: GroundLine, scale: Scale, rate_hz: float) -> list[FootfallMotion]:
-    """Facing, hip displacement (whole and by thirds) and duration of each footfall."""
-    out = []
-    names = legs["L"].contact_names
-    for f in falls:
-        feet = assigned(legs, f, "contacts")
-        heel = feet[:, names.index("Heel"), 0] if "Heel" in names else np.full(len(feet), np.nan)
-        toe = feet[:, names.index("BigToe"), 0] if "BigToe" in names else heel
-        hip = ground.to_ground(pelvis[f.start:f.stop], None)[:, 0] / scale.px_per_m_by_leg[f.leg]
-        edges = np.linspace(0, len(hip) - 1, 4).round().astype(int)
-        thirds = [_displacement(hip[a:b + 1]) for a, b in zip(edges[:-1], edges[1:], strict=True)]
-        out.append(FootfallMotion(facing=facing_sign(heel, toe),
-                                  hip_dx_m=np.nan_to_num(_displacement(hip)),
-                                  duration_s=max(f.stop - f.start - 1, 1) / rate_hz,
-                                  hip_dx_thirds_m=(thirds[0], thirds[1], thirds[2])))
-    return out
-
-
-def _displacement(x: np.ndarray) -> float:
-    """Return the last seen minus the first seen value of x (NaN if seen fewer than twice)."""
-    good = np.flatnonzero(np.isfinite(x))
-    return float(x[good[-1]] - x[good[0]]) if good.size > 1 else float("nan")
 
 
 def _relabelled(legs: dict[str, LegPoints], pelvis: np.ndarray, hip_speed: float,
@@ -183,7 +141,8 @@ def _relabelled(legs: dict[str, LegPoints], pelvis: np.ndarray, hip_speed: float
                               reverse=reverse))
     travel = [walking_direction(m, leg_length_m=target_length(params)[0],
                                 min_walk_speed_legs=params.min_walk_speed_legs)
-              for m in _motion(legs, falls, pelvis, ground=ground, scale=scale, rate_hz=rate_hz)]
+              for m in footfall_motion(legs, falls, pelvis, ground=ground, scale=scale,
+                                       rate_hz=rate_hz)]
     n = len(legs["L"].ankle)
     return swap_lower(legs, swap_mask(falls, alternate_legs(falls, rate_hz, travel), n))
 
@@ -267,7 +226,8 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
     ground, scale, every = _geometry(legs, hip_speed, rate, params, walk_px_s=walk,
                                      reverse=reverse)
     falls = _whole(every)
-    kinds = classify(falls, _motion(legs, falls, pelvis, ground=ground, scale=scale, rate_hz=rate),
+    motion = footfall_motion(legs, falls, pelvis, ground=ground, scale=scale, rate_hz=rate)
+    kinds = classify(falls, motion,
                      leg_length_m=target_length(params)[0],
                      min_walk_speed_legs=params.min_walk_speed_legs,
                      min_stride_legs=params.min_stride_legs)

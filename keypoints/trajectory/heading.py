@@ -124,7 +124,7 @@ def frame_direction(x_px: np.ndarray, rate_hz: float, walk_px_s: float,
         The hip centre's x along the ground line (px, image direction), NaN where unseen.
     rate_hz : float
     walk_px_s : float
-        The walker's speed (`keypoints.trajectory.extract.walking_speed_px_s`; NaN: any travel).
+        The walker's speed (`keypoints.trajectory.walk_motion.walking_speed_px_s`; NaN: any travel).
     facing_px : ndarray, shape (n,), optional
         Toe x − heel x per frame (px, the feet's mean), NaN where unseen.
     """

@@ -84,3 +84,28 @@ def leg_floor_step_m(left: Sequence[FusedStance | None], right: Sequence[FusedSt
     if hi - lo < _MIN_OVERLAP_RAD or not inside.any():
         return None
     return float(np.median(yl[inside] - np.interp(gl[inside], gr, yr)))
+
+
+def leg_floors_m(sole: float, by_leg: dict[str, list[FusedStance | None]]
+                  ) -> dict[str, float] | None:
+    """Return each leg's floor (m, in its ground frame), or None to keep the shared sole.
+
+    Their mean is the sole, their difference the step between the legs' floors that their
+    fused ankles show at equal foot angles (`leg_floor_step_m`): each leg's
+    ground line, through ~20 raw contact keypoints, is off by ±1–2 mm, and its own rolling
+    line by ±3 mm. None unless both legs rolled through a common range of foot angles.
+    """
+    step = leg_floor_step_m(by_leg["L"], by_leg["R"])
+    if step is None or not np.isfinite(sole):
+        return None
+    return {"L": sole + step / 2, "R": sole - step / 2}
+
+
+def rolling_line_m(fused: Sequence[FusedStance | None]) -> float:
+    """Return the median height (m) of the line a leg's foot rolls on (NaN if it never rolls).
+
+    `fuse_stances` finds it from the rolling kinematics (the contact is the instantaneous
+    centre of rotation): below the ground line through the keypoints, which sit above the sole.
+    """
+    found = [f.ground_m for f in fused if f is not None and f.method == _ROLLING]
+    return float(np.median(found)) if found else float("nan")

@@ -22,7 +22,7 @@ from keypoints.trajectory.contact_time import ContactTimeParams, merged_cut, swi
 from keypoints.trajectory.events import median3, zeni_check
 from keypoints.trajectory.footfalls import SIDES, Footfall
 from keypoints.trajectory.ground import GroundLine, depth_side
-from keypoints.trajectory.leg_floors import leg_floor_step_m
+from keypoints.trajectory.leg_floors import leg_floors_m, rolling_line_m
 from keypoints.trajectory.legs import PART_KEYS, LegPoints
 from keypoints.trajectory.local_ground import footfall_ground_m, lowered
 from keypoints.trajectory.planted import drop_unplanted
@@ -244,13 +244,13 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
 
     Each leg's stances are fused together (`fuse_stances`: one foot shape, one rolling line).
     Heights are above the sole: the keypoints sit above it by the same amount on both feet, so
-    each leg's rolling line (`_rolling_line_m`) is moved to the legs' mean (``sole_offset_m``,
+    each leg's rolling line (`rolling_line_m`) is moved to the legs' mean (``sole_offset_m``,
     one value: the two legs' estimates scatter by ±4 mm on the generator's cases, where it
     brings the stance heights from 2.9 to 2.1 mm RMS on the base case, 4.5 to 2.4 on
     ``everything``), and a stance fused without rolling is lowered by it. A line above the
     keypoints' ground line is no sole (the keypoints cannot lie below it) and does not count.
     When both legs roll, each leg's floor is that mean ± half the step between the legs'
-    floors that their fused ankles show at equal foot angles (`_leg_floors_m`;
+    floors that their fused ankles show at equal foot angles (`leg_floors_m`;
     ``leg_floor_m``): the legs' ground lines are not exactly one floor.
 
     Parameters
@@ -272,9 +272,9 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
     stances: list[Stance] = []
     events: list[dict[str, Any]] = []
     by_leg = {leg: [f for i, f in fused.items() if prepared[i].side == leg] for leg in SIDES}
-    lines = {leg: _rolling_line_m(v) for leg, v in by_leg.items()}
+    lines = {leg: rolling_line_m(v) for leg, v in by_leg.items()}
     sole = float(np.mean([v for v in lines.values() if v < 0] or [0.0]))  # NaN: never rolled
-    floors = _leg_floors_m(sole, by_leg)
+    floors = leg_floors_m(sole, by_leg)
     unseen = [p.source or p.fall for p in ready if not _seen(p)]
     for i, p in enumerate(prepared):
         f = fused[i]
@@ -298,31 +298,6 @@ def _stance(p: _Prepared, fused: FusedStance, index: int, lift_m: float) -> Stan
     ankle = fused.ankle_xy_m
     return Stance(index=index, leg=p.fall.leg, t_s=p.stance.t_s, x_m=ankle[:, 0] - ankle[0, 0],
                   y_m=ankle[:, 1] + lift_m, leg_angle_rad=fused.leg_angle_rad)
-
-
-def _leg_floors_m(sole: float, by_leg: dict[str, list[FusedStance | None]]
-                  ) -> dict[str, float] | None:
-    """Return each leg's floor (m, in its ground frame), or None to keep the shared sole.
-
-    Their mean is the sole, their difference the step between the legs' floors that their
-    fused ankles show at equal foot angles (`keypoints.trajectory.leg_floors`): each leg's
-    ground line, through ~20 raw contact keypoints, is off by ±1–2 mm, and its own rolling
-    line by ±3 mm. None unless both legs rolled through a common range of foot angles.
-    """
-    step = leg_floor_step_m(by_leg["L"], by_leg["R"])
-    if step is None or not np.isfinite(sole):
-        return None
-    return {"L": sole + step / 2, "R": sole - step / 2}
-
-
-def _rolling_line_m(fused: list[FusedStance | None]) -> float:
-    """Return the median height (m) of the line a leg's foot rolls on (NaN if it never rolls).
-
-    `fuse_stances` finds it from the rolling kinematics (the contact is the instantaneous
-    centre of rotation): below the ground line through the keypoints, which sit above the sole.
-    """
-    found = [f.ground_m for f in fused if f is not None and f.method == _ROLLING]
-    return float(np.median(found)) if found else float("nan")
 
 
 def excluded_rows(falls: list[Footfall], kinds: list[tuple[str, int]],

@@ -15,7 +15,8 @@ import keypoints as kp
 from keypoints.synthetic import case, generate, write_openpose
 from keypoints.synthetic.compare import compare
 from keypoints.trajectory.events import median3, white_speed_noise_m_s, zeni_check
-from keypoints.trajectory.footfalls import Footfall, FootState, find_footfalls, tolerant_speed
+from keypoints.trajectory.foot_state import tolerant_speed
+from keypoints.trajectory.footfalls import Footfall, FootState, find_footfalls
 from keypoints.trajectory.heading import FootfallMotion, classify
 from keypoints.trajectory.relabel import alternate_legs, swap_mask
 

@@ -21,7 +21,7 @@ from keypoints.synthetic import generate, write_openpose
 from keypoints.synthetic.cases import case
 from keypoints.trajectory.camera_motion import check_fixed_camera
 from keypoints.trajectory.extract import _warn_without_toes
-from keypoints.trajectory.footfalls import one_foot
+from keypoints.trajectory.foot_state import one_foot
 from keypoints.trajectory.reidentify import reidentify
 
 
