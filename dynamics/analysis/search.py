@@ -160,9 +160,12 @@ def reference_circle(foot: FootProfile) -> FootProfile:
 
     h(γ) ≈ r + c_x sin γ − c_y cos γ is linear in the radius r and the centre c (CS-2), so the
     circle is a least-squares fit of h at 200 angles of ``foot.roll_range_rad``; r is clipped
-    to 1 cm … 1 m. A foot without a rolling range (a point foot) gets its osculating circle at
-    γ = 0 (equal h, h′, h″ there). Unlike the osculating circle, the fit does not depend on
-    the local wiggles of a fitted curvature (ρ(0) of a fitted foot can be near 0).
+    to 1 cm … 1 m, and a clipped circle gets the centre that fits best at that radius (keeping
+    the centre of the unclipped fit could put the whole circle above the ankle: a 0.8 m foot
+    from a wrong ``--px-per-m`` fitted r = 1.5 m). A foot without a rolling range (a point
+    foot) gets its osculating circle at γ = 0 (equal h, h′, h″ there). Unlike the osculating
+    circle, the fit does not depend on the local wiggles of a fitted curvature (ρ(0) of a
+    fitted foot can be near 0).
     """
     lo, hi = foot.roll_range_rad
     if hi - lo < 1e-3:
@@ -171,8 +174,12 @@ def reference_circle(foot: FootProfile) -> FootProfile:
         return FootProfile.circle(rho, (dh, rho - h))
     gamma = np.linspace(lo, hi, 200)
     basis = np.column_stack([np.ones_like(gamma), np.sin(gamma), -np.cos(gamma)])
-    (r, cx, cy), *_ = np.linalg.lstsq(basis, foot.support(gamma)[0], rcond=None)
-    return FootProfile.circle(min(max(float(r), 0.01), 1.0), (float(cx), float(cy)))
+    h = foot.support(gamma)[0]
+    (r_fit, cx, cy), *_ = np.linalg.lstsq(basis, h, rcond=None)
+    r = min(max(float(r_fit), 0.01), 1.0)
+    if r != r_fit:  # h − r = c_x sin γ − c_y cos γ at the clipped radius
+        (cx, cy), *_ = np.linalg.lstsq(basis[:, 1:], h - r, rcond=None)
+    return FootProfile.circle(r, (float(cx), float(cy)))
 
 
 def morph_search(walker: Walker, foot: FootProfile, settings: SearchSettings,

@@ -114,3 +114,17 @@ def test_reference_circle_of_a_circle_is_itself():
     gamma = np.linspace(*foot.roll_range_rad, 100)
     np.testing.assert_allclose(reference_circle(foot).support(gamma)[0],
                                foot.support(gamma)[0], atol=1e-9)
+
+
+def test_reference_circle_clipped_to_one_metre_still_lies_below_the_ankle():
+    # A 0.8 m foot from a wrong --px-per-m fitted r = 1.5 m; clipping r to 1 m while keeping
+    # the unclipped centre (c_y = 1.175 m) put the whole circle above the ankle and the gait
+    # stage stopped with "circle: no part of the curve lies below the ankle".
+    foot = FootProfile.circle(1.5, (0.24, 1.175))
+    circle = reference_circle(foot)
+    gamma = np.linspace(*foot.roll_range_rad, 200)
+    h_circle, h_foot = circle.support(gamma)[0], foot.support(gamma)[0]
+    assert circle.table.rho_m[len(circle.table.rho_m) // 2] == pytest.approx(1.0)
+    assert np.all(h_circle > 0.0)  # the ankle inside the circle over the whole rolling range
+    kept = 1.0 + 0.24 * np.sin(gamma) - 1.175 * np.cos(gamma)  # the old choice's h(γ)
+    assert np.sqrt(np.mean((h_circle - h_foot) ** 2)) < np.sqrt(np.mean((kept - h_foot) ** 2))
