@@ -11,6 +11,7 @@ from __future__ import annotations
 import warnings
 from collections.abc import Mapping
 from concurrent.futures import ThreadPoolExecutor
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -106,7 +107,8 @@ def build_stages(
     return [
         keypoints_stage(inputs.keypoint_dir, inputs.video, bind("keypoints", types["keypoints"])),
         trajectory_stage(
-            bind("trajectory", types["trajectory"]), table_where("trajectory", inputs.config_path)
+            bind("trajectory", types["trajectory"]), table_where("trajectory", inputs.config_path),
+            cutoff_given="cutoff_hz" in tables.get("trajectory", {}),
         ),
         foot_stage(bind("foot", types["foot"])),
         gait,
@@ -147,25 +149,44 @@ def keypoints_stage(folder: Path, video: Path | None, params: dict[str, Any]) ->
     )  # fmt: skip
 
 
-def trajectory_stage(params: dict[str, Any], where: str = "[trajectory]") -> Stage:
+def trajectory_stage(params: dict[str, Any], where: str = "[trajectory]", *,
+                     cutoff_given: bool = True) -> Stage:
     """Walker track (not low-passed) → forward-walking stances and their mean in metres.
 
     Stances are smoothed within themselves only (`keypoints.trajectory.rigid_foot`), never
     across a heel strike or toe-off. The ``filter`` keys still shape Fig. 4's whole-track view;
     ``where`` prefixes a filter error (the cut-off not below the Nyquist frequency), checked
-    here so that a bad table fails like the table's other errors.
+    here so that a bad table fails like the table's other errors. A default cut-off
+    (``cutoff_given`` false) that a clip's frame rate cannot carry (6 Hz at ≤ 12 fps) is lowered
+    for the view instead, with a warning (`view_filter`).
     """
 
     def compute(inputs: Inputs, p: dict[str, Any], progress: ProgressFn) -> StanceTrajectories:
         from keypoints import extract_trajectories
 
         tracks: KeypointTracks = inputs["keypoints"]
-        smoothed_tracks(tracks, p["filter"], where)  # reject a bad filter table
+        view = p["filter"] if cutoff_given else view_filter(p["filter"], tracks.rate_hz)
+        if view != p["filter"]:
+            warnings.warn(f"{where}: Fig. 4's whole-track low-pass at {view.cutoff_hz:g} Hz, not "
+                          f"the default {p['filter'].cutoff_hz:g} Hz: the {tracks.rate_hz:g} fps "
+                          "clip cannot carry it (the stances are not filtered)", stacklevel=2)
+        smoothed_tracks(tracks, view, where)  # reject a bad filter table
         return extract_trajectories(tracks, p["stances"])
 
     return _stage(
         "trajectory", params, compute, StanceTrajectories.load, needs=("keypoints",)
     )
+
+
+def view_filter(filter_params: FilterParams, rate_hz: float) -> FilterParams:
+    """Return the filter, its Butterworth cut-off lowered to 0.4 ``rate_hz`` if not below Nyquist.
+
+    Unchanged when the cut-off is below the Nyquist frequency ``rate_hz / 2`` or the filter is
+    not a Butterworth; else 0.8 of Nyquist (a cut-off the stage accepted is kept as it is).
+    """
+    if filter_params.filter != "butterworth" or filter_params.cutoff_hz < 0.5 * rate_hz:
+        return filter_params
+    return replace(filter_params, cutoff_hz=0.4 * rate_hz)
 
 
 def smoothed_tracks(

@@ -22,7 +22,7 @@ from pipeline.cache import (
     sha256_text,
 )
 from pipeline.runner import RunResult, StageRecord
-from pipeline.stages import smoothed_tracks
+from pipeline.stages import smoothed_tracks, view_filter
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -57,8 +57,10 @@ def middle_stance(trajectories: Any) -> StanceWindow:
 
 def stance_tracks(result: RunResult) -> Any:
     """Return the track the trajectory stage used: the keypoints artifact with its low-pass."""
+    tracks = result.artifact("keypoints")
     filter_params = result.stages["trajectory"].params["filter"]
-    return smoothed_tracks(result.artifact("keypoints"), filter_params)
+    # a cut-off the stage accepted, or the default it lowered for this rate (`view_filter`)
+    return smoothed_tracks(tracks, view_filter(filter_params, tracks.rate_hz))
 
 
 def draw_fig4(result: RunResult, video: Path | None) -> Figure:
