@@ -249,6 +249,7 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
     cut = [f for f in every if f.border]
     info = _info(tracks, ground=ground, scale=scale, stances=stances, events=events,
                  excluded=excluded_rows(falls + cut, kinds + [("border", 0)] * len(cut), tracks))
+    _warn_stance_durations([float(s.t_s[-1] - s.t_s[0]) for s in stances], tracks.info.fps)
     return StanceTrajectories(stances=stances, mean=mean_trajectory(stances, params.n_phase),
                               info=info)
 
@@ -259,6 +260,21 @@ def _walking_frames(used: list[tuple[Footfall, int]], frames: int) -> np.ndarray
     for f, _ in used:
         walking[f.start:f.stop] = True
     return walking
+
+
+STANCE_S = (0.3, 2.0)
+"""Median stance durations (s) a walk can have: 0.6–0.8 s at a usual pace, ≈ 0.45 s fast, up to
+≈ 1.2 s slow (a step is 0.5–1.2 s); outside, the frame rate is likely wrong (or it is a run)."""
+
+
+def _warn_stance_durations(durations_s: list[float], fps: float) -> None:
+    """Say when the stances' median duration is no walk's at the given frame rate."""
+    median_s = float(np.median(durations_s))
+    lo, hi = STANCE_S
+    if not lo <= median_s <= hi:
+        warnings.warn(f"the stances last {median_s:.2f} s (median) at {fps:g} fps, where a "
+                      f"walk's last {lo:g}–{hi:g} s: is the frame rate right (--fps)?",
+                      stacklevel=3)
 
 
 def _warn_without_toes(contact_names: tuple[str, ...], layout: str) -> None:
