@@ -13,7 +13,6 @@ clip may walk both ways.
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import replace
 from typing import Any
 
@@ -52,6 +51,7 @@ from keypoints.trajectory.planted import heelless_ankle_contact
 from keypoints.trajectory.relabel import alternate_legs, swap_lower, swap_mask
 from keypoints.trajectory.scale import Scale, choose_scale, segment_length_px, target_length
 from keypoints.trajectory.stance_build import build_stances, excluded_rows
+from keypoints.trajectory.statements import warn_stance_durations, warn_without_toes
 from keypoints.trajectory.trajectories import StanceTrajectories, TrajectoryInfo, mean_trajectory
 from keypoints.trajectory.walk_motion import footfall_motion, walking_speed_px_s
 
@@ -217,7 +217,7 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
     layout = get_layout(tracks.info.layout)
     rate = tracks.rate_hz
     legs = {leg: leg_points(tracks, layout, leg) for leg in SIDES}
-    _warn_without_toes(legs["L"].contact_names, layout.name)
+    warn_without_toes(legs["L"].contact_names, layout.name)
     pelvis = mid_hip(tracks, layout) * np.array([1.0, -1.0])
     hip_speed = float(nanmedian(point_speed(pelvis, rate)))
     walk = walking_speed_px_s(pelvis, rate)
@@ -243,13 +243,11 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
                                             tracks=tracks, params=params)
     if not stances:
         raise NoStanceError("no complete stance with the ankle and hip seen throughout")
-    lost = {(u.leg, u.start, u.stop) for u in unseen}
-    kinds = [("unseen", 0) if (f.leg, f.start, f.stop) in lost else k
-             for f, k in zip(falls, kinds, strict=True)]
+    kinds = _unseen_kinds(falls, kinds, unseen)
     cut = [f for f in every if f.border]
     info = _info(tracks, ground=ground, scale=scale, stances=stances, events=events,
                  excluded=excluded_rows(falls + cut, kinds + [("border", 0)] * len(cut), tracks))
-    _warn_stance_durations([float(s.t_s[-1] - s.t_s[0]) for s in stances], tracks.info.fps)
+    warn_stance_durations([float(s.t_s[-1] - s.t_s[0]) for s in stances], tracks.info.fps)
     return StanceTrajectories(stances=stances, mean=mean_trajectory(stances, params.n_phase),
                               info=info)
 
@@ -262,28 +260,12 @@ def _walking_frames(used: list[tuple[Footfall, int]], frames: int) -> np.ndarray
     return walking
 
 
-STANCE_S = (0.3, 2.0)
-"""Median stance durations (s) a walk can have: 0.6–0.8 s at a usual pace, ≈ 0.45 s fast, up to
-≈ 1.2 s slow (a step is 0.5–1.2 s); outside, the frame rate is likely wrong (or it is a run)."""
-
-
-def _warn_stance_durations(durations_s: list[float], fps: float) -> None:
-    """Say when the stances' median duration is no walk's at the given frame rate."""
-    median_s = float(np.median(durations_s))
-    lo, hi = STANCE_S
-    if not lo <= median_s <= hi:
-        warnings.warn(f"the stances last {median_s:.2f} s (median) at {fps:g} fps, where a "
-                      f"walk's last {lo:g}–{hi:g} s: is the frame rate right (--fps)?",
-                      stacklevel=3)
-
-
-def _warn_without_toes(contact_names: tuple[str, ...], layout: str) -> None:
-    """Say that without toe keypoints toe-off and the foot's front come from the ankle alone."""
-    if not {"BigToe", "SmallToe"} & set(contact_names):
-        warnings.warn(f"{layout}: no toe keypoints in the data: toe-off is placed where the "
-                      "ankle leaves its rolling path (`toe_rocker`), not seen at the toe, and "
-                      "the foot's front is inferred from the ankle alone (less certain)",
-                      stacklevel=3)
+def _unseen_kinds(falls: list[Footfall], kinds: list[tuple[str, int]],
+                  unseen: list[Footfall]) -> list[tuple[str, int]]:
+    """Return ``kinds`` with the forward footfalls too little seen to fuse marked ``unseen``."""
+    lost = {(u.leg, u.start, u.stop) for u in unseen}
+    return [("unseen", 0) if (f.leg, f.start, f.stop) in lost else k
+            for f, k in zip(falls, kinds, strict=True)]
 
 
 def _kinds_text(kinds: list[tuple[str, int]]) -> str:

@@ -20,9 +20,9 @@ from keypoints.reading.repeats import repeated_files
 from keypoints.synthetic import generate, write_openpose
 from keypoints.synthetic.cases import case
 from keypoints.trajectory.camera_motion import check_fixed_camera
-from keypoints.trajectory.extract import _warn_without_toes
 from keypoints.trajectory.foot_state import one_foot
 from keypoints.trajectory.reidentify import reidentify
+from keypoints.trajectory.statements import warn_without_toes
 
 
 def _read(folder: Path, name: str) -> kp.RawFrames:
@@ -151,9 +151,9 @@ def test_without_toe_points_the_ankle_toe_off_is_said() -> None:
     (`toe_rocker`) and the foot's front from the ankle alone: said in a warning, with or
     without a heel point; with toes nothing is said."""
     with pytest.warns(UserWarning, match="no toe keypoints.*ankle leaves its rolling path"):
-        _warn_without_toes(("Ankle",), "COCO_18")
+        warn_without_toes(("Ankle",), "COCO_18")
     with pytest.warns(UserWarning, match="BODY_25: no toe keypoints.*front is inferred"):
-        _warn_without_toes(("Heel",), "BODY_25")
+        warn_without_toes(("Heel",), "BODY_25")
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        _warn_without_toes(("Heel", "BigToe", "SmallToe"), "BODY_25")
+        warn_without_toes(("Heel", "BigToe", "SmallToe"), "BODY_25")
