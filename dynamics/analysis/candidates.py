@@ -210,13 +210,13 @@ def candidate(section: Section, res: FixedPointResult, settings: SearchSettings,
 
 def no_convergence(section: Section, res: FixedPointResult) -> str:
     """Why Newton did not converge, with its residual and how its trial steps failed."""
-    failed = _counts(section.failures)
+    failed = count_phrase(section.failures)
     return (f"no convergence ({res.reason}; residual {res.residual:.2g} after "
             f"{res.iterations} iterations" + (f"; failed trial steps: {failed}" if failed else "")
             + ")")
 
 
-def _counts(counter: Counter[str]) -> str:
+def count_phrase(counter: Counter[str]) -> str:
     """``"flight 3, fell 1"`` from a Counter, most common first."""
     return ", ".join(f"{k} {v}" for k, v in counter.most_common())
 

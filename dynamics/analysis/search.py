@@ -42,6 +42,7 @@ import numpy as np
 from dynamics.analysis.candidates import (
     Candidate,
     candidate,
+    count_phrase,
     floquet_at,
     no_convergence,
     plausibility,
@@ -79,8 +80,9 @@ def direct_search(section: Section, settings: SearchSettings, log: SearchLog, *,
     lazy = None if settings.search_further else settings.ranked_walks
     walks, failures, _ = walk_seeds(section, settings.warmup_steps, enough=lazy)
     found, outcomes = _newton_over(section, walks, settings, log, where)
+    failed = f" (first-step failures: {count_phrase(failures)})" if failures else ""
     head = f"direct search{where}: {len(walks)} of {len(walks) + sum(failures.values())} seeds " \
-           "complete a step" + (f" (first-step failures: {dict(failures)})" if failures else "")
+           f"complete a step{failed}"
     log.lines.insert(start, head)  # the block's first line: how all the seeds walked fared
     log.outcome(head + "; Newton " + ("; ".join(outcomes) if outcomes else "not started"))
     return min(found, key=lambda c: c.multipliers.max_abs) if found else None

@@ -3,6 +3,7 @@ compass gait. Reference numbers live here only."""
 
 import dataclasses
 import math
+import re
 
 import numpy as np
 import pytest
@@ -126,7 +127,8 @@ def test_a_walker_that_cannot_walk_gives_a_reason():
     # walks were handed to Newton, and the log says so
     assert "of 48 seeds complete a step" in lc.attempts[0] and len(lc.attempts) >= 2
     # the reason says how every seed and every Newton start ended, with numbers
-    assert "direct search at 3 deg: " in lc.reason and "first-step failures: {" in lc.reason
+    assert "direct search at 3 deg: " in lc.reason
+    assert re.search(r"first-step failures: [a-z_]+ \d+(, [a-z_]+ \d+)*\)", lc.reason)
     # (four Newton starts: with the exact Jacobian one reaches the standing-still fixed point,
     # step length 0, and is rejected as spurious; with finite differences all four stall)
     ended = lc.reason.count("no convergence (") + lc.reason.count("rejected: spurious")
