@@ -191,11 +191,10 @@ class FootProfile:
 
     def to_csv(self, path: str | Path) -> None:
         """Write the profile's points to ``path`` with columns ``x_m, y_m`` (heel → toe)."""
-        import pandas as pd
+        from footdesign.csv_table import write_table
 
-        pd.DataFrame({"x_m": self.xy_m[:, 0], "y_m": self.xy_m[:, 1]}).to_csv(
-            path, index=False, float_format="%.9g"
-        )
+        write_table(Path(path), {"x_m": self.xy_m[:, 0], "y_m": self.xy_m[:, 1]},
+                    float_format="%.9g")
 
     # ------------------------------------------------------------------ evaluation
     def support(self, gamma_rad: ArrayLike) -> tuple[Any, Any, Any]:

@@ -9,7 +9,7 @@ ground x is x_C − h′(γ).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -68,15 +68,17 @@ class RolloverResult:
             if getattr(self, name).shape != n:
                 raise ValueError(f"RolloverResult.{name} must have shape {n}")
 
+    def columns(self) -> dict[str, NDArray[Any]]:
+        """Return the columns of ``foot/rollover.csv`` (DESIGN §7), in file order."""
+        return {"gamma_rad": self.gamma_rad, "ankle_x_m": self.ankle_x_m,
+                "ankle_y_m": self.ankle_y_m, "contact_x_m": self.contact_x_m,
+                "contact_y_m": self.contact_y_m, "mode": self.mode}
+
     def to_frame(self) -> pd.DataFrame:
         """Return the columns of ``foot/rollover.csv`` (DESIGN §7) as a table."""
-        import pandas as pd  # file IO only: importing the foundation stays light
+        import pandas as pd  # pandas only for a caller who wants a frame
 
-        return pd.DataFrame({
-            "gamma_rad": self.gamma_rad, "ankle_x_m": self.ankle_x_m,
-            "ankle_y_m": self.ankle_y_m, "contact_x_m": self.contact_x_m,
-            "contact_y_m": self.contact_y_m, "mode": self.mode,
-        })
+        return pd.DataFrame(self.columns())
 
 
 def rollover(profile: FootProfile, gamma_rad: ArrayLike) -> RolloverResult:

@@ -10,6 +10,7 @@ match and every stage folder and report file is intact, the recorded summary is 
 
 from __future__ import annotations
 
+import functools
 import importlib.util
 from collections.abc import Mapping
 from pathlib import Path
@@ -28,8 +29,12 @@ PACKAGES = ("keypoints", "footdesign", "dynamics", "pipeline")
 REPORT_MANIFEST = "report.json"
 
 
+@functools.cache
 def code_fingerprint(packages: tuple[str, ...] = PACKAGES) -> str:
-    """Hash the ``.py`` files of the packages, found without importing (executing) them."""
+    """Hash the ``.py`` files of the packages, found without importing (executing) them.
+
+    Computed once per process (the run fingerprint and the report's row keys use it).
+    """
     hashes: dict[str, str] = {}
     for package in packages:
         spec = importlib.util.find_spec(package)

@@ -21,15 +21,7 @@ from dynamics import CompliantBiped, SearchSettings, find_limit_cycle, study_gai
 from dynamics.design import SlopeMapSettings, serial_map, slope_map
 from dynamics.design.gait_analysis import GaitAnalysis
 from footdesign import FitParams, FootProfile, PlausibilityParams
-from keypoints import (
-    CleanParams,
-    FilterParams,
-    KeypointTracks,
-    ParameterError,
-    ReadParams,
-    StanceTrajectories,
-    TrajectoryParams,
-)
+from keypoints import CleanParams, FilterParams, ParameterError, ReadParams, TrajectoryParams
 from pipeline.config import bind_table
 from pipeline.errors import ConfigError, PipelineError, user_error_types
 from pipeline.params import DesignParams, GaitParams
@@ -39,6 +31,7 @@ from pipeline.sources import StageInputs, file_sources, input_sources
 if TYPE_CHECKING:  # the earlier stages' and the design's computations: imported where they run
     from dynamics.design import FootDesign, ReferencePath
     from footdesign import FootFit
+    from keypoints import KeypointTracks, StanceTrajectories  # pandas: where they are read
 
 MapFn = Any
 """A ``map``-like callable (`pipeline.executor.JobRunner.map`)."""
@@ -144,9 +137,27 @@ def keypoints_stage(folder: Path, video: Path | None, params: dict[str, Any]) ->
         return track_walker(raw, p["clean"])
 
     return _stage(
-        "keypoints", params, compute, KeypointTracks.load,
+        "keypoints", params, compute, load_tracks_artifact,
         sources=lambda: input_sources(folder, video),
     )  # fmt: skip
+
+
+def load_tracks_artifact(directory: Path) -> KeypointTracks:
+    """Read the ``keypoints/`` artifact (`keypoints.KeypointTracks.load`, imported on first use).
+
+    Its module reads CSV with pandas: a ``--force gait`` run, whose report takes the keypoints
+    rows from the last report (`pipeline.report`), does not import it.
+    """
+    from keypoints import KeypointTracks
+
+    return KeypointTracks.load(directory)
+
+
+def load_trajectories(directory: Path) -> StanceTrajectories:
+    """Read the ``trajectory/`` artifact (`keypoints.StanceTrajectories.load`, on first use)."""
+    from keypoints import StanceTrajectories
+
+    return StanceTrajectories.load(directory)
 
 
 def trajectory_stage(params: dict[str, Any], where: str = "[trajectory]", *,
@@ -173,9 +184,7 @@ def trajectory_stage(params: dict[str, Any], where: str = "[trajectory]", *,
         smoothed_tracks(tracks, view, where)  # reject a bad filter table
         return extract_trajectories(tracks, p["stances"])
 
-    return _stage(
-        "trajectory", params, compute, StanceTrajectories.load, needs=("keypoints",)
-    )
+    return _stage("trajectory", params, compute, load_trajectories, needs=("keypoints",))
 
 
 def view_filter(filter_params: FilterParams, rate_hz: float) -> FilterParams:

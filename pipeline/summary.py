@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from collections import Counter
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from typing import Any
 
 from pipeline.runner import RunResult
@@ -278,14 +278,22 @@ ROWS: dict[str, Callable[[Any], list[Row]]] = {
 }
 
 
-def summary_rows(result: RunResult) -> list[Row]:
+def stage_rows(result: RunResult, known: Mapping[str, list[Row]] | None = None
+               ) -> dict[str, list[Row]]:
+    """Return each stage's summary rows, in table order.
+
+    ``known``: rows already known for some stages (the last report's, for a stage whose
+    output and code did not change: `pipeline.report`); those stages' artifacts are not loaded.
+    """
+    known = known or {}
+    return {name: list(known[name]) if name in known else make(result.artifact(name))
+            for name, make in ROWS.items() if result.has(name)}
+
+
+def summary_rows(result: RunResult, known: Mapping[str, list[Row]] | None = None) -> list[Row]:
     """Return the summary rows of every stage of the run, then where the files are."""
-    rows: list[Row] = []
-    for name, make in ROWS.items():
-        if result.has(name):
-            rows += make(result.artifact(name))
-    rows.append(("files", str(result.run_dir)))
-    return rows
+    rows = [row for rows in stage_rows(result, known).values() for row in rows]
+    return [*rows, ("files", str(result.run_dir))]
 
 
 def markdown_table(rows: list[Row]) -> str:

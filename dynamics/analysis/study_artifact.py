@@ -34,10 +34,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pandas as pd
 
 from dynamics.analysis.newton import FloatArray
 from dynamics.model.state import STATE_NAMES
+from footdesign.csv_table import float_matrix, read_table, write_table
 
 FORCE_COLUMNS = ("t_s", "foot", "normal_N", "tangential_N", "ratio")
 STEP_COLUMNS = ("start", "step", *STATE_NAMES)
@@ -252,16 +252,12 @@ def json_ready(obj: Any) -> Any:
 def _write_csv(
     path: Path, data: FloatArray, columns: tuple[str, ...], ints: tuple[str, ...]
 ) -> None:
-    """Write a table with integer-valued index columns."""
-    frame = pd.DataFrame(data, columns=list(columns))
-    for c in ints:
-        frame[c] = frame[c].astype(int)
-    frame.to_csv(path, index=False, float_format="%.10g")
+    """Write a table with integer-valued index columns (``%.10g`` floats)."""
+    table = np.asarray(data, dtype=float).reshape(-1, len(columns))
+    write_table(path, {c: table[:, i].astype(int) if c in ints else table[:, i]
+                       for i, c in enumerate(columns)}, float_format="%.10g")
 
 
 def _read_csv(path: Path, columns: tuple[str, ...]) -> FloatArray:
-    """Read a table back as floats in the given column order."""
-    frame = pd.read_csv(path)
-    if frame.empty:
-        return np.empty((0, len(columns)))
-    return frame[list(columns)].to_numpy(dtype=float)
+    """Read a table back as floats in the given column order, shape (n, len(columns))."""
+    return float_matrix(read_table(path, columns), columns)

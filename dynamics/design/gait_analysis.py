@@ -14,16 +14,15 @@ plus the `SlopeMap` (DESIGN §7):
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-import pandas as pd
-
 from dynamics.analysis.study_artifact import GaitStudy, json_ready
 from dynamics.design.slope_map import SlopeMap
 from dynamics.design.walk_point import GaitPoint
+from footdesign.csv_table import read_table, write_rows
 
 SLOPE_MAP_COLUMNS = ("slope_deg", "branch", "found", "max_abs_multiplier", "stable",
                      "step_length_m", "step_period_s", "speed_m_s", "max_friction_ratio",
@@ -77,8 +76,8 @@ class GaitAnalysis(GaitStudy):
         rows = [] if self.slope_map is None else [
             {**p.row(), "min_real_multiplier": p.min_real_multiplier}
             for p in self.slope_map.points]
-        pd.DataFrame(rows, columns=list(SLOPE_MAP_COLUMNS)).to_csv(
-            Path(directory) / "slope_map.csv", index=False, float_format="%.10g")
+        write_rows(Path(directory) / "slope_map.csv", rows, SLOPE_MAP_COLUMNS,
+                   float_format="%.10g")
 
     @classmethod
     def load(cls, directory: Path) -> GaitAnalysis:
@@ -88,24 +87,32 @@ class GaitAnalysis(GaitStudy):
         info = json.loads((directory / "gait.json").read_text(encoding="utf-8"))
         if info.get("slope_deg") is None:
             return cls.of(study, None)
-        frame = pd.read_csv(directory / "slope_map.csv")
-        points = tuple(_point({str(k): v for k, v in r.items()})
-                       for r in frame.to_dict("records"))
+        table = read_table(directory / "slope_map.csv", SLOPE_MAP_COLUMNS)
+        points = tuple(_point({name: table[name][i] for name in SLOPE_MAP_COLUMNS})
+                       for i in range(len(table["slope_deg"])))
         rec = info.get("slope_map", {})
         smap = SlopeMap(float(info["slope_deg"]), points, tuple(rec.get("events", ())),
                         int(rec.get("map_calls", 0)), float(rec.get("seconds", 0.0)))
         return cls.of(study, smap)
 
 
-def _point(row: dict[str, Any]) -> GaitPoint:
-    """Read a slope-map row back (without the state, which the CSV does not keep)."""
-    num = {k: float(row[k]) for k in SLOPE_MAP_COLUMNS[3:] if k != "stable"}
-    return GaitPoint(float(row["slope_deg"]), str(row["branch"]), _bool(row["found"]),
+def _point(row: dict[str, str]) -> GaitPoint:
+    """Read a slope-map row back (without the state, which the CSV does not keep).
+
+    ``row``: the fields' text; an empty number is NaN (a row without a gait).
+    """
+    num = {k: _float(row[k]) for k in SLOPE_MAP_COLUMNS[3:] if k != "stable"}
+    return GaitPoint(float(row["slope_deg"]), row["branch"], _bool(row["found"]),
                      _bool(row["stable"]), num["max_abs_multiplier"],
                      num["min_real_multiplier"], num["step_length_m"], num["step_period_s"],
                      num["speed_m_s"], num["max_friction_ratio"])
 
 
-def _bool(value: Any) -> bool:
-    """Read a CSV boolean (pandas reads True/False, or strings)."""
-    return bool(value) if isinstance(value, bool | np.bool_) else str(value).strip() == "True"
+def _float(text: str) -> float:
+    """Read a CSV number (an empty field: NaN)."""
+    return float(text) if text else math.nan
+
+
+def _bool(text: str) -> bool:
+    """Read a CSV boolean (``True`` / ``False``)."""
+    return text.strip() == "True"

@@ -28,7 +28,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pandas as pd
 
 from dynamics.analysis.newton import FloatArray
 from dynamics.design.family import FootFamily
@@ -36,6 +35,7 @@ from dynamics.design.gait_analysis import GaitAnalysis, json_ready
 from dynamics.design.optimise import DesignTrace
 from dynamics.design.path_error import ReferencePath, path_error
 from footdesign import FootFit, FootProfile
+from footdesign.csv_table import float_matrix, read_table, write_table
 from footdesign.export import write_stl
 from footdesign.fit.project import model_path
 
@@ -133,8 +133,8 @@ class FootDesign:
         text = json.dumps(json_ready(self.summary | {"width_m": self.width_m}), indent=2,
                           allow_nan=False)
         (directory / "design.json").write_text(text + "\n", encoding="utf-8")
-        pd.DataFrame(self.paths, columns=list(PATH_COLUMNS)).to_csv(
-            directory / "paths.csv", index=False, float_format="%.10g")
+        write_table(directory / "paths.csv", dict(zip(PATH_COLUMNS, np.asarray(self.paths).T,
+                                                      strict=True)), float_format="%.10g")
 
     @classmethod
     def load(cls, directory: Path) -> FootDesign:
@@ -143,7 +143,7 @@ class FootDesign:
         summary = json.loads((directory / "design.json").read_text(encoding="utf-8"))
         width = float(summary.pop("width_m"))
         foot = FootFit.load(directory).profile
-        paths = pd.read_csv(directory / "paths.csv")[list(PATH_COLUMNS)].to_numpy(float)
+        paths = float_matrix(read_table(directory / "paths.csv", PATH_COLUMNS), PATH_COLUMNS)
         return cls(bool(summary["found"]), str(summary.get("reason") or ""), foot,
                    GaitAnalysis.load(directory), summary, paths, width)
 

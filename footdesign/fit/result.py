@@ -17,9 +17,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pandas as pd
 from numpy.typing import NDArray
 
+from footdesign.csv_table import float_column, read_table, write_table
 from footdesign.fit.params import MeasuredPath
 from footdesign.fit.project import model_path
 from footdesign.fit.svg import outline_svg
@@ -241,7 +241,7 @@ class FootFit:
         directory = Path(directory)
         self.profile.to_csv(directory / "foot.csv")
         full = rollover(self.profile, np.linspace(-0.5 * math.pi, 0.5 * math.pi, FULL_POINTS))
-        full.to_frame().to_csv(directory / "rollover.csv", index=False, float_format="%.9g")
+        write_table(directory / "rollover.csv", full.columns(), float_format="%.9g")
         text = json.dumps(self.fit_json(), indent=2, allow_nan=False, ensure_ascii=False)
         (directory / "fit.json").write_text(text + "\n", encoding="utf-8")
         (directory / "foot.svg").write_text(outline_svg(self.profile.xy_m), encoding="utf-8")
@@ -250,27 +250,25 @@ class FootFit:
 
             write_fabrication_files(self.profile, directory)
         table = self.profile.table
-        pd.DataFrame({"gamma_rad": table.gamma_rad, "rho_m": table.rho_m}).to_csv(
-            directory / "curvature.csv", index=False, float_format="%.17g")
+        write_table(directory / "curvature.csv", {"gamma_rad": table.gamma_rad,
+                                                  "rho_m": table.rho_m}, float_format="%.17g")
         if self.path is not None and self.gamma_rad is not None:
-            self._samples_frame().to_csv(directory / "samples.csv", index=False,
-                                         float_format="%.17g")
+            write_table(directory / "samples.csv", self._samples_columns(), float_format="%.17g")
         if self.uncertainty is not None and self.uncertainty.h_sd_m.size:
-            pd.DataFrame({"gamma_rad": self.uncertainty.gamma_rad,
-                          "h_sd_m": self.uncertainty.h_sd_m}).to_csv(
-                directory / UNCERTAINTY_CSV, index=False, float_format="%.17g")
+            write_table(directory / UNCERTAINTY_CSV, {"gamma_rad": self.uncertainty.gamma_rad,
+                                                      "h_sd_m": self.uncertainty.h_sd_m},
+                        float_format="%.17g")
 
-    def _samples_frame(self) -> pd.DataFrame:
+    def _samples_columns(self) -> dict[str, Any]:
         """Columns of ``samples.csv``: measured path, foot angles, reproduced ankle."""
         assert self.path is not None and self.gamma_rad is not None
         rep = self.reproduced_xy_m()
-        frame = pd.DataFrame({"x_m": self.path.x_m, "y_m": self.path.y_m,
-                              "leg_angle_rad": self.path.leg_angle_rad,
-                              "gamma_rad": self.gamma_rad,
-                              "model_x_m": rep[:, 0], "model_y_m": rep[:, 1]})
+        columns = {"x_m": self.path.x_m, "y_m": self.path.y_m,
+                   "leg_angle_rad": self.path.leg_angle_rad, "gamma_rad": self.gamma_rad,
+                   "model_x_m": rep[:, 0], "model_y_m": rep[:, 1]}
         if self.stance is not None and self.weights is not None:
-            frame["stance"], frame["weight"] = self.stance, self.weights
-        return frame
+            columns |= {"stance": np.asarray(self.stance), "weight": np.asarray(self.weights)}
+        return columns
 
     @classmethod
     def load(cls, directory: Path) -> FootFit:
@@ -281,14 +279,14 @@ class FootFit:
         if info.get("rmse_m") is None:
             return cls.from_profile(profile, source=info.get("source"))
         report = FitReport(**{f.name: info[f.name] for f in fields(FitReport) if f.name in info})
-        s = pd.read_csv(directory / "samples.csv")
-        path = MeasuredPath(s["x_m"].to_numpy(float), s["y_m"].to_numpy(float),
-                            s["leg_angle_rad"].to_numpy(float))
-        joint = "stance" in s.columns and "weight" in s.columns
-        return cls(profile=profile, path=path, gamma_rad=s["gamma_rad"].to_numpy(float),
+        s = read_table(directory / "samples.csv", ("x_m", "y_m", "leg_angle_rad", "gamma_rad"))
+        path = MeasuredPath(float_column(s, "x_m"), float_column(s, "y_m"),
+                            float_column(s, "leg_angle_rad"))
+        joint = "stance" in s and "weight" in s
+        return cls(profile=profile, path=path, gamma_rad=float_column(s, "gamma_rad"),
                    report=report, source=info.get("source"),
-                   stance=s["stance"].to_numpy(np.intp) if joint else None,
-                   weights=s["weight"].to_numpy(float) if joint else None,
+                   stance=np.array(s["stance"], dtype=np.intp) if joint else None,
+                   weights=float_column(s, "weight") if joint else None,
                    uncertainty=_load_uncertainty(directory, info.get("uncertainty")),
                    plausibility=Plausibility.from_json(info))
 
@@ -298,9 +296,10 @@ def _load_uncertainty(directory: Path, info: dict[str, Any] | None) -> FitUncert
     if info is None:
         return None
     band = directory / UNCERTAINTY_CSV
-    frame = pd.read_csv(band) if band.is_file() else pd.DataFrame({"gamma_rad": [], "h_sd_m": []})
-    return FitUncertainty(**info, gamma_rad=frame["gamma_rad"].to_numpy(float),
-                          h_sd_m=frame["h_sd_m"].to_numpy(float))
+    names = ("gamma_rad", "h_sd_m")
+    table = read_table(band, names) if band.is_file() else {name: [] for name in names}
+    return FitUncertainty(**info, gamma_rad=float_column(table, "gamma_rad"),
+                          h_sd_m=float_column(table, "h_sd_m"))
 
 
 def _load_profile(directory: Path, info: dict[str, Any]) -> FootProfile:
@@ -308,7 +307,7 @@ def _load_profile(directory: Path, info: dict[str, Any]) -> FootProfile:
     curvature = directory / "curvature.csv"
     if not curvature.is_file() or info.get("heel_xy_m") is None:
         return FootProfile.from_csv(directory / "foot.csv")
-    frame = pd.read_csv(curvature)
-    table = SupportTable.from_curvature(frame["gamma_rad"].to_numpy(float),
-                                        frame["rho_m"].to_numpy(float), info["heel_xy_m"])
+    frame = read_table(curvature, ("gamma_rad", "rho_m"))
+    table = SupportTable.from_curvature(float_column(frame, "gamma_rad"),
+                                        float_column(frame, "rho_m"), info["heel_xy_m"])
     return FootProfile.from_table(table)
