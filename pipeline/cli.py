@@ -9,6 +9,8 @@ are printed as one line ``error: <message>`` on stderr with exit code 2, without
 
 from __future__ import annotations
 
+import atexit
+import gc
 import warnings
 from collections.abc import Callable
 from dataclasses import replace
@@ -172,6 +174,7 @@ def main(  # noqa: PLR0917 (one parameter per command-line option)
     batch: Batch = None,
 ) -> None:
     """Turn keypoints or markers of a walk into a rigid foot and study the passive biped on it."""
+    quick_exit()
     inputs = keypoint_dir or []
     request = RunRequest(
         keypoint_dir=inputs[0] if len(inputs) == 1 else None, data_dir=data_dir, name=name,
@@ -216,6 +219,18 @@ def _batch(
         [(str(row["name"]), row["error"] or f"{row['stances']} stances") for row in rows]
         + [("trials", f"{len(rows)}, {failed} failed")],
     )
+
+
+def quick_exit() -> None:
+    """Freeze the garbage collector when the interpreter exits (`atexit`; once per process).
+
+    The collection ``Py_Finalize`` runs over every object left (numba's typing and code
+    libraries, numpy, the artifacts) costs 0.25–0.35 s after a ``--force gait`` run; nothing a
+    run leaves needs it (files are closed, worker pools shut down): frozen objects are skipped
+    (`gc.freeze`), the process still exits normally (atexit handlers, flushed streams).
+    """
+    atexit.unregister(gc.freeze)
+    atexit.register(gc.freeze)
 
 
 def execute(action: Callable[[], object], reporter: ConsoleReporter) -> None:

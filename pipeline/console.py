@@ -11,12 +11,9 @@ import sys
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 
-from rich.console import Console
-from rich.progress import BarColumn, Progress, TaskProgressColumn, TextColumn, TimeElapsedColumn
-from rich.table import Table
-from rich.text import Text
-
 from pipeline.runner import ProgressFn
+
+# rich (0.04 s) is imported where a bar or the table is drawn: not at all by a --quiet run.
 
 
 class ConsoleReporter:
@@ -54,10 +51,22 @@ class ConsoleReporter:
 
         Only on a terminal: in logs and pipes a bar is noise.
         """
-        console = Console(file=sys.stderr)
-        if self.quiet or not console.is_terminal:
+        if self.quiet:
             yield lambda done, total: None
             return
+        from rich.console import Console
+
+        console = Console(file=sys.stderr)
+        if not console.is_terminal:
+            yield lambda done, total: None
+            return
+        from rich.progress import (
+            BarColumn,
+            Progress,
+            TaskProgressColumn,
+            TextColumn,
+            TimeElapsedColumn,
+        )
         columns = (
             TextColumn("{task.description:<10}"),
             BarColumn(),
@@ -76,6 +85,10 @@ class ConsoleReporter:
         """Print a two-column table on stdout unless quiet."""
         if self.quiet:
             return
+        from rich.console import Console
+        from rich.table import Table
+        from rich.text import Text
+
         table = Table(title=title, show_header=False, title_justify="left")
         table.add_column("quantity", style="bold")
         table.add_column("value", overflow="fold")

@@ -14,6 +14,15 @@ compute is the process start, imports, artifact IO and the report.
 Medians are printed (the 2-core reference machine is shared: compare runs made back to back).
 Target (issue 11): ``--force gait`` ≤ 3 s, stretch ≤ 1 s.
 
+``--startup`` (issue 11, the start-up of ``--force gait``) runs ``run-pipeline --force gait``
+``--repeat`` times in a fresh process whose marks are taken from the process's own start
+(``/proc/self/stat``): ``pipeline.cli`` imported, ``run_study`` entered, ``pipeline.stages``
+imported, ``run_stages`` entered, numba's first cache load done (its target context refreshed:
+numba's registries and scipy.linalg), the search at the study slope done, the gait stage
+computed, the stages done, the report written, the exit; each with the process CPU seconds,
+and the numba cache loads (count, seconds). Medians are printed. Target (issue 11): the search
+done ≤ 1.0 s from the process start (stretch 0.7).
+
 With pytest (``pytest tests/benchmarks/bench_pipeline.py -p no:cacheprovider``) the same two runs
 are timed with pytest-benchmark.
 """
@@ -22,6 +31,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import resource
 import shutil
 import statistics
@@ -96,12 +106,130 @@ def measure_force_gait(repeat: int) -> dict[str, float]:
     return {key: statistics.median(r[key] for r in rows) for key in rows[0]}
 
 
+STARTUP_CHILD = r"""
+import functools, importlib.abc, importlib.util, json, os, sys, time
+
+def _process_start():
+    with open("/proc/self/stat") as f:
+        ticks = int(f.read().rsplit(")", 1)[1].split()[19])
+    with open("/proc/uptime") as f:
+        uptime = float(f.read().split()[0])
+    return time.time() - (uptime - ticks / os.sysconf("SC_CLK_TCK"))
+
+T0 = _process_start()
+MARKS, LOADS = {}, []
+
+def mark(label):
+    MARKS.setdefault(label, (time.time() - T0, time.process_time()))
+
+def wrapped(fn, before, after):
+    @functools.wraps(fn)
+    def run(*args, **kwargs):
+        if before:
+            mark(before)
+        try:
+            return fn(*args, **kwargs)
+        finally:
+            mark(after)
+    return run
+
+WRAP = {  # module: [(attribute, mark on entry, mark on return)]
+    "pipeline.cli": [("run_study", "run_study entered", "run_study returned")],
+    "pipeline.study": [("run_stages", "run_stages entered", "stages done"),
+                       ("write_report", None, "report written")],
+    "pipeline.stages": [("find_limit_cycle", None, "search done"),
+                        ("analyse_gait", None, "gait computed")],
+}
+
+class Hook(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path, target=None):
+        if name not in WRAP and name != "numba.core.caching":
+            return None
+        sys.meta_path.remove(self)
+        try:
+            spec = importlib.util.find_spec(name)
+        finally:
+            sys.meta_path.insert(0, self)
+        execute = spec.loader.exec_module
+        def exec_module(module):
+            execute(module)
+            if name == "numba.core.caching":
+                load = module.Cache.load_overload
+                def timed(cache, *args):
+                    start = time.perf_counter()
+                    try:
+                        return load(cache, *args)
+                    finally:
+                        LOADS.append(time.perf_counter() - start)
+                        mark("numba's first cache load done")
+                module.Cache.load_overload = timed
+            for attribute, before, after in WRAP.get(name, ()):
+                setattr(module, attribute, wrapped(getattr(module, attribute), before, after))
+            if name == "pipeline.stages":
+                mark("pipeline.stages imported")
+            if name == "pipeline.cli":
+                mark("pipeline.cli imported")
+        spec.loader.exec_module = exec_module
+        return spec
+
+sys.meta_path.insert(0, Hook())
+out = sys.argv[1]
+sys.argv = ["run-pipeline", *sys.argv[2:]]
+from pipeline.cli import app
+try:
+    app()
+except SystemExit as stop:
+    assert not stop.code, stop.code
+mark("exit")
+with open(out, "w") as f:
+    json.dump({"marks": MARKS, "loads": [len(LOADS), sum(LOADS)]}, f)
+"""
+
+STARTUP_ORDER = ("pipeline.cli imported", "run_study entered", "pipeline.stages imported",
+                 "run_stages entered", "numba's first cache load done", "search done",
+                 "gait computed", "stages done", "report written", "exit")
+
+
+def startup_timeline(repeat: int) -> dict[str, tuple[float, float]]:
+    """Median (wall s, process CPU s) from the process start of each mark of ``--force gait``.
+
+    Also ``numba cache loads`` (count, seconds) and ``wall of the command`` (seen from here).
+    """
+    root = Path(tempfile.mkdtemp(prefix="bench-startup-"))
+    runs: list[dict[str, tuple[float, float]]] = []
+    try:
+        run_once(root)  # populate (cold)
+        run_once(root)  # the run-level cache and report.json's rows
+        for _ in range(repeat):
+            out = root / "marks.json"
+            start = time.perf_counter()
+            subprocess.run([sys.executable, "-c", STARTUP_CHILD, str(out), "--data-dir",
+                            str(root), "--quiet", "--force", "gait"], check=True)
+            wall = time.perf_counter() - start
+            got = json.loads(out.read_text(encoding="utf-8"))
+            row = {k: (float(v[0]), float(v[1])) for k, v in got["marks"].items()}
+            row["numba cache loads"] = (float(got["loads"][0]), float(got["loads"][1]))
+            runs.append(row | {"wall of the command": (wall, math.nan)})
+    finally:
+        shutil.rmtree(root, ignore_errors=True)
+    keys = [k for k in (*STARTUP_ORDER, "numba cache loads", "wall of the command")
+            if all(k in r for r in runs)]
+    return {k: (statistics.median(r[k][0] for r in runs), statistics.median(r[k][1] for r in runs))
+            for k in keys}
+
+
 def main() -> None:
     """Print the numbers of each repetition and the best."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--force-gait", action="store_true", help="time --force gait (issue 11)")
+    parser.add_argument("--startup", action="store_true",
+                        help="the start-up timeline of --force gait (issue 11)")
     args = parser.parse_args()
+    if args.startup:
+        for label, (wall, cpu) in startup_timeline(args.repeat).items():
+            print(f"{label:<32} {wall:7.3f} s   (CPU {cpu:.3f} s)")
+        return
     if args.force_gait:
         medians = measure_force_gait(args.repeat)
         print(", ".join(f"{key} {value:.2f}" for key, value in medians.items()))
@@ -133,6 +261,12 @@ def test_bench_pipeline_force_gait(benchmark, tmp_path):
     run_once(tmp_path)
     benchmark.pedantic(lambda: run_once(tmp_path, "--force", "gait"), rounds=3, iterations=1)
     benchmark.extra_info.update(gait_breakdown(tmp_path / "example"))
+
+
+def test_bench_force_gait_startup_timeline(benchmark):
+    timeline = benchmark.pedantic(lambda: startup_timeline(3), rounds=1, iterations=1)
+    benchmark.extra_info.update({label: wall for label, (wall, _) in timeline.items()})
+    assert timeline["search done"][0] < timeline["exit"][0]
 
 
 if __name__ == "__main__":

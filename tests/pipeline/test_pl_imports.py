@@ -101,3 +101,15 @@ def test_loading_a_fitted_foot_does_not_import_the_fit():
     code = "from footdesign.fit.result import FootFit"
     assert loaded_after(code, ("scipy.optimize", "footdesign.fit.joint",
                                "footdesign.fit.bootstrap")) == []
+
+
+def test_the_cli_freezes_the_collector_at_exit():
+    # Py_Finalize's collection over numba's objects cost 0.25-0.35 s after --force gait
+    probe = ("import atexit, gc\n"
+             "atexit.register(lambda: print('frozen', gc.get_freeze_count() > 0))\n"
+             "from pipeline.cli import quick_exit\n"
+             "quick_exit(); quick_exit()\n"
+             "print('not yet', gc.get_freeze_count())")
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                         check=True, timeout=120)
+    assert out.stdout.split("\n")[:2] == ["not yet 0", "frozen True"]
