@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import gc
 import json
 import os
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from importlib.resources import files
 from pathlib import Path
@@ -169,6 +172,60 @@ def run_study(request: RunRequest, reporter: ConsoleReporter) -> StudyOutcome:
     PipelineError, OSError, keypoints.KeypointsError, footdesign.FootError, dynamics.DynamicsError
         User errors, reported by the CLI as one line.
     """
+    with collector_paused():
+        staged = _run_stages_of(request, reporter)
+    if staged.cached is not None:
+        return staged.cached
+    request, run_dir, result = staged.request, staged.run_dir, staged.result
+    assert result is not None
+    report = None
+    if request.until is None:
+        report, rows = write_report(
+            result, video=request.video, reporter=reporter, fingerprint=staged.fingerprint
+        )
+    else:
+        rows = summary_rows(result)
+    reporter.table(f"pose2foot: {run_dir}", rows)
+    return StudyOutcome(run_dir=run_dir, result=result, summary=rows, report=report)
+
+
+@dataclass(frozen=True)
+class _Staged:
+    """The stages' part of a run.
+
+    The request as run (forced from ``gait`` after a ``--strict`` gate), its folder and
+    fingerprint, and the stages' result, or the outcome the run-level cache gave (then no
+    stage ran).
+    """
+
+    request: RunRequest
+    run_dir: Path
+    fingerprint: str | None
+    result: RunResult | None = None
+    cached: StudyOutcome | None = None
+
+
+@contextmanager
+def collector_paused() -> Iterator[None]:
+    """Pause Python's cyclic garbage collector for a block (the stages), then restore it.
+
+    The stages' imports (numba, scipy, the packages) and numba's cache load allocate hundreds
+    of thousands of long-lived objects: the collector walked them 550 times for nothing
+    (0.14–0.19 s of a ``--force gait`` run's start, 0.3 s of a cold run's stages; their
+    garbage is freed by reference counting). The report's figures (matplotlib's cycles) run
+    with it on again: a cold run's peak memory is unchanged.
+    """
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
+def _run_stages_of(request: RunRequest, reporter: ConsoleReporter) -> _Staged:
+    """Run the stages of a request (`run_study`'s first part), or answer from the cache."""
     check_request(request)
     tables = read_config(request.config)
     inputs, overrides = study_inputs(request, tables)
@@ -178,7 +235,8 @@ def run_study(request: RunRequest, reporter: ConsoleReporter) -> StudyOutcome:
         fingerprint = run_fingerprint(fingerprint_payload(inputs, tables, overrides, request))
         cached = None if request.force is not None else cached_summary(run_dir, fingerprint)
         if cached is not None:
-            return _answer_from_cache(run_dir, cached, reporter)
+            return _Staged(request, run_dir, fingerprint,
+                           cached=_answer_from_cache(run_dir, cached, reporter))
     if inputs.video is not None and inputs.keypoint_dir is not None:
         check_video_frames(inputs.video, inputs.keypoint_dir)
     from pipeline.stages import build_stages  # the stage packages: only when a stage may run
@@ -201,15 +259,7 @@ def run_study(request: RunRequest, reporter: ConsoleReporter) -> StudyOutcome:
             reporter=reporter,
             package_version=request.package_version,
         )
-    report = None
-    if request.until is None:
-        report, rows = write_report(
-            result, video=request.video, reporter=reporter, fingerprint=fingerprint
-        )
-    else:
-        rows = summary_rows(result)
-    reporter.table(f"pose2foot: {run_dir}", rows)
-    return StudyOutcome(run_dir=run_dir, result=result, summary=rows, report=report)
+    return _Staged(request, run_dir, fingerprint, result=result)
 
 
 def strict_foot_gate(

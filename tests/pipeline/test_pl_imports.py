@@ -113,3 +113,24 @@ def test_the_cli_freezes_the_collector_at_exit():
     out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
                          check=True, timeout=120)
     assert out.stdout.split("\n")[:2] == ["not yet 0", "frozen True"]
+
+
+def test_the_stages_run_with_the_collector_paused_and_it_is_restored():
+    import gc
+
+    from pipeline.study import collector_paused
+
+    assert gc.isenabled()
+    with collector_paused():
+        assert not gc.isenabled()
+    assert gc.isenabled()
+    gc.disable()
+    try:
+        with collector_paused():
+            pass
+        assert not gc.isenabled()  # a caller's own setting is kept
+    finally:
+        gc.enable()
+    with pytest.raises(RuntimeError), collector_paused():
+        raise RuntimeError("a failing stage")
+    assert gc.isenabled()
