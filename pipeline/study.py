@@ -207,19 +207,24 @@ class _Staged:
 
 @contextmanager
 def collector_paused() -> Iterator[None]:
-    """Pause Python's cyclic garbage collector for a block (the stages), then restore it.
+    """Pause Python's cyclic garbage collector for a block (the stages), then freeze what is left.
 
     The stages' imports (numba, scipy, the packages) and numba's cache load allocate hundreds
     of thousands of long-lived objects: the collector walked them 550 times for nothing
-    (0.14–0.19 s of a ``--force gait`` run's start, 0.3 s of a cold run's stages; their
-    garbage is freed by reference counting). The report's figures (matplotlib's cycles) run
-    with it on again: a cold run's peak memory is unchanged.
+    (0.14–0.19 s of a ``--force gait`` run's start, 0.3 s of a cold run's stages; the stages'
+    garbage is freed by reference counting). At the end the objects left are frozen
+    (`gc.freeze`: else the first collection after the block walks them all, 0.2 s) and the
+    collector restored, so the report's figures (matplotlib's cycles) are collected as before:
+    a cold run's peak memory is unchanged. Objects frozen by an earlier block (a batch's
+    previous trial in this process) are handed back to the collector first.
     """
     enabled = gc.isenabled()
     gc.disable()
+    gc.unfreeze()
     try:
         yield
     finally:
+        gc.freeze()
         if enabled:
             gc.enable()
 

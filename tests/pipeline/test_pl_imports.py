@@ -123,7 +123,11 @@ def test_the_stages_run_with_the_collector_paused_and_it_is_restored():
     assert gc.isenabled()
     with collector_paused():
         assert not gc.isenabled()
-    assert gc.isenabled()
+        left = [[]]  # an object the block leaves: frozen, not walked by the next collections
+    assert gc.isenabled() and gc.get_freeze_count() > 0 and gc.is_tracked(left)
+    with collector_paused():  # the next block hands the frozen objects back first
+        assert gc.get_freeze_count() == 0
+    gc.unfreeze()
     gc.disable()
     try:
         with collector_paused():
