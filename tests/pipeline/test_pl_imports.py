@@ -138,3 +138,13 @@ def test_the_stages_run_with_the_collector_paused_and_it_is_restored():
     with pytest.raises(RuntimeError), collector_paused():
         raise RuntimeError("a failing stage")
     assert gc.isenabled()
+
+
+def test_the_gait_stage_and_its_artifacts_import_no_pandas():
+    # --force gait: the stages, the foot artifact's reader, the gait and design artifacts'
+    # readers and writers (footdesign.csv_table: pandas' bytes without pandas, issue 11)
+    code = ("import pipeline.stages, pipeline.report, pipeline.figures.registry; "
+            "from footdesign.fit.result import FootFit; "
+            "from dynamics.design.gait_analysis import GaitAnalysis; "
+            "from dynamics.design.result import FootDesign")
+    assert loaded_after(code, ("pandas",)) == []
