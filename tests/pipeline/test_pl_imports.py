@@ -101,3 +101,50 @@ def test_loading_a_fitted_foot_does_not_import_the_fit():
     code = "from footdesign.fit.result import FootFit"
     assert loaded_after(code, ("scipy.optimize", "footdesign.fit.joint",
                                "footdesign.fit.bootstrap")) == []
+
+
+def test_the_cli_freezes_the_collector_at_exit():
+    # Py_Finalize's collection over numba's objects cost 0.25-0.35 s after --force gait
+    probe = ("import atexit, gc\n"
+             "atexit.register(lambda: print('frozen', gc.get_freeze_count() > 0))\n"
+             "from pipeline.cli import quick_exit\n"
+             "quick_exit(); quick_exit()\n"
+             "print('not yet', gc.get_freeze_count())")
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                         check=True, timeout=120)
+    assert out.stdout.split("\n")[:2] == ["not yet 0", "frozen True"]
+
+
+def test_the_stages_run_with_the_collector_paused_and_it_is_restored():
+    import gc
+
+    from pipeline.study import collector_paused
+
+    assert gc.isenabled()
+    with collector_paused():
+        assert not gc.isenabled()
+        left = [[]]  # an object the block leaves: frozen, not walked by the next collections
+    assert gc.isenabled() and gc.get_freeze_count() > 0 and gc.is_tracked(left)
+    with collector_paused():  # the next block hands the frozen objects back first
+        assert gc.get_freeze_count() == 0
+    gc.unfreeze()
+    gc.disable()
+    try:
+        with collector_paused():
+            pass
+        assert not gc.isenabled()  # a caller's own setting is kept
+    finally:
+        gc.enable()
+    with pytest.raises(RuntimeError), collector_paused():
+        raise RuntimeError("a failing stage")
+    assert gc.isenabled()
+
+
+def test_the_gait_stage_and_its_artifacts_import_no_pandas():
+    # --force gait: the stages, the foot artifact's reader, the gait and design artifacts'
+    # readers and writers (footdesign.csv_table: pandas' bytes without pandas, issue 11)
+    code = ("import pipeline.stages, pipeline.report, pipeline.figures.registry; "
+            "from footdesign.fit.result import FootFit; "
+            "from dynamics.design.gait_analysis import GaitAnalysis; "
+            "from dynamics.design.result import FootDesign")
+    assert loaded_after(code, ("pandas",)) == []
