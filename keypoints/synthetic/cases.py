@@ -21,7 +21,12 @@ import numpy as np
 
 from keypoints.errors import ParameterError
 from keypoints.synthetic.camera import CameraSpec
-from keypoints.synthetic.foot import DETECTOR_OFFSETS_M, FOOT_VARIANTS, human_foot
+from keypoints.synthetic.foot import (
+    DETECTOR_OFFSETS_M,
+    FOOT_VARIANTS,
+    SHOE_OFFSETS_M,
+    human_foot,
+)
 from keypoints.synthetic.motion import Motion
 from keypoints.synthetic.rolling import circle_profile
 from keypoints.synthetic.sequence import SequenceSpec
@@ -134,6 +139,24 @@ _CHANGES: dict[str, dict[str, Any]] = {
     "panning": {"pan_follow": 1.0},
     "panning_lag": {"pan_follow": 0.4},  # an operator following 40 % of the way
     "ramp": {"ramp_rad": np.radians(4.0)},
+    # Issue 9's fifth round: correlated detector errors, other feet, bodies, detector habits.
+    "correlated_30": {**_mediapipe(2.0), "noise_corr_s": 0.1},
+    "correlated_60": {**_mediapipe(2.0), "noise_corr_s": 0.1, "fps": 60.0},
+    "correlated_slow": {"noise_px": 3.0, "noise_corr_s": 0.15, "fps": 60.0},
+    "prosthetic": {"foot": "prosthetic", "motion": Motion.human()},
+    "running_shoe": {"foot": "running_shoe", "motion": Motion.human(),
+                     "foot_keypoint_offsets_m": SHOE_OFFSETS_M},
+    "flat_foot": {"foot": "flat", "theta_start_rad": -0.2},
+    # a child: leg 0.5 m, 150 steps/min, its cadence ±15 % over the clip, filmed from 4 m
+    "child": {"foot": "child", "leg_length_m": 0.5, "step_s": 0.4, "motion": Motion.human(),
+              "warp": Warp(speed_variation=0.15),
+              "camera": CameraSpec(distance_m=4.0, px_per_m=375.0, height_m=0.45)},
+    "heavy_heel_strike": {"motion": Motion.human(impact_m_s=0.8, knee_rise=0.08,
+                                                 knee_mid_deg=20.0)},
+    "toe_walking": {"foot": "toe_walking", "motion": Motion.human(), "theta_start_rad": -0.25},
+    "far_leg_doubt": {"far_leg_confidence": (0.1, 0.3)},
+    "held_points": {"hold_rate": 0.02, **_mediapipe(1.5)},
+    "renamed": {"renamed": True},
     "everything": {"motion": Motion.human(), "leg_depth_m": 0.1, "direction": -1,
                    "camera": CameraSpec(px_per_m=_PX_PER_M, yaw_rad=np.radians(6.0),
                                         roll_rad=np.radians(2.0)),

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from keypoints.errors import ParameterError
+from keypoints.synthetic.habits import ar1
 
 _SWAP_PARTS = ("Hip", "Knee", "Ankle", "Heel", "BigToe", "SmallToe")
 FOOT_POINTS = ("LHeel", "LBigToe", "LSmallToe", "RHeel", "RBigToe", "RSmallToe")
@@ -30,27 +31,32 @@ class Jitter:
         Multiplier of ``sd_px`` on the heel and toe keypoints.
     tail_dof : float or None
         Degrees of freedom ν > 2 of a Student t noise (heavy tails); None: Gaussian.
+    corr_frames : float
+        Correlation time of each coordinate's error in frames (AR(1), `habits.ar1`: the
+        lag-k correlation exp(−k / corr_frames)); 0: white, independent frame to frame.
     """
 
     sd_px: float = 1.5
     foot_factor: float = 1.0
     tail_dof: float | None = None
+    corr_frames: float = 0.0
 
     def __post_init__(self) -> None:
         """Check the ranges."""
-        if self.sd_px < 0 or self.foot_factor < 0:
-            raise ParameterError("Jitter: sd_px and foot_factor must be >= 0")
+        if self.sd_px < 0 or self.foot_factor < 0 or self.corr_frames < 0:
+            raise ParameterError("Jitter: sd_px, foot_factor and corr_frames must be >= 0")
         if self.tail_dof is not None and not self.tail_dof > 2:
             raise ParameterError("Jitter: tail_dof must be > 2 (finite variance) or None")
 
     def sample(self, shape: tuple[int, ...], names: tuple[str, ...],
                rng: np.random.Generator) -> np.ndarray:
-        """Noise (px) of shape (..., K, 2) for keypoints ``names`` (K of them)."""
+        """Noise (px) of shape (n, K, 2) for keypoints ``names`` (K of them), frames first."""
         if self.tail_dof is None:
             unit = rng.normal(0.0, 1.0, shape)
         else:
             nu = self.tail_dof
             unit = rng.standard_t(nu, shape) * np.sqrt((nu - 2) / nu)
+        unit = ar1(unit, self.corr_frames)
         scale = np.array([self.foot_factor if n in FOOT_POINTS else 1.0 for n in names])
         return np.asarray(unit * self.sd_px * scale[:, None])
 

@@ -41,6 +41,9 @@ class FootSpec:
         Heel arc → sole.
     roll_end_deg : float
         Above this foot angle the foot pivots on its toe tip.
+    plantarflexion_deg : float
+        The whole foot turned toes-down by this much about the ankle (toe walking: at the leg
+        angles of a stance only the toe rocker and the toe tip touch the ground); 0: none.
     """
 
     length_m: float = 0.26
@@ -52,6 +55,7 @@ class FootSpec:
     roll_start_deg: float = -30.0
     heel_end_deg: float = -8.0
     roll_end_deg: float = 40.0
+    plantarflexion_deg: float = 0.0
 
     def __post_init__(self) -> None:
         """Check that lengths are positive and the angles ordered."""
@@ -64,6 +68,8 @@ class FootSpec:
                                  "roll_end_deg < 90")
         if not self.sole_radius_m > self.toe_radius_m:
             raise ParameterError("FootSpec: the sole radius must exceed the toe rocker's")
+        if not 0 <= self.plantarflexion_deg < 90 + self.roll_start_deg:
+            raise ParameterError("FootSpec: need 0 <= plantarflexion_deg < 90 + roll_start_deg")
 
     def angles_rad(self) -> tuple[float, float, float, float]:
         """Return (roll start, heel → sole, sole → toe, roll end) in radians.
@@ -83,9 +89,13 @@ class FootSpec:
         return a, b, math.asin(s), d
 
     def curvature(self, gamma_rad: np.ndarray) -> np.ndarray:
-        """Return ρ(γ) (m), piecewise constant (0 on the heel and toe pivots)."""
+        """Return ρ(γ) (m), piecewise constant (0 on the heel and toe pivots).
+
+        A foot turned toes-down by δ (``plantarflexion_deg``) has ρ(γ + δ) of the unturned one:
+        turning a body by −δ moves its support function h(γ) to h(γ + δ).
+        """
         a, b, c, d = self.angles_rad()
-        g = np.asarray(gamma_rad, dtype=float)
+        g = np.asarray(gamma_rad, dtype=float) + math.radians(self.plantarflexion_deg)
         return np.select([g < a, g < b, g < c, g <= d],
                          [0.0, self.heel_radius_m, self.sole_radius_m, self.toe_radius_m], 0.0)
 
@@ -95,7 +105,9 @@ class FootSpec:
         # the y part of C(0) − H = ∫ ρ (cos t, sin t) dt over the heel arc and the sole to γ = 0
         dy = self.heel_radius_m * (math.cos(a) - math.cos(b)) \
             + self.sole_radius_m * (math.cos(b) - 1.0)
-        return -self.heel_back_m, -self.ankle_height_m - dy
+        x, y = -self.heel_back_m, -self.ankle_height_m - dy
+        turn = math.radians(self.plantarflexion_deg)  # toes down: clockwise about the ankle
+        return (math.cos(turn) * x + math.sin(turn) * y, -math.sin(turn) * x + math.cos(turn) * y)
 
 
 def human_foot(spec: FootSpec | None = None) -> Any:
@@ -113,8 +125,9 @@ def human_foot(spec: FootSpec | None = None) -> Any:
     return FootProfile.from_table(table, kind="support")
 
 
-#: Named feet: the default human foot, a longer and a shorter one, one with a short heel, and
-#: the default scaled by 2/3 for a short walker (leg 0.65 m: a child or a small adult).
+#: Named feet: the default human foot, a longer and a shorter one, one with a short heel, the
+#: default scaled by 2/3 for a short walker (leg 0.65 m: a child or a small adult), and the
+#: fifth round's prosthetic, running shoe, flat, child and toe-walking feet.
 FOOT_VARIANTS: dict[str, FootSpec] = {
     "human": FootSpec(),
     "human_long": FootSpec(length_m=0.29, heel_back_m=0.055, ankle_height_m=0.085),
@@ -123,7 +136,27 @@ FOOT_VARIANTS: dict[str, FootSpec] = {
     "short_heel": FootSpec(heel_back_m=0.03, heel_radius_m=0.02, roll_start_deg=-25.0),
     "small": FootSpec(length_m=0.173, ankle_height_m=0.053, heel_back_m=0.033,
                       heel_radius_m=0.02, sole_radius_m=0.4, toe_radius_m=0.033),
+    # Issue 9's fifth round. A prosthetic-like foot: a stiff rounded heel (6 cm), a flat keel
+    # (1.5 m) ending 1° past flat, a short toe lever (165 mm ahead of the ankle, pivot at 25°).
+    "prosthetic": FootSpec(length_m=0.22, ankle_height_m=0.085, heel_back_m=0.055,
+                           heel_radius_m=0.06, sole_radius_m=1.5, toe_radius_m=0.03,
+                           roll_start_deg=-25.0, heel_end_deg=-6.0, roll_end_deg=25.0),
+    # A running shoe: a 3 cm thicker heel (the ankle 110 mm up), 29 cm long, a rounder heel.
+    "running_shoe": FootSpec(length_m=0.29, ankle_height_m=0.11, heel_back_m=0.065,
+                             heel_radius_m=0.04, sole_radius_m=0.7),
+    # A very flat foot: a 1.2 m sole from −5° to 6° (roll-over radius 0.53 L over ±12°).
+    "flat": FootSpec(sole_radius_m=1.2, heel_end_deg=-5.0, roll_end_deg=30.0),
+    # A child's foot (leg 0.5 m): the human foot × 0.51.
+    "child": FootSpec(length_m=0.133, ankle_height_m=0.041, heel_back_m=0.026,
+                      heel_radius_m=0.015, sole_radius_m=0.3, toe_radius_m=0.026),
+    # Toe walking: the human foot turned 35° toes-down (only the toe rocker and tip touch).
+    "toe_walking": FootSpec(plantarflexion_deg=35.0),
 }
+
+#: The running shoe's keypoints: the heel point on the shoe's heel counter, 35 mm above its
+#: end (the sole); the toes as `KEYPOINT_OFFSETS_M`.
+SHOE_OFFSETS_M: tuple[tuple[float, float], ...] = ((-0.005, 0.035), (0.0, 0.010),
+                                                   (-0.030, 0.012))
 
 
 #: Where the heel, big toe and small toe keypoints sit (m, CS-2 x forward, y up) from the foot's

@@ -11,6 +11,7 @@ from keypoints.synthetic.body import bystander_points, on_ramp, walker_points
 from keypoints.synthetic.corruption import Jitter, apply_swaps, corrupt, swap_mask
 from keypoints.synthetic.frames import shown_frames
 from keypoints.synthetic.gait import Gait
+from keypoints.synthetic.habits import doubt_leg, hold_lost, lexicographic_names
 from keypoints.synthetic.panning import Projector, pan_yaw_rad
 from keypoints.synthetic.passers import crosser_m, hidden_by, second_walker_m
 from keypoints.synthetic.recording import (
@@ -55,6 +56,9 @@ class Sequence:
         How the writer scales the coordinates (OpenPose ``--keypoint_scale``: 0 px, 3, 4).
     image_size_px : (int, int)
         The picture's width and height (px), for the normalised scales.
+    file_index : ndarray of int, shape (n,) or None
+        The index in each written frame's file name when it is not ``frame`` (renamed files,
+        `SequenceSpec.renamed`).
     """
 
     frame: np.ndarray
@@ -67,6 +71,7 @@ class Sequence:
     name_digits: int = 12
     keypoint_scale: int = 0
     image_size_px: tuple[int, int] = (1920, 1080)
+    file_index: np.ndarray | None = None
 
 
 def _forward_stances(gait: Gait, clock: np.ndarray, phase: np.ndarray, window: tuple[float,
@@ -150,8 +155,10 @@ def generate(spec: SequenceSpec) -> Sequence:
     world = _world(spec, gait, t, np.interp(t, clock, phase_clock))
     proj = Projector(spec.camera, pan_yaw_rad(world["MidHip"][:, 0], spec.camera, spec.fps,
                                               spec.pan_follow, rng) if spec.pan_follow else None)
-    people, clean, swapped, hidden = _people(spec, world, t, rng, proj)
-    events = _complete(spec, _events(spec, gait, clock, phase_clock, t), clean, hidden)
+    forward = _events(spec, gait, clock, phase_clock, t)
+    people, clean, swapped, hidden = _people(spec, world, t, rng, proj,
+                                             far_windows=_far_windows(spec, forward))
+    events = _complete(spec, forward, clean, hidden)
     cam = spec.camera
     truth = Truth(px_per_m=cam.px_per_m,
                   stances=[(e.leg, e.heel_strike_s, e.toe_off_s) for e in events],
@@ -164,7 +171,18 @@ def generate(spec: SequenceSpec) -> Sequence:
     return Sequence(frame=written, people=[people[i] for i in written], layout=spec.layout,
                     fps=spec.fps, truth=truth, walker_px=clean, walker_m=world,
                     name_digits=spec.name_digits, keypoint_scale=spec.keypoint_scale,
-                    image_size_px=cam.image_size_px)
+                    image_size_px=cam.image_size_px,
+                    file_index=lexicographic_names(written) if spec.renamed else None)
+
+
+def _far_side(spec: SequenceSpec) -> str:
+    """Return the leg farther from the camera (at −Z: L walking toward +X)."""
+    return "L" if spec.direction > 0 else "R"
+
+
+def _far_windows(spec: SequenceSpec, events: list[StanceTruth]) -> list[tuple[int, int]]:
+    """Frame windows (first, last) of the far leg's stances."""
+    return [(e.heel_strike_frame, e.toe_off_frame) for e in events if e.leg == _far_side(spec)]
 
 
 def _written_frames(spec: SequenceSpec, n: int) -> np.ndarray:
@@ -203,11 +221,12 @@ def _world(spec: SequenceSpec, gait: Gait, t: np.ndarray, phase: np.ndarray
 
 
 def _people(spec: SequenceSpec, world: dict[str, np.ndarray], t: np.ndarray,
-            rng: np.random.Generator, proj: Projector
+            rng: np.random.Generator, proj: Projector, *, far_windows: list[tuple[int, int]]
             ) -> tuple[list[np.ndarray], np.ndarray, np.ndarray, np.ndarray]:
     """Return the people per frame as a pose estimator gives them, the clean walker, swaps.
 
-    And the walker's points (n, K) a passer hides.
+    And the walker's points (n, K) a passer hides. ``far_windows``: the far leg's stances
+    (frames), where ``far_leg_confidence`` applies.
     """
     cam, names = spec.camera, get_layout(spec.layout).names
     clean = proj.project(np.stack([world[name] for name in names], axis=1))
@@ -218,10 +237,14 @@ def _people(spec: SequenceSpec, world: dict[str, np.ndarray], t: np.ndarray,
     stuck, _ = ghost_far_leg(stuck, names, world, spec.ghost_frames, rng)
     walker, swapped = _swapped(spec, world, stuck, names, rng)
     jitter = Jitter(sd_px=spec.noise_px, foot_factor=spec.foot_noise_factor,
-                    tail_dof=spec.noise_tail_dof)
-    walker = corrupt(walker, names, jitter, spec.dropout, rng)
+                    tail_dof=spec.noise_tail_dof, corr_frames=spec.noise_corr_s * spec.fps)
+    walker = hold_lost(corrupt(walker, names, jitter, spec.dropout, rng), spec.hold_rate,
+                       spec.hold_frames, rng)
     if spec.foot_confidence is not None:
         blur_foot_confidence(walker, names, spec.foot_confidence, rng)
+    if spec.far_leg_confidence is not None:
+        doubt_leg(walker, names, _far_side(spec), far_windows,
+                  confidence=spec.far_leg_confidence, rng=rng)
     others = [proj.project(np.stack([bystander_points(t, 0.8, -1.5)[name] for name in names],
                                     axis=1)) + shake[:, None]] if spec.bystander else []
     others = [corrupt(p, names, Jitter(sd_px=spec.noise_px), 0.0, rng) for p in others]

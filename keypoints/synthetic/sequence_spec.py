@@ -107,6 +107,18 @@ class SequenceSpec:
     ramp_rad : float
         The ground rises this much toward +X in the world (a ramp), the walker's trunk upright
         (`body.on_ramp`); the truth is in the ramp's frame.
+    noise_corr_s : float
+        Correlation time of the walker's jitter (s; AR(1) per keypoint and axis,
+        `keypoints.synthetic.habits`: a detector's error persists over frames); 0: white.
+    hold_rate, hold_frames : float, (int, int)
+        Probability per frame and keypoint that the walker's point is lost and held at its
+        last value (OpenPose's tracking) for a run of ``hold_frames`` (shortest, longest).
+    far_leg_confidence : (float, float) or None
+        The far leg's points (knee to toes) get a confidence in this range over each of its
+        stances, their coordinates unchanged (a detector unsure of the occluded leg).
+    renamed : bool
+        The files numbered as a user renaming unpadded names sorted as text would
+        (`habits.lexicographic_names`): the file index no longer follows time.
     layout : str
         Keypoint layout written.
     seed : int
@@ -153,6 +165,11 @@ class SequenceSpec:
     ghost_frames: tuple[int, int] = (0, 0)
     pan_follow: float = 0.0
     ramp_rad: float = 0.0
+    noise_corr_s: float = 0.0
+    hold_rate: float = 0.0
+    hold_frames: tuple[int, int] = (2, 5)
+    far_leg_confidence: tuple[float, float] | None = None
+    renamed: bool = False
     layout: str = "BODY_25"
     seed: int = 0
 
@@ -166,9 +183,14 @@ class SequenceSpec:
         if self.keypoint_scale not in (0, 3, 4) or self.repeat_frames < 1:
             raise ParameterError("SequenceSpec: keypoint_scale must be 0, 3 or 4 and "
                                  "repeat_frames >= 1")
-        lo, hi = self.foot_confidence or (0.5, 0.95)
-        if not 0 < lo <= hi <= 1:
-            raise ParameterError("SequenceSpec.foot_confidence must be (lo, hi), 0 < lo <= hi <= 1")
+        for name in ("foot_confidence", "far_leg_confidence"):
+            lo, hi = getattr(self, name) or (0.5, 0.95)
+            if not 0 < lo <= hi <= 1:
+                raise ParameterError(f"SequenceSpec.{name} must be (lo, hi), 0 < lo <= hi <= 1")
+        if self.noise_corr_s < 0 or self.hold_rate < 0 or not 1 <= self.hold_frames[0] <= \
+                self.hold_frames[1]:
+            raise ParameterError("SequenceSpec: noise_corr_s and hold_rate must be >= 0, "
+                                 "hold_frames (shortest, longest) >= 1")
 
     def foot_used(self) -> Any:
         """Return the foot used (the default circle as points)."""

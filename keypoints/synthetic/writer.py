@@ -59,7 +59,8 @@ def write_openpose(sequence: Sequence, folder: Path | str, stem: str = "syntheti
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     digits, scaled = sequence.name_digits, sequence.keypoint_scale > 0
-    for index, people in zip(sequence.frame, sequence.people, strict=True):
+    indices = sequence.frame if sequence.file_index is None else sequence.file_index
+    for index, people in zip(indices, sequence.people, strict=True):
         body = ",".join(_person_json(scale_keypoints(p, sequence.keypoint_scale,
                                                      sequence.image_size_px), scaled)
                         for p in people)

@@ -40,8 +40,12 @@ STRESS_CASES = ("fps_24", "fps_25", "far", "close", "entering_leaving", "shake",
                 "limp", "frames_missing", "unpadded_names", "treadmill",
                 "coco_18", "normalised_01", "normalised_pm1", "detector_feet", "oblique_25",
                 "high_camera", "fps_15", "fps_15_doubled", "stutter", "ghost_leg", "panning",
-                "panning_lag", "ramp")
-ROUND_4 = STRESS_CASES[-13:]
+                "panning_lag", "ramp",
+                "correlated_30", "correlated_60", "correlated_slow", "prosthetic",
+                "running_shoe", "flat_foot", "child", "heavy_heel_strike", "toe_walking",
+                "far_leg_doubt", "held_points", "renamed")
+ROUND_4 = STRESS_CASES[-25:-12]
+ROUND_5 = STRESS_CASES[-12:]
 
 
 def per_leg(traj: kp.StanceTrajectories | None, truth: ks.Truth) -> dict[str, tuple[int, ...]]:
@@ -121,9 +125,10 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3])
     parser.add_argument("--cases", nargs="+", default=list(STRESS_CASES))
     parser.add_argument("--round4", action="store_true", help="the fourth round's cases only")
+    parser.add_argument("--round5", action="store_true", help="the fifth round's cases only")
     args = parser.parse_args()
-    if args.round4:
-        args.cases = list(ROUND_4)
+    if args.round4 or args.round5:
+        args.cases = list(ROUND_4 if args.round4 else ROUND_5)
     print("case           seed | L t/f/m | R t/f/m | hs/to fr | h mm | foot mm | heel/toe end mm "
           "| plausible | exit | error or warnings")
     with tempfile.TemporaryDirectory(prefix="bench-stress-") as tmp:

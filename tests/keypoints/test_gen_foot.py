@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -17,18 +18,41 @@ CELL_RAD = math.pi / 3600
 LENGTH_TOL_M = 0.6e-3
 
 
-@pytest.mark.parametrize("name", sorted(FOOT_VARIANTS))
+@pytest.mark.parametrize("name", sorted(n for n, s in FOOT_VARIANTS.items()
+                                         if not s.plantarflexion_deg))
 def test_variant_has_its_length_heel_and_ankle_height(name: str) -> None:
     spec = FOOT_VARIANTS[name]
     foot = human_foot(spec)
     xy = foot.curve_xy_m()
-    assert np.ptp(xy[:, 0]) == pytest.approx(spec.length_m, abs=LENGTH_TOL_M)
+    # the sole → toe angle falls inside a grid cell: the length is off by up to ρ_sole × cell
+    tol = max(LENGTH_TOL_M, 1.01 * spec.sole_radius_m * CELL_RAD)
+    assert np.ptp(xy[:, 0]) == pytest.approx(spec.length_m, abs=tol)
     assert xy[0, 0] == pytest.approx(-spec.heel_back_m, abs=1e-12)  # the heel end, heel → toe
     assert -xy[:, 1].min() == pytest.approx(spec.ankle_height_m, abs=1e-4)  # h(0)
     assert foot.support(0.0)[0] == pytest.approx(spec.ankle_height_m, abs=1e-4)
     start, end = foot.roll_range_rad
     assert start == pytest.approx(math.radians(spec.roll_start_deg), abs=1.01 * CELL_RAD)
     assert end == pytest.approx(math.radians(spec.roll_end_deg), abs=1.01 * CELL_RAD)
+
+
+def test_a_plantarflexed_foot_is_the_foot_turned_toes_down() -> None:
+    """Toe walking's foot: every sole point of the human foot turned 35° clockwise about the ankle.
+
+    Tolerance: the turned foot's curvature is resampled on the 0.05° grid, so its contact
+    points move by at most ρ_max × cell (0.6 m × 0.87 mrad = 0.5 mm).
+    """
+    spec = FOOT_VARIANTS["toe_walking"]
+    turned = human_foot(spec).curve_xy_m()
+    flat = human_foot(replace(spec, plantarflexion_deg=0.0)).curve_xy_m()
+    a = -math.radians(spec.plantarflexion_deg)
+    rotated = flat @ np.array([[math.cos(a), math.sin(a)], [-math.sin(a), math.cos(a)]])
+    gaps = np.min(np.linalg.norm(rotated[:, None] - turned[None], axis=-1), axis=1)
+    assert gaps.max() < 1.01 * spec.sole_radius_m * CELL_RAD + 1e-4
+    start, end = human_foot(spec).roll_range_rad  # the roll range turned by −35°
+    assert math.degrees(end) == pytest.approx(spec.roll_end_deg - spec.plantarflexion_deg,
+                                              abs=0.06)
+    assert math.degrees(start) == pytest.approx(spec.roll_start_deg - spec.plantarflexion_deg,
+                                                abs=0.06)
 
 
 def test_default_foot_is_shaped_like_fig5() -> None:
