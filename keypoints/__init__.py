@@ -25,6 +25,7 @@ if TYPE_CHECKING:
         ArtifactError,
         CameraMotionError,
         FrameFileError,
+        FrameOrderError,
         FrameRateError,
         InputFolderError,
         KeypointCountError,
@@ -58,8 +59,8 @@ if TYPE_CHECKING:
 
 _EXPORTS = {
     "keypoints.errors": (
-        "ArtifactError", "CameraMotionError", "FrameFileError", "FrameRateError",
-        "InputFolderError", "KeypointCountError", "KeypointsError", "LayoutError",
+        "ArtifactError", "CameraMotionError", "FrameFileError", "FrameOrderError",
+        "FrameRateError", "InputFolderError", "KeypointCountError", "KeypointsError", "LayoutError",
         "MarkerFileError", "NoPersonError", "NoStanceError", "NoWalkerError", "ParameterError"
     ),
     "keypoints.params": ("CleanParams", "FilterParams", "ReadParams", "TrajectoryParams"),
@@ -85,8 +86,9 @@ __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
     "ArtifactError", "CameraMotionError", "CleanParams", "FilterParams", "FrameFileError",
-    "FrameRateError", "InputFolderError", "KeypointCountError", "KeypointTracks", "KeypointsError",
-    "Layout", "LayoutError", "MarkerData", "MarkerFileError", "MeanTrajectory", "NoPersonError",
+    "FrameOrderError", "FrameRateError", "InputFolderError", "KeypointCountError",
+    "KeypointTracks", "KeypointsError", "Layout", "LayoutError", "MarkerData", "MarkerFileError",
+    "MeanTrajectory", "NoPersonError",
     "NoStanceError", "NoWalkerError", "ParameterError", "RawFrames", "ReadParams", "Stance",
     "StanceTrajectories", "SuspectCounts", "TrackInfo", "TrajectoryInfo", "TrajectoryParams",
     "all_layouts", "extract_trajectories", "get_layout", "is_marker_file", "list_frame_files",

@@ -53,3 +53,7 @@ class ParameterError(KeypointsError):
 
 class ArtifactError(KeypointsError):
     """An artifact's arrays are inconsistent, or its files cannot be loaded."""
+
+
+class FrameOrderError(KeypointsError):
+    """The frame files' numbering does not follow time (the walker jumps between neighbours)."""

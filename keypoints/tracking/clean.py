@@ -21,6 +21,7 @@ from keypoints.tracking.filtering import fill_gaps, hampel
 from keypoints.tracking.fragments import choose_walker
 from keypoints.tracking.shake import remove_shake
 from keypoints.tracking.swaps import correct_swaps
+from keypoints.tracking.time_order import check_time_order, interlopers
 from keypoints.tracking.tracking import Selection, assign_tracks, select_walker
 from keypoints.tracking.tracks import NO_FILTER, KeypointTracks, TrackInfo
 
@@ -95,6 +96,9 @@ def track_walker(raw: RawFrames, params: CleanParams | None = None) -> KeypointT
     ------
     NoWalkerError
         No track moves far enough.
+    FrameOrderError
+        The walker jumps between neighbouring files: frames out of time order
+        (`keypoints.tracking.time_order`).
     """
     params = params or CleanParams()
     track_of = assign_tracks(raw.points, raw.person_file, raw.frame, params.gate_heights,
@@ -110,6 +114,8 @@ def track_walker(raw: RawFrames, params: CleanParams | None = None) -> KeypointT
     if joined:
         sel = replace(sel, reason=f"{sel.reason}; {joined} later/earlier fragment(s) joined")
     frame, points = walker_grid(raw, track_of, sel.track)
+    check_time_order(frame, points[..., :2], raw.fps, loners=raw.frame[
+        interlopers(track_of, raw.person_file, sel.track)])
     chains = [raw.layout.leg_pairs(chain) for chain in SWAP_CHAINS]
     rate = raw.fps / raw.frame_step
     points, swapped = correct_swaps(points, chains, params.swap_prior_px2,

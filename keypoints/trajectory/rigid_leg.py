@@ -187,12 +187,36 @@ def keypoint_precision(stances: list[_Stance]) -> np.ndarray:
     return out
 
 
+def model_free_noise_sd(stances: list[_Stance], shape_m: np.ndarray) -> tuple[float, int]:
+    """Return the keypoint noise SD (m) without a model in time, and the count it rests on.
+
+    The larger of two estimates: the third differences in time (pooled over the leg's
+    stances, keypoints and coordinates; white noise) and the residuals of each frame's own
+    rigid pose (`rigid_pose.frame_residuals`, MAD, corrected for its 3 parameters a frame
+    and the shape's 2(K − 1)). A detector's error that persists over frames (an AR(1) of
+    correlation a between frames has third-difference variance (20 − 30a + 12a² − 2a³) σ²
+    instead of 20 σ²: 0.43 σ at a = 0.72, 0.1 s at 30 fps) makes the first far too small; the
+    second does not see the correlation in time, only the noise across the foot's keypoints.
+    """
+    series = [s.points[:, k, c][s.weights[:, k] > 0] for s in stances
+              for k in range(s.points.shape[1]) for c in range(2)]
+    diff_sd, n_diff = pooled_difference_noise_sd(series)
+    parts = [rp.frame_residuals(s.points, s.weights > 0, shape_m) for s in stances]
+    resid = np.concatenate([r for r, _ in parts])
+    dof = sum(d for _, d in parts) + 2 * (shape_m.shape[0] - 1)
+    if resid.size <= dof + _MIN_RESIDUALS:
+        return diff_sd, n_diff
+    frame_sd = _mad_sd(resid) * float(np.sqrt(resid.size / (resid.size - dof)))
+    if not np.isfinite(diff_sd) or frame_sd > diff_sd:
+        return frame_sd, resid.size - dof
+    return diff_sd, n_diff
+
+
 def _rolling_consistent(stances: list[_Stance], rolled: list[RollingFit], *,
                         settings: LegSettings) -> bool:
     """Whether the rolling foot's residual SD agrees with a model-free noise SD.
 
-    The model-free SD comes from the keypoints' third differences in time (pooled over the
-    leg's stances, keypoints and coordinates); the rolling SD from its residuals, corrected
+    The model-free SD is `model_free_noise_sd`; the rolling SD from its residuals, corrected
     for its effective parameters. The rolling foot is rejected when its SD exceeds the other
     by more than ``settings.max_misfit_ratio`` or three combined standard errors (MAD-based,
     ≈ 1.17 / √N each), whichever is larger: a gross systematic misfit, a foot that bends or
@@ -207,9 +231,7 @@ def _rolling_consistent(stances: list[_Stance], rolled: list[RollingFit], *,
     ground_sd_m = settings.ground_sd_m
     if abs(float(np.mean([r.ground_m for r in rolled]))) > 2.0 * ground_sd_m:
         return False
-    series = [s.points[:, k, c][s.weights[:, k] > 0] for s in stances
-              for k in range(s.points.shape[1]) for c in range(2)]
-    noise, n_diff = pooled_difference_noise_sd(series)
+    noise, n_diff = model_free_noise_sd(stances, rolled[0].shape_m)
     resid = np.concatenate([rigid_residuals(s.points, r.ankle_m, r.gamma_rad, r.shape_m)
                             [s.weights > 0].ravel() for s, r in zip(stances, rolled,
                                                                     strict=True)])

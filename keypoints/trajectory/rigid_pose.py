@@ -64,6 +64,44 @@ def frame_angles(points: np.ndarray, weights: np.ndarray, shape: np.ndarray
     return gamma, np.where(seen, inertia, 0.0)
 
 
+def frame_residuals(points: np.ndarray, seen: np.ndarray, shape: np.ndarray
+                    ) -> tuple[np.ndarray, int]:
+    """Residuals of each frame's own rigid pose: the shape fitted to that frame alone.
+
+    Every frame with at least two keypoints gets its own Procrustes angle and translation
+    (3 parameters), nothing shared in time, so the residuals hold the keypoint noise whatever
+    its correlation over frames (the noise is independent across keypoints, the motion is
+    common to them).
+
+    Parameters
+    ----------
+    points : ndarray, shape (n, K, 2)
+    seen : ndarray of bool, shape (n, K)
+    shape : ndarray, shape (K, 2)
+        Body-frame offsets (ankle first, at the origin).
+
+    Returns
+    -------
+    residuals : ndarray, shape (m,)
+        The residual coordinates (m) of the frames with two or more keypoints.
+    dof : int
+        The parameters they cost: 3 per such frame.
+    """
+    w = seen.astype(float)
+    gamma, _ = frame_angles(points, w, shape)
+    ok = np.isfinite(gamma)
+    if not ok.any():
+        return np.zeros(0), 0
+    p, w, g = points[ok], w[ok], gamma[ok]
+    total = w.sum(axis=1)[:, None]
+    cp = (w[..., None] * np.where(w[..., None] > 0, p, 0.0)).sum(axis=1) / total
+    cd = (w[..., None] * shape[None]).sum(axis=1) / total
+    sg, cg = np.sin(g), np.cos(g)
+    turned_cd = np.stack([cg * cd[:, 0] + sg * cd[:, 1], -sg * cd[:, 0] + cg * cd[:, 1]], axis=-1)
+    resid = p - cp[:, None] - rotate(shape, g) + turned_cd[:, None]
+    return resid[w > 0].ravel(), 3 * int(ok.sum())
+
+
 def initial_angles(points: np.ndarray, weights: np.ndarray, names: tuple[str, ...]
                    ) -> np.ndarray:
     """Foot angle per frame without a shape: the heel → toes line (else ankle → a foot point).

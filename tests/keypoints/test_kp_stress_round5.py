@@ -1,0 +1,124 @@
+"""Issue 9's fifth round: detector errors that persist over frames, files out of time order.
+
+A detector's error persists over frames (AR(1), 0.1 s): the third differences see 0.3–0.45 of
+its SD, so the rolling foot was rejected as misfitting and the heights fell back to the free
+fit's keypoint line (17–29 mm off); each frame's own rigid pose sees it all. Files renamed by
+a user (unpadded names sorted as text) are refused in one line instead of fitted.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import keypoints as kp
+from keypoints.synthetic import generate, write_openpose
+from keypoints.synthetic.cases import case
+from keypoints.synthetic.compare import height_rms_m
+from keypoints.synthetic.habits import ar1, lexicographic_names
+from keypoints.trajectory.rigid_pose import frame_residuals, rotate
+from keypoints.trajectory.rigid_spline import pooled_difference_noise_sd
+
+SHAPE_M = np.array([[0.0, 0.0], [-0.06, -0.06], [0.17, -0.07], [0.14, -0.07]])
+
+
+def _rolling_foot_points(rng: np.random.Generator, n: int, sd_m: float, corr_frames: float
+                         ) -> np.ndarray:
+    """A rigid 4-point foot turning through 40° and moving 0.3 m, AR(1) noise (n, 4, 2)."""
+    gamma = np.linspace(-0.35, 0.35, n)
+    ankle = np.column_stack([np.linspace(0.0, 0.3, n), 0.08 + 0.01 * np.sin(3 * gamma)])
+    clean = ankle[:, None] + rotate(SHAPE_M, gamma)
+    return clean + sd_m * ar1(rng.normal(size=clean.shape), corr_frames)
+
+
+def test_ar1_keeps_the_variance_and_correlates_as_asked() -> None:
+    """Stationary SD 1 and lag-1 correlation exp(−1/3): 20 000 samples, SE ≈ 0.01 each."""
+    e = ar1(np.random.default_rng(0).normal(size=(20000, 4)), 3.0)
+    assert np.std(e) == pytest.approx(1.0, abs=0.04)
+    lag1 = np.mean(e[1:] * e[:-1]) / np.mean(e * e)
+    assert lag1 == pytest.approx(math.exp(-1 / 3), abs=0.02)
+
+
+@pytest.mark.parametrize("corr_frames", [0.0, 3.0, 9.0])
+def test_each_frames_own_pose_sees_correlated_noise(corr_frames: float) -> None:
+    """The per-frame rigid residuals give σ whatever the correlation; third differences do not.
+
+    8 stances × 30 frames × 4 points: 1920 residual coordinates less 720 pose parameters; the
+    corrected MAD's SE ≈ 1.17 / √1200 ≈ 3.4 %, so 12 % is 3.5 SE (the noise is Gaussian).
+    Third differences: 0.43 σ expected at a = exp(−1/3) (20 − 30a + 12a² − 2a³ over 20).
+    """
+    rng = np.random.default_rng(1)
+    sd = 0.004
+    stances = [_rolling_foot_points(rng, 30, sd, corr_frames) for _ in range(8)]
+    parts = [frame_residuals(p, np.ones(p.shape[:2], dtype=bool), SHAPE_M) for p in stances]
+    resid = np.concatenate([r for r, _ in parts])
+    dof = sum(d for _, d in parts)
+    frame_sd = 1.4826 * np.median(np.abs(resid)) * np.sqrt(resid.size / (resid.size - dof))
+    assert frame_sd == pytest.approx(sd, rel=0.12)
+    diff_sd, _ = pooled_difference_noise_sd([p[:, k, c] for p in stances for k in range(4)
+                                             for c in range(2)])
+    if corr_frames == 3.0:
+        a = math.exp(-1 / 3)
+        expected = math.sqrt((20 - 30 * a + 12 * a**2 - 2 * a**3) / 20)
+        assert diff_sd / sd == pytest.approx(expected, abs=0.08)
+
+
+@pytest.fixture(scope="module")
+def correlated(tmp_path_factory) -> tuple[kp.StanceTrajectories, object]:
+    """`correlated_30` seed 1: 2 px t jitter (3 px on the feet), 0.1 s correlation, 30 fps."""
+    spec = case("correlated_30", 1)
+    sequence = generate(spec)
+    folder = tmp_path_factory.mktemp("correlated")
+    write_openpose(sequence, folder)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        traj = kp.extract_trajectories(kp.track_walker(kp.read_openpose(folder, fps=spec.fps)))
+    return traj, sequence.truth
+
+
+def test_correlated_noise_keeps_the_rolling_foot(correlated) -> None:
+    """Every stance found, each leg's rolling foot kept (before: rejected, 23.5 mm)."""
+    traj, truth = correlated
+    assert len(traj.stances) == len(truth.stances) == 7
+    assert {e["smoothing"] for e in traj.info.stance_events} == {"rigid_rolling"}
+
+
+def test_correlated_noise_heights_within_the_3px_target(correlated) -> None:
+    """Issue 9's 4 mm at 3 px (the foot points' SD here): 3.41 mm measured."""
+    traj, truth = correlated
+    assert height_rms_m(traj, truth) < 4e-3
+
+
+@pytest.mark.xfail(strict=True, reason="correlated_60 seed 1: 6.66 mm, the legs biased "
+                   "−3 to −9 mm low (noise-induced, seen also on white 3 px at 60 fps: 5.5 mm)")
+def test_correlated_noise_at_60fps_within_the_3px_target(tmp_path: Path) -> None:
+    spec = case("correlated_60", 1)
+    sequence = generate(spec)
+    write_openpose(sequence, tmp_path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        traj = kp.extract_trajectories(kp.track_walker(kp.read_openpose(tmp_path,
+                                                                        fps=spec.fps)))
+    assert height_rms_m(traj, sequence.truth) < 4e-3
+
+
+def test_lexicographic_renaming() -> None:
+    """Unpadded 0–11 sorted as text: 0, 1, 10, 11, 2, 3, …, 9."""
+    index = lexicographic_names(np.arange(12))
+    order = np.argsort(index)
+    assert order.tolist() == [0, 1, 10, 11, 2, 3, 4, 5, 6, 7, 8, 9]
+
+
+def test_renamed_files_are_refused(tmp_path: Path) -> None:
+    """Files renamed out of time order: one line naming the cause (before: exit 0, 86 mm)."""
+    spec = case("renamed")
+    write_openpose(generate(spec), tmp_path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        raw = kp.read_openpose(tmp_path, fps=spec.fps)
+    with pytest.raises(kp.FrameOrderError, match="frames out of order.*numbered in time order"):
+        kp.track_walker(raw)
