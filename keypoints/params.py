@@ -100,6 +100,10 @@ class CleanParams(_FromDict):
         Outlier threshold in robust standard deviations (1.4826 MAD).
     max_gap_s : float
         Gaps up to this long are interpolated; longer ones split the sequence.
+    max_held_s : float
+        Runs of held keypoints (a lost point repeated at its last value, removed by
+        `keypoints.tracking.held`) up to this long are interpolated too (OpenPose holds a lost
+        point 2–5 frames: 0.17 s at 30 fps).
     """
 
     gate_heights: float = 0.5
@@ -111,11 +115,12 @@ class CleanParams(_FromDict):
     hampel_window_s: float = 0.2
     hampel_sigmas: float = 3.0
     max_gap_s: float = 0.12
+    max_held_s: float = 0.2
 
     def __post_init__(self) -> None:
         _positive(self, "gate_heights", "max_lost_s", "merge_gap_s", "min_travel_heights",
                   "swap_prior_px2", "partial_swap_prior_px2", "hampel_window_s",
-                  "hampel_sigmas", "max_gap_s")
+                  "hampel_sigmas", "max_gap_s", "max_held_s")
 
 
 @dataclass(frozen=True, kw_only=True)

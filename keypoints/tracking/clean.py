@@ -1,7 +1,8 @@
 """Stage ``keypoints``: from the raw frames to the walker's cleaned track.
 
 Tracking, walker selection (`keypoints.tracking.tracking`) and fragment joining
-(`keypoints.tracking.fragments`), swap correction over the whole sequence
+(`keypoints.tracking.fragments`), the files' time order checked (`time_order`), held
+keypoints removed (`held`), swap correction over the whole sequence
 (`keypoints.tracking.swaps`; upper and lower legs jointly), a camera shake taken out
 (`keypoints.tracking.shake`: the per-frame offset all keypoints share), then Hampel outliers
 → NaN and gaps ≤ ``max_gap_s`` interpolated (`keypoints.tracking.filtering`). No low-pass:
@@ -19,6 +20,7 @@ from keypoints.reading.layouts import SWAP_CHAINS
 from keypoints.reading.reader import RawFrames
 from keypoints.tracking.filtering import fill_gaps, hampel
 from keypoints.tracking.fragments import choose_walker
+from keypoints.tracking.held import gaps_holding, held_points
 from keypoints.tracking.shake import remove_shake
 from keypoints.tracking.swaps import correct_swaps
 from keypoints.tracking.time_order import check_time_order, interlopers
@@ -46,8 +48,8 @@ def walker_grid(raw: RawFrames, track_of: np.ndarray, track: int) -> tuple[np.nd
     return grid, points
 
 
-def clean_xy(xy: np.ndarray, rate_hz: float, params: CleanParams
-             ) -> tuple[np.ndarray, np.ndarray, int]:
+def clean_xy(xy: np.ndarray, rate_hz: float, params: CleanParams,
+             held: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, int]:
     """Hampel outliers → NaN, then short gaps interpolated, of (n, K, 2) keypoints (px).
 
     Parameters
@@ -57,7 +59,9 @@ def clean_xy(xy: np.ndarray, rate_hz: float, params: CleanParams
     rate_hz : float
         Sampling rate of the grid.
     params : CleanParams
-        ``hampel_window_s``, ``hampel_sigmas`` and ``max_gap_s``.
+        ``hampel_window_s``, ``hampel_sigmas``, ``max_gap_s`` and ``max_held_s``.
+    held : ndarray of bool, shape (n, K), optional
+        Held points removed (NaN in ``xy``): their runs are bridged up to ``max_held_s``.
 
     Returns
     -------
@@ -72,7 +76,13 @@ def clean_xy(xy: np.ndarray, rate_hz: float, params: CleanParams
     bad = hampel(flat, params.hampel_window_s, params.hampel_sigmas, rate_hz)
     flat = np.where(bad, np.nan, flat)
     max_gap = int(np.floor(params.max_gap_s * rate_hz + 1e-9))
-    flat, was_filled = fill_gaps(flat, max_gap)
+    filled_flat, was_filled = fill_gaps(flat, max_gap)
+    if held is not None and held.any():
+        bridged, _ = fill_gaps(flat, int(np.floor(params.max_held_s * rate_hz + 1e-9)))
+        take = gaps_holding(np.isnan(filled_flat), np.repeat(held, 2, axis=1)) & \
+            np.isfinite(bridged)
+        filled_flat[take], was_filled = bridged[take], was_filled | take
+    flat = filled_flat
     filled = np.asarray(was_filled.reshape(n, k, 2).any(axis=2))
     return flat.reshape(n, k, 2), filled, int(bad.sum())
 
@@ -114,6 +124,8 @@ def track_walker(raw: RawFrames, params: CleanParams | None = None) -> KeypointT
     if joined:
         sel = replace(sel, reason=f"{sel.reason}; {joined} later/earlier fragment(s) joined")
     frame, points = walker_grid(raw, track_of, sel.track)
+    held = held_points(points[..., :2])
+    points[held] = np.nan
     check_time_order(frame, points[..., :2], raw.fps, loners=raw.frame[
         interlopers(track_of, raw.person_file, sel.track)])
     chains = [raw.layout.leg_pairs(chain) for chain in SWAP_CHAINS]
@@ -125,8 +137,9 @@ def track_walker(raw: RawFrames, params: CleanParams | None = None) -> KeypointT
     shake_px = 0.0
     if raw.source_kind == "openpose":  # 3-D markers: no camera
         points[..., :2], shake_px = remove_shake(points[..., :2], rate)
-    cleaned, filled, outliers = clean_xy(points[..., :2], rate, params)
-    info = replace(_info(raw, sel, n_swaps, outliers), camera_shake_px=shake_px)
+    cleaned, filled, outliers = clean_xy(points[..., :2], rate, params, held)
+    info = replace(_info(raw, sel, n_swaps, outliers), camera_shake_px=shake_px,
+                   held_points=int(held.sum()))
     return KeypointTracks(frame=frame, t_s=frame / raw.fps, xy_px=cleaned,
                           xy_raw_px=points[..., :2], confidence=points[..., 2],
                           filled=filled, names=raw.layout.names, info=info)

@@ -72,6 +72,9 @@ class TrackInfo:
         Frame files left out because they repeat the previous file's keypoints exactly (a
         repeated picture: an up-sampled or variable-frame-rate video,
         `keypoints.reading.repeats`).
+    held_points : int
+        The walker's keypoints removed because they repeat the previous frame's exactly (a
+        lost point held at its last value by the pose estimator, `keypoints.tracking.held`).
     """
 
     layout: str
@@ -92,6 +95,7 @@ class TrackInfo:
     source_notes: tuple[str, ...] = ()
     camera_shake_px: float = 0.0
     repeated_frames: int = 0
+    held_points: int = 0
 
     @property
     def frames_skipped(self) -> int:
@@ -113,7 +117,7 @@ class KeypointTracks:
         Cleaned keypoints (swaps corrected, outliers removed, gaps ≤ max_gap_s filled, and
         low-passed unless ``info.filter`` is `NO_FILTER`), image frame, px; NaN where missing.
     xy_raw_px : ndarray, shape (n, K, 2)
-        As read, after swap correction only.
+        As read, after swap correction and with held points removed only.
     confidence : ndarray, shape (n, K)
         OpenPose confidence (NaN where missing).
     filled : ndarray of bool, shape (n, K)

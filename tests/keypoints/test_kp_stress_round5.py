@@ -3,7 +3,9 @@
 A detector's error persists over frames (AR(1), 0.1 s): the third differences see 0.3–0.45 of
 its SD, so the rolling foot was rejected as misfitting and the heights fell back to the free
 fit's keypoint line (17–29 mm off); each frame's own rigid pose sees it all. Files renamed by
-a user (unpadded names sorted as text) are refused in one line instead of fitted.
+a user (unpadded names sorted as text) are refused in one line instead of fitted. Points held
+at their last value (OpenPose's tracking) are removed and bridged: a held toe on the floor
+kept toe-offs 3 frames late.
 """
 
 from __future__ import annotations
@@ -16,10 +18,11 @@ import numpy as np
 import pytest
 
 import keypoints as kp
-from keypoints.synthetic import generate, write_openpose
+from keypoints.synthetic import Sequence, generate, write_openpose
 from keypoints.synthetic.cases import case
-from keypoints.synthetic.compare import height_rms_m
+from keypoints.synthetic.compare import event_errors, height_rms_m
 from keypoints.synthetic.habits import ar1, lexicographic_names
+from keypoints.tracking.held import gaps_holding, held_points
 from keypoints.trajectory.rigid_pose import frame_residuals, rotate
 from keypoints.trajectory.rigid_spline import pooled_difference_noise_sd
 
@@ -67,16 +70,22 @@ def test_each_frames_own_pose_sees_correlated_noise(corr_frames: float) -> None:
         assert diff_sd / sd == pytest.approx(expected, abs=0.08)
 
 
-@pytest.fixture(scope="module")
-def correlated(tmp_path_factory) -> tuple[kp.StanceTrajectories, object]:
-    """`correlated_30` seed 1: 2 px t jitter (3 px on the feet), 0.1 s correlation, 30 fps."""
-    spec = case("correlated_30", 1)
+def _run(name: str, seed: int, folder: Path) -> tuple[kp.KeypointTracks, kp.StanceTrajectories,
+                                                     Sequence]:
+    """Write a case, read it, track it and extract its stances (warnings silenced)."""
+    spec = case(name, seed)
     sequence = generate(spec)
-    folder = tmp_path_factory.mktemp("correlated")
     write_openpose(sequence, folder)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        traj = kp.extract_trajectories(kp.track_walker(kp.read_openpose(folder, fps=spec.fps)))
+        tracks = kp.track_walker(kp.read_openpose(folder, fps=spec.fps))
+        return tracks, kp.extract_trajectories(tracks), sequence
+
+
+@pytest.fixture(scope="module")
+def correlated(tmp_path_factory) -> tuple[kp.StanceTrajectories, object]:
+    """`correlated_30` seed 1: 2 px t jitter (3 px on the feet), 0.1 s correlation, 30 fps."""
+    _, traj, sequence = _run("correlated_30", 1, tmp_path_factory.mktemp("correlated"))
     return traj, sequence.truth
 
 
@@ -96,13 +105,7 @@ def test_correlated_noise_heights_within_the_3px_target(correlated) -> None:
 @pytest.mark.xfail(strict=True, reason="correlated_60 seed 1: 6.66 mm, the legs biased "
                    "−3 to −9 mm low (noise-induced, seen also on white 3 px at 60 fps: 5.5 mm)")
 def test_correlated_noise_at_60fps_within_the_3px_target(tmp_path: Path) -> None:
-    spec = case("correlated_60", 1)
-    sequence = generate(spec)
-    write_openpose(sequence, tmp_path)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        traj = kp.extract_trajectories(kp.track_walker(kp.read_openpose(tmp_path,
-                                                                        fps=spec.fps)))
+    _, traj, sequence = _run("correlated_60", 1, tmp_path)
     assert height_rms_m(traj, sequence.truth) < 4e-3
 
 
@@ -122,3 +125,45 @@ def test_renamed_files_are_refused(tmp_path: Path) -> None:
         raw = kp.read_openpose(tmp_path, fps=spec.fps)
     with pytest.raises(kp.FrameOrderError, match="frames out of order.*numbered in time order"):
         kp.track_walker(raw)
+
+
+def test_held_points_are_exact_repeats_off_the_grid() -> None:
+    """Copies of a held point go; its first (real) value stays; a 1 px grid keeps its repeats."""
+    rng = np.random.default_rng(2)
+    xy = rng.normal(0.0, 1.5, (20, 2, 2)) + 100.0
+    xy[6:9, 0] = xy[5, 0]  # point 0 lost at frame 6 and held for 3 frames
+    xy[12, 1] = np.nan  # point 1 missing: its next value is no copy
+    held = held_points(xy)
+    assert np.flatnonzero(held[:, 0]).tolist() == [6, 7, 8]
+    assert not held[:, 1].any()
+    assert not held_points(np.round(xy)).any()  # on the pixel grid: repeats are data
+
+
+def test_a_held_gap_is_bridged_whole() -> None:
+    """A missing run holding a held sample is one gap (an outlier removed next to a hold)."""
+    missing = np.array([0, 1, 1, 1, 0, 1, 0], dtype=bool)[:, None]
+    held = np.array([0, 0, 1, 1, 0, 0, 0], dtype=bool)[:, None]
+    assert gaps_holding(missing, held)[:, 0].tolist() == [False, True, True, True, False,
+                                                          False, False]
+
+
+@pytest.fixture(scope="module")
+def held(tmp_path_factory) -> tuple[kp.KeypointTracks, kp.StanceTrajectories, Sequence]:
+    """`held_points` seed 0: 2 % of points a frame held 2–5 frames, 1.5 px t jitter."""
+    return _run("held_points", 0, tmp_path_factory.mktemp("held"))
+
+
+def test_held_points_events_within_a_frame(held) -> None:
+    """Every stance found, events within one frame (before: toe-offs 3 frames late)."""
+    tracks, traj, sequence = held
+    assert tracks.info.held_points > 200  # 241: every copy the generator wrote
+    hs, to = event_errors(traj, sequence.truth, sequence.fps)
+    assert len(hs) == len(sequence.truth.events) == 7
+    assert max(map(abs, hs + to)) <= 1
+
+
+@pytest.mark.xfail(strict=True, reason="held_points seed 0: 2.67 mm (noise_1.5 without holds "
+                   "1.43 mm): the bridged holds are straight lines")
+def test_held_points_heights_within_the_2mm_target(held) -> None:
+    _, traj, sequence = held
+    assert height_rms_m(traj, sequence.truth) < 2e-3
