@@ -66,8 +66,14 @@ class FusionParams(_FromDict):
         line may be off at one footfall and not the others (slope, local scale).
     max_misfit_ratio : float
         The rolling foot is replaced by the free fits when its residual SD exceeds the
-        keypoints' model-free noise SD (third differences) by more than this factor
+        keypoints' model-free noise SD by more than this factor
         (`keypoints.trajectory.rigid_leg`).
+    frame_noise : bool
+        That noise SD is the larger of the third differences in time and each frame's own
+        rigid-pose residuals (`rigid_leg.model_free_noise_sd`: a detector's errors that persist
+        over frames hide from third differences); False: the third differences alone (white
+        noise; the trajectory stage's choice for a low-passed track, whose differences are the
+        filter's).
     keypoint_noise_weights : bool
         Weight each keypoint in the rolling fit by its own noise, (σ / σₖ)² from the leg's free
         fits (`keypoints.trajectory.rigid_leg.keypoint_precision`). Off by default: on the
@@ -87,6 +93,7 @@ class FusionParams(_FromDict):
     ground_step_sd_m: float = 0.003
     max_misfit_ratio: float = 2.0
     keypoint_noise_weights: bool = False
+    frame_noise: bool = True
 
     def __post_init__(self) -> None:
         for name in ("passes", "huber_k", "min_foot_samples", "ground_sd_m",
@@ -105,7 +112,8 @@ class FusionParams(_FromDict):
                            ground_sd_m=self.ground_sd_m,
                            ground_step_sd_m=self.ground_step_sd_m,
                            max_misfit_ratio=self.max_misfit_ratio,
-                           keypoint_noise_weights=self.keypoint_noise_weights)
+                           keypoint_noise_weights=self.keypoint_noise_weights,
+                           frame_noise=self.frame_noise)
 
 
 @dataclass(frozen=True)

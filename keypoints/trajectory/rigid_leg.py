@@ -50,6 +50,7 @@ class LegSettings:
     ground_step_sd_m: float
     max_misfit_ratio: float
     keypoint_noise_weights: bool = False
+    frame_noise: bool = True
 
 
 @dataclass(frozen=True)
@@ -187,7 +188,8 @@ def keypoint_precision(stances: list[_Stance]) -> np.ndarray:
     return out
 
 
-def model_free_noise_sd(stances: list[_Stance], shape_m: np.ndarray) -> tuple[float, int]:
+def model_free_noise_sd(stances: list[_Stance], shape_m: np.ndarray, *, per_frame: bool = True
+                        ) -> tuple[float, int]:
     """Return the keypoint noise SD (m) without a model in time, and the count it rests on.
 
     The larger of two estimates: the third differences in time (pooled over the leg's
@@ -197,10 +199,13 @@ def model_free_noise_sd(stances: list[_Stance], shape_m: np.ndarray) -> tuple[fl
     correlation a between frames has third-difference variance (20 − 30a + 12a² − 2a³) σ²
     instead of 20 σ²: 0.43 σ at a = 0.72, 0.1 s at 30 fps) makes the first far too small; the
     second does not see the correlation in time, only the noise across the foot's keypoints.
+    ``per_frame`` False: the third differences alone.
     """
     series = [s.points[:, k, c][s.weights[:, k] > 0] for s in stances
               for k in range(s.points.shape[1]) for c in range(2)]
     diff_sd, n_diff = pooled_difference_noise_sd(series)
+    if not per_frame:
+        return diff_sd, n_diff
     parts = [rp.frame_residuals(s.points, s.weights > 0, shape_m) for s in stances]
     resid = np.concatenate([r for r, _ in parts])
     dof = sum(d for _, d in parts) + 2 * (shape_m.shape[0] - 1)
@@ -231,7 +236,8 @@ def _rolling_consistent(stances: list[_Stance], rolled: list[RollingFit], *,
     ground_sd_m = settings.ground_sd_m
     if abs(float(np.mean([r.ground_m for r in rolled]))) > 2.0 * ground_sd_m:
         return False
-    noise, n_diff = model_free_noise_sd(stances, rolled[0].shape_m)
+    noise, n_diff = model_free_noise_sd(stances, rolled[0].shape_m,
+                                        per_frame=settings.frame_noise)
     resid = np.concatenate([rigid_residuals(s.points, r.ankle_m, r.gamma_rad, r.shape_m)
                             [s.weights > 0].ravel() for s, r in zip(stances, rolled,
                                                                     strict=True)])

@@ -16,7 +16,7 @@ import numpy as np
 
 from keypoints.errors import NoStanceError
 from keypoints.params import TrajectoryParams
-from keypoints.tracking.tracks import KeypointTracks
+from keypoints.tracking.tracks import NO_FILTER, KeypointTracks
 from keypoints.trajectory.contact_ends import ContactEndParams, cut_stance, off_contact_ends
 from keypoints.trajectory.contact_time import ContactTimeParams, merged_cut, swing_side, time_cut
 from keypoints.trajectory.events import median3, zeni_check
@@ -28,7 +28,7 @@ from keypoints.trajectory.local_ground import footfall_ground_m, lowered
 from keypoints.trajectory.planted import drop_unplanted
 from keypoints.trajectory.reidentify import reidentify
 from keypoints.trajectory.rigid_consistency import drop_nonrigid
-from keypoints.trajectory.rigid_foot import FusedStance, StanceInput, fuse_stances
+from keypoints.trajectory.rigid_foot import FusedStance, FusionParams, StanceInput, fuse_stances
 from keypoints.trajectory.scale import segment_length_px, stance_px_per_m
 from keypoints.trajectory.toe_rocker import toe_off
 from keypoints.trajectory.trajectories import Stance
@@ -186,21 +186,22 @@ def _seen(p: _Prepared) -> bool:
     return True
 
 
-def _fuse(group: list[_Prepared]) -> list[FusedStance | None]:
+def _fuse(group: list[_Prepared], fusion: FusionParams) -> list[FusedStance | None]:
     """Fuse one leg's stances jointly (`fuse_stances`), or one by one if one of them fails."""
     try:
-        return list(fuse_stances([p.stance for p in group]))
+        return list(fuse_stances([p.stance for p in group], fusion))
     except NoStanceError:
         out: list[FusedStance | None] = []
         for p in group:
             try:
-                out.extend(fuse_stances([p.stance]))
+                out.extend(fuse_stances([p.stance], fusion))
             except NoStanceError:
                 out.append(None)  # the ankle or hip seen in too few samples: not usable
         return out
 
 
-def _fuse_legs(prepared: list[_Prepared]) -> dict[int, FusedStance | None]:
+def _fuse_legs(prepared: list[_Prepared], fusion: FusionParams
+               ) -> dict[int, FusedStance | None]:
     """Fuse each depth side's stances (`_fuse`), keyed by their position in ``prepared``.
 
     A side's stances share one ground frame (`depth_side`: a leg's own while walking one way).
@@ -208,7 +209,7 @@ def _fuse_legs(prepared: list[_Prepared]) -> dict[int, FusedStance | None]:
     fused: dict[int, FusedStance | None] = {}
     for leg in SIDES:
         group = [i for i, p in enumerate(prepared) if p.side == leg]
-        fused.update(zip(group, _fuse([prepared[i] for i in group]), strict=True))
+        fused.update(zip(group, _fuse([prepared[i] for i in group], fusion), strict=True))
     return fused
 
 
@@ -242,7 +243,10 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
     within 0.1 s of its heel strike or toe-off (out of the picture: `_seen`): it is returned,
     and reported as ``unseen`` in ``excluded_stances``.
 
-    Each leg's stances are fused together (`fuse_stances`: one foot shape, one rolling line).
+    Each leg's stances are fused together (`fuse_stances`: one foot shape, one rolling line;
+    on a low-passed track its rolling check takes the noise from third differences alone,
+    ``FusionParams.frame_noise`` False: there the free fit was always kept, and issue 3's
+    accuracy targets on the circle walker rest on it).
     Heights are above the sole: the keypoints sit above it by the same amount on both feet, so
     each leg's rolling line (`rolling_line_m`) is moved to the legs' mean (``sole_offset_m``,
     one value: the two legs' estimates scatter by ±4 mm on the generator's cases, where it
@@ -268,7 +272,7 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
     ready = [_prepare(legs, f, d, ground=ground, tracks=tracks, params=params, pelvis=pelvis)
              for f, d in used]
     prepared = [p for p in ready if _seen(p)]
-    fused = _fuse_legs(prepared)
+    fused = _fuse_legs(prepared, FusionParams(frame_noise=tracks.info.filter == NO_FILTER))
     stances: list[Stance] = []
     events: list[dict[str, Any]] = []
     by_leg = {leg: [f for i, f in fused.items() if prepared[i].side == leg] for leg in SIDES}
