@@ -5,7 +5,8 @@ its SD, so the rolling foot was rejected as misfitting and the heights fell back
 fit's keypoint line (17–29 mm off); each frame's own rigid pose sees it all. Files renamed by
 a user (unpadded names sorted as text) are refused in one line instead of fitted. Points held
 at their last value (OpenPose's tracking) are removed and bridged: a held toe on the floor
-kept toe-offs 3 frames late.
+kept toe-offs 3 frames late. Toe walking starts every stance on the toes: no heel contact
+is invented.
 """
 
 from __future__ import annotations
@@ -167,3 +168,16 @@ def test_held_points_events_within_a_frame(held) -> None:
 def test_held_points_heights_within_the_2mm_target(held) -> None:
     _, traj, sequence = held
     assert height_rms_m(traj, sequence.truth) < 2e-3
+
+
+def test_toe_walking_invents_no_heel_contact(tmp_path: Path) -> None:
+    """Toe walking (the foot turned 35° toes-down, seed 0): every stance starts on the toes.
+
+    The heel strike is a toe reaching the ground, never the heel; events within one frame.
+    """
+    _, traj, sequence = _run("toe_walking", 0, tmp_path)
+    methods = {e["heel_strike_method"] for e in traj.info.stance_events}
+    assert methods and all("toe reaches the ground" in m for m in methods)
+    hs, to = event_errors(traj, sequence.truth, sequence.fps)
+    assert len(hs) == len(sequence.truth.events) == 6
+    assert max(map(abs, hs + to)) <= 1
