@@ -20,7 +20,7 @@ from dynamics.analysis.floquet import FloquetMultipliers, floquet_multipliers
 from dynamics.analysis.newton import FixedPointResult, solve_fixed_point
 from dynamics.analysis.search_settings import SearchLog, SearchSettings
 from dynamics.analysis.section import Section
-from dynamics.analysis.tangent import tangent_jacobian
+from dynamics.analysis.tangent import step_jacobian, tangent_jacobian, tangent_step
 from dynamics.model.state import PSI
 from dynamics.simulation.step import StepResult
 
@@ -88,13 +88,30 @@ def plausibility(section: Section, z: FloatArray, settings: SearchSettings
     return step_verdict(section, res, settings), res
 
 
-def step_verdict(section: Section, res: StepResult, settings: SearchSettings) -> str:
+def step_verdict(section: Section, res: StepResult, settings: SearchSettings,
+                 numbers: StepResult | None = None) -> str:
     """Why a recorded step from a fixed point is not a plausible gait ("" when it is).
 
     The checks of :func:`plausibility` on a step already taken (``record=True``; a step that
-    also integrated DG records the same phases, to the integrator's tolerance).
+    also integrated DG records the same phases, to the integrator's tolerance). ``numbers``:
+    a plain step from the same point whose period and length are checked instead (the step
+    Newton ended with, :meth:`Section.last_step`: the same floats as a recorded one).
     """
     if not res.ok or res.history is None:
+        return f"its step fails ({res.reason})"
+    verdict = numbers_verdict(section, numbers if numbers is not None else res, settings)
+    if verdict:
+        return verdict
+    rate = res.history.qdot[res.history.phase == "ssp", PSI]
+    reversals = int(np.count_nonzero(np.diff(np.sign(rate[np.abs(rate) > 1e-9])) != 0))
+    if reversals > MAX_SWING_REVERSALS:
+        return f"spurious: the swing leg reverses {reversals} times before heel strike"
+    return ""
+
+
+def numbers_verdict(section: Section, res: StepResult, settings: SearchSettings) -> str:
+    """Return the checks of :func:`step_verdict` that need no record: period and length."""
+    if not res.ok:
         return f"its step fails ({res.reason})"
     w = section.walker
     period_max = settings.max_period * math.pi * math.sqrt(w.leg_length_m / w.gravity_m_s2)
@@ -102,10 +119,6 @@ def step_verdict(section: Section, res: StepResult, settings: SearchSettings) ->
         return f"spurious: step period {res.step_period_s:.3g} s > {period_max:.3g} s"
     if not 0.05 * w.leg_length_m <= res.step_length_m <= 1.5 * w.leg_length_m:
         return f"spurious: step length {res.step_length_m:.3g} m"
-    rate = res.history.qdot[res.history.phase == "ssp", PSI]
-    reversals = int(np.count_nonzero(np.diff(np.sign(rate[np.abs(rate) > 1e-9])) != 0))
-    if reversals > MAX_SWING_REVERSALS:
-        return f"spurious: the swing leg reverses {reversals} times before heel strike"
     return ""
 
 
@@ -194,18 +207,53 @@ def candidate(section: Section, res: FixedPointResult, settings: SearchSettings,
         outcome = no_convergence(section, res)
         log.add(f"{label}: Newton {outcome}", res)
         return None, outcome
-    verdict, step = plausibility(section, res.x, settings)
     quick = quick and not settings.exact
-    fm = None if verdict else (_quick_multipliers(section, res.x, settings) if quick
-                               else multipliers_at(section, res, settings))
+    numbers = section.last_step(res.x)
+    if _one_step(settings) and not quick:
+        verdict, step, fm = _tangent_checked(section, res.x, settings, numbers)
+    else:
+        verdict, step = plausibility(section, res.x, settings)
+        fm = None if verdict else (_quick_multipliers(section, res.x, settings) if quick
+                                   else multipliers_at(section, res, settings))
     if fm is None and not verdict:
         verdict = "the Floquet Jacobian fails"
+    num = numbers if numbers is not None and numbers.ok else step
     cand = None if fm is None else Candidate(res.x, fm, res.residual, res.noise,
-                                             step.step_length_m, step.step_period_s, label,
-                                             step.heel_strike_state, not quick, step)
+                                             num.step_length_m, num.step_period_s, label,
+                                             num.heel_strike_state, not quick, step)
     outcome = cand.describe() if cand is not None else f"rejected: {verdict}"
     log.add(f"{label}: Newton {res.reason} in {res.iterations} iterations; {outcome}", res)
     return cand, outcome
+
+
+def _one_step(settings: SearchSettings) -> bool:
+    """Whether a fixed point's check and multipliers come from one step (the tangent route)."""
+    return settings.tangent_floquet and settings.exact_floquet and not settings.every_step_dg
+
+
+def _tangent_checked(section: Section, z: FloatArray, settings: SearchSettings,
+                     numbers: StepResult | None
+                     ) -> tuple[str, StepResult, FloquetMultipliers | None]:
+    """Plausibility and multipliers at the fixed point ``z`` from one recorded step with DG.
+
+    The tangent route (``floquet_directions = "tangent"``, the slope map's rows): the step of
+    :func:`dynamics.analysis.tangent.tangent_step`, recorded, is both the plausibility check
+    (its swing leg's reversals) and DG V (completed off T by forward differences), instead of a
+    recorded plain step and then a DG step from the same point. ``numbers``: the plain step
+    Newton ended with at ``z`` (:meth:`Section.last_step`), whose period and length are checked
+    first: a spurious gait is rejected without the DG step. Returns the verdict, the recorded
+    step (the friction ratio starts from it) and the multipliers (None when rejected).
+    """
+    if numbers is not None and (verdict := numbers_verdict(section, numbers, settings)):
+        return verdict, numbers, None
+    taken = tangent_step(section, z, settings.forward_step, record=True)
+    verdict = step_verdict(section, taken[0], settings, numbers)
+    if verdict:
+        return verdict, taken[0], None
+    out = step_jacobian(section, z, taken, settings.newton().fd_step)
+    out = out or section.with_jacobian(z)
+    fm = None if out is None else floquet_multipliers(out[1], n_structural=section.n_structural)
+    return "", taken[0], fm
 
 
 def no_convergence(section: Section, res: FixedPointResult) -> str:

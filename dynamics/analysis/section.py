@@ -51,6 +51,8 @@ class Section:
     tally : Counter
         ``tally["map calls"]`` counts every gait-map step taken through this section; pass one
         Counter to several sections to count a whole search.
+    memo : dict
+        The last step of :meth:`__call__` and where it started (:meth:`last_step`).
     """
 
     walker: Walker
@@ -58,6 +60,8 @@ class Section:
     rtol: float = 1e-9
     failures: Counter[str] = field(default_factory=Counter, compare=False)
     tally: Counter[str] = field(default_factory=Counter, compare=False)
+    memo: dict[str, tuple[bytes, StepResult]] = field(default_factory=dict, compare=False,
+                                                      repr=False)
 
     @property
     def free(self) -> tuple[int, ...]:
@@ -190,7 +194,20 @@ class Section:
     def __call__(self, z: FloatArray) -> FloatArray | None:
         """G on the free coordinates; ``None`` (and a count in ``failures``) when the step fails."""
         res = self.step(self.lift(z))
+        self.memo["last"] = (np.asarray(z, dtype=float).tobytes(), res)
         if not res.ok:
             self.failures[res.reason or "unknown"] += 1
             return None
         return self.restrict(res.next_state)
+
+    def last_step(self, z: FloatArray) -> StepResult | None:
+        """Return the last :meth:`__call__`'s StepResult if it started at ``z`` exactly, else None.
+
+        A Newton iteration that has converged evaluated G last at its fixed point: that step's
+        numbers (period, length, heel strike) are those of a recorded step from it bit for bit
+        (recording samples the same steps), without taking it again.
+        """
+        last = self.memo.get("last")
+        if last is None or last[0] != np.asarray(z, dtype=float).tobytes():
+            return None
+        return last[1]

@@ -29,6 +29,7 @@ from dynamics.analysis.section import Section
 from dynamics.model.constraints import foot_arrays, residual_k, support4
 from dynamics.model.models import body_vector, is_rigid
 from dynamics.model.phases import DSP, rhs
+from dynamics.simulation.step import StepResult
 
 CONSTRAINT_STEP = 1e-6
 """Central-difference step of Dc, relative to :attr:`Section.scale`."""
@@ -124,13 +125,34 @@ def tangent_jacobian(section: Section, z: FloatArray, step: float,
     tuple of ndarray or None
         G(z) (n,) and DG (n, n); None when a step fails or an event grazes.
     """
+    res, bases = tangent_step(section, z, forward_step)
+    return step_jacobian(section, z, (res, bases), step)
+
+
+def tangent_step(section: Section, z: FloatArray, forward_step: float | None = None, *,
+                 record: bool = False) -> tuple[StepResult, tuple[FloatArray, FloatArray]]:
+    """One step from ``z`` with DG along T (recorded if asked), and the bases (V, N) at ``z``.
+
+    The step of :func:`tangent_jacobian` (its error controlled at :func:`tangent_rtol`); a
+    recorded one integrates the same steps (the plausibility check and the friction steps of
+    a slope-map row read it: :func:`dynamics.analysis.candidates.candidate`).
+    """
     bases = split_basis(section, z)
-    out = section.with_jacobian(z, directions=bases[0],
-                                sensitivity_rtol=tangent_rtol(section, forward_step),
-                                forward_step=forward_step)
+    res = section.steps_in_threads([section.lift(z)], record=record, jacobian=True,
+                                   directions=bases[0],
+                                   sensitivity_rtol=tangent_rtol(section, forward_step),
+                                   forward_step=forward_step)[0]
+    return res, bases
+
+
+def step_jacobian(section: Section, z: FloatArray,
+                  taken: tuple[StepResult, tuple[FloatArray, FloatArray]], step: float
+                  ) -> tuple[FloatArray, FloatArray] | None:
+    """G(z) and DG(z) of a :func:`tangent_step` already taken (``taken``: it and its bases)."""
+    out = section.free_jacobian(taken[0])
     if out is None:
         return None
-    dg = completed_jacobian(section, z, out, bases, step)
+    dg = completed_jacobian(section, z, out, taken[1], step)
     return None if dg is None else (out[0], dg)
 
 

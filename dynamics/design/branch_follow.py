@@ -29,7 +29,7 @@ from dynamics.design.branch_predictor import (
     slope_tangent,
 )
 from dynamics.design.period_two_branch import Trail, period_two_row
-from dynamics.design.slope_map_settings import SlopeMapSettings
+from dynamics.design.slope_map_settings import SlopeMapSettings, rows_rule
 from dynamics.design.walk_point import GaitPoint, evaluate_cycle
 from dynamics.model.models import Walker
 from footdesign import FootProfile
@@ -152,7 +152,8 @@ def evaluate_row(walker: Walker, foot: FootProfile, lc: LimitCycle, opts: SlopeM
     mu = (opts.friction_coefficient, opts.friction_normal_fraction)
     rows = [evaluate_cycle(walker, foot, lc, search=period_one or search, mu_fraction=mu)]
     if opts.period_two and search_p2 and lc.multipliers.has_flip:
-        rows.append(period_two_row(walker, foot, lc.state, search, mu, trail=trail))
+        rows.append(period_two_row(walker, foot, lc.state, search, mu, trail=trail,
+                                   forward_above=opts.forward_above))
     return rows
 
 
@@ -189,10 +190,10 @@ def _corrected(job: BranchJob, trail: Sequence[_Solved], slope: float, tally: Co
     """
     walker = _at_slope(job.walker, slope)
     points = [t.point for t in trail]
-    guess = predict_state(points, slope)
-    search = job.settings.period_one_search(job.search)
-    lc = find_limit_cycle(walker, job.foot, guess, settings=search,
-                          jacobian=predict_jacobian(points, slope))
+    guess, jac = predict_state(points, slope), predict_jacobian(points, slope)
+    search = rows_rule(job.settings.period_one_search(job.search), (points[-1].jacobian, jac),
+                       job.settings.forward_above)
+    lc = find_limit_cycle(walker, job.foot, guess, settings=search, jacobian=jac)
     tally.update({"map calls": lc.map_calls, "jacobian calls": lc.jacobian_calls})
     if not lc.found:
         return lc.reason.removeprefix("no plausible period-1 gait: from the guess: ")

@@ -37,6 +37,7 @@ from dynamics.analysis.search_settings import SearchSettings
 from dynamics.analysis.section import Section
 from dynamics.analysis.tangent import orbit_bases, orbit_jacobian, tangent_rtol
 from dynamics.design.branch_predictor import BranchPoint, predict_jacobian, predict_state
+from dynamics.design.slope_map_settings import rows_rule
 from dynamics.design.walk_point import GaitPoint, friction_ratio, period_two_gait_point
 from dynamics.model.models import Walker
 from dynamics.simulation.step import StepResult
@@ -50,7 +51,8 @@ Broyden-updated, instead of 2n forward-difference calls."""
 
 def period_two_row(walker: Walker, foot: FootProfile, fixed_state: FloatArray,
                    search: SearchSettings, mu_fraction: tuple[float, float], *,
-                   trail: Trail = (), max_halvings: int = 1) -> GaitPoint:
+                   trail: Trail = (), max_halvings: int = 1,
+                   forward_above: float | None = None) -> GaitPoint:
     """Return the period-2 row at ``walker``'s slope (``found`` False when none was reached).
 
     Parameters
@@ -67,11 +69,14 @@ def period_two_row(walker: Walker, foot: FootProfile, fixed_state: FloatArray,
         The branch followed so far (empty: search from scratch, the module docstring).
     max_halvings : int, optional
         Times a failed continuation step is split through intermediate slopes.
+    forward_above : float, optional
+        A continued orbit whose starting D(G∘G) has a multiplier |λ| at least this takes its
+        two DG steps by the forward rule (`dynamics.design.slope_map_settings.rows_rule`).
     """
     section = Section(walker, foot, search.rtol)
     slope = round(math.degrees(walker.slope_rad), 9)
     if trail:
-        p2 = _continued(section, search, trail, slope, max_halvings)
+        p2 = _continued(section, search, trail, slope, (max_halvings, forward_above))
     else:
         p2 = find_period_two(section, fixed_state, settings=search)
     return period_two_gait_point(section, p2, search, mu_fraction)
@@ -103,8 +108,12 @@ def period_two_from_record(walker: Walker, foot: FootProfile, record: dict[str, 
 
 
 def _continued(section: Section, search: SearchSettings, trail: Trail, slope: float,
-               max_halvings: int) -> PeriodTwo:
-    """Reach ``slope`` from the trail's end, through intermediate slopes on failure."""
+               controls: tuple[int, float | None]) -> PeriodTwo:
+    """Reach ``slope`` from the trail's end, through intermediate slopes on failure.
+
+    ``controls``: (max_halvings, forward_above) of :func:`period_two_row`.
+    """
+    max_halvings, forward_above = controls
     for halving in range(max_halvings + 1):
         steps = np.linspace(trail[-1][0], slope, 2 ** halving + 1)[1:-1]
         path = [BranchPoint(s, np.asarray(x, dtype=float), j) for s, x, j in trail]
@@ -116,9 +125,10 @@ def _continued(section: Section, search: SearchSettings, trail: Trail, slope: fl
                 break
             path.append(BranchPoint(s, orbit[2], orbit[3]))
         else:
-            orbit = _orbit(section, search, predict_state(path, slope),
-                           predict_jacobian(path, slope))
-            found = None if orbit is None else _checked(section, search, *orbit[:2])
+            jac = predict_jacobian(path, slope)
+            orbit = _orbit(section, search, predict_state(path, slope), jac)
+            rule = rows_rule(search, (path[-1].jacobian, jac), forward_above)
+            found = None if orbit is None else _checked(section, rule, *orbit[:2])
             if found is not None:
                 return found
     return PeriodTwo(False, f"the period-2 branch from {trail[-1][0]:.4g} deg was lost")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -48,6 +49,14 @@ class SlopeMapSettings:
         sides −28 %, the same map calls, flags, events and stable ranges; multipliers within
         7e-6 (bundled example) / 2.1e-5 (``human_foot``) of max |λ| of the search-rtol rows
         (ARCHITECTURE §dynamics, "The slope map's rows at a map's tolerance").
+    forward_above : float or None
+        A continued row (period-1 or period-2) whose Newton starts from a DG (the trail's,
+        extrapolated) with a multiplier |λ| at least this takes its tangent directions by
+        forward differences, whatever ``floquet_differences`` says (:func:`rows_rule`); None:
+        never. The forward rule's error in the multipliers is about 5e-5 absolute on the
+        fitted feet (where the map is least smooth, near a branch's end), 1e-5 of max |λ| at
+        |λ| ≥ 3 and ≤ 1e-6 on the period-2 rows (|λ| 60–240): the rows whose stability and
+        flips are decided (|λ| near 1) keep the central rule.
     """
 
     slope_range_deg: tuple[float, float] = (-6.0, -0.25)
@@ -60,6 +69,7 @@ class SlopeMapSettings:
     floquet_directions: str = "tangent"
     floquet_differences: str = "central"
     rtol: float | None = 1e-8
+    forward_above: float | None = 3.0
 
     def __post_init__(self) -> None:
         lo, hi = sorted(self.slope_range_deg)
@@ -73,6 +83,8 @@ class SlopeMapSettings:
             raise ValueError(f"floquet_differences must be one of {DIFFERENCES}")
         if self.rtol is not None and not (math.isfinite(self.rtol) and 0 < self.rtol < 1e-3):
             raise ValueError("rtol must be None or a finite tolerance in (0, 1e-3)")
+        if self.forward_above is not None and not self.forward_above > 1.0:
+            raise ValueError("forward_above must be None or a multiplier modulus above 1")
 
     def period_one_search(self, search: SearchSettings) -> SearchSettings:
         """Return the continued period-1 rows' settings: ``search`` at :attr:`rtol`.
@@ -91,3 +103,22 @@ class SlopeMapSettings:
         if lo <= study_deg <= hi:
             grid = np.sort(np.append(grid[~np.isclose(grid, study_deg, atol=1e-9)], study_deg))
         return grid
+
+
+def rows_rule(search: SearchSettings, jacobians: Sequence[FloatArray | None],
+              above: float | None) -> SearchSettings:
+    """Return ``search`` with the forward rule when each DG has a multiplier |λ| ≥ ``above``.
+
+    ``jacobians``: the last solved row's DG (or D(G∘G)) and the one extrapolated from the trail
+    that the row's Newton starts from. Their eigenvalues are within a few per cent of the row's
+    own where the branch is smooth, enough to tell |λ| ≥ 3 from |λ| near 1
+    (:attr:`SlopeMapSettings.forward_above`); near a branch's end the extrapolation can be far
+    off (measured: 3.04 predicted, 1.10 found), hence both. ``search`` as it is without a bound
+    or when a DG is unknown.
+    """
+    if above is None or search.floquet_differences == "forward":
+        return search
+    for jac in jacobians:
+        if jac is None or np.max(np.abs(np.linalg.eigvals(np.asarray(jac, float)))) < above:
+            return search
+    return dataclasses.replace(search, floquet_differences="forward")
