@@ -17,6 +17,7 @@ foot's :class:`~footdesign.SupportTable` arrays with the table's own exact formu
 from __future__ import annotations
 
 import math
+import weakref
 from typing import Any
 
 import numpy as np
@@ -34,8 +35,15 @@ jumps (the rounding of a table resampled from a coarser piecewise-linear ρ, ~1e
 change h″ by less than rounding over a step."""
 
 
+_PACKED: weakref.WeakKeyDictionary[Any, tuple[FloatArray, FloatArray]] = (
+    weakref.WeakKeyDictionary())
+"""The packed arrays of each support table seen (the tables are frozen, compared by identity):
+every gait-map step and every evaluation of the section's constraints packs its foot, 0.07 ms
+each (a plain step is ≈ 3 ms; the constraints' Jacobian, 32 packings, 2.5 ms)."""
+
+
 def foot_arrays(foot: Any) -> tuple[FloatArray, FloatArray]:
-    """Pack a ``FootProfile``'s support table for the kernels.
+    """Pack a ``FootProfile``'s support table for the kernels (once per table: read only).
 
     Parameters
     ----------
@@ -54,6 +62,22 @@ def foot_arrays(foot: Any) -> tuple[FloatArray, FloatArray]:
     """
     try:
         tab = foot.table
+    except AttributeError as e:
+        raise DynamicsError(f"foot has no usable support table ({e})") from e
+    try:
+        return _PACKED[tab]
+    except (KeyError, TypeError):
+        packed = _packed(tab)
+    try:
+        _PACKED[tab] = packed
+    except TypeError:  # not weakly referenceable: packed at every call
+        pass
+    return packed
+
+
+def _packed(tab: Any) -> tuple[FloatArray, FloatArray]:
+    """:func:`foot_arrays` of one support table, computed."""
+    try:
         g = np.asarray(tab.gamma_rad, dtype=float)
         rho = np.asarray(tab.rho_m, dtype=float)
         h, dh = np.asarray(tab.h_m, dtype=float), np.asarray(tab.dh_m, dtype=float)
