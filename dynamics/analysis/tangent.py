@@ -39,10 +39,12 @@ SENSITIVITY_TIGHTENING = 0.3
 the 8 columns the step control lets their error grow: on ``foot_example.csv`` at −2.25° the
 multipliers were 7.4e-5 (of max |λ|) from an rtol-1e-11 reference, against 6.1e-6 for the full
 DG; at 0.3 rtol 5.9e-6, for 6 % more CPU (on the bundled example's foot 3–5e-7 either way)."""
-FORWARD_TIGHTENING = 1.0
-"""The same fraction with forward differences (``SearchSettings.floquet_differences``): their
-rounding noise makes a tighter control take more steps (bundled example's foot: 31 930 right-hand
-sides at 1.0 rtol, 36 550 at 0.3, for the same multipliers' error, 1.0–1.3e-6 of max |λ|)."""
+FORWARD_TIGHTENING = 0.3
+"""The same fraction with forward differences (``SearchSettings.floquet_differences``; the slope
+map's rows at |λ| ≥ 3). At rtol 1e-9 on the bundled example's foot 1.0 and 0.3 gave the same
+multipliers' error (1.0–1.3e-6 of max |λ|; 31 930 against 36 550 right-hand sides); at the rows'
+1e-8 the looser control lets the error grow: at −3.5° 4.8e-6 at 1.0, 4.6e-7 at 0.3 (14 288
+against 15 694 right-hand sides; central 8.9e-7, 27 734), so 0.3 as for central differences."""
 
 
 def image_constraints(section: Section, z: FloatArray) -> FloatArray:
