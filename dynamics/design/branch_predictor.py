@@ -92,12 +92,19 @@ def slope_tangent(section: Section, state: FloatArray, jacobian: FloatArray | No
     return out, 1
 
 
-def predict_state(trail: Sequence[BranchPoint], slope_deg: float) -> FloatArray:
-    """Predicted fixed point (12,) at ``slope_deg`` from the trail's last points (module doc)."""
+def predict_state(trail: Sequence[BranchPoint], slope_deg: float, points: int = 3
+                  ) -> FloatArray:
+    """Predicted fixed point (12,) at ``slope_deg`` from the trail's last points (module doc).
+
+    ``points``: without a tangent, the polynomial through up to this many last points where
+    their spacings are even (4, a cubic: the period-2 rows), else the parabola through three.
+    """
     last = trail[-1]
     h = slope_deg - last.slope_deg
     near = _near(trail, slope_deg)
     if last.tangent is None:
+        if points >= 4 and len(trail) >= 4 and near and _even(trail[:-1]) and _even(trail):
+            return _extrapolated(trail[-4:], slope_deg)
         return _extrapolated(trail[-3:] if near else trail[-2:], slope_deg)
     guess = last.state + last.tangent * h
     if len(trail) >= 2 and near:
@@ -108,17 +115,34 @@ def predict_state(trail: Sequence[BranchPoint], slope_deg: float) -> FloatArray:
     return guess
 
 
-def predict_jacobian(trail: Sequence[BranchPoint], slope_deg: float) -> FloatArray | None:
-    """Newton's starting DG at ``slope_deg``: the last two DGs extrapolated (or the last)."""
+def predict_jacobian(trail: Sequence[BranchPoint], slope_deg: float, points: int = 2
+                     ) -> FloatArray | None:
+    """Newton's starting DG at ``slope_deg``: the last ``points`` DGs extrapolated (or the last).
+
+    ``points`` 2: linear (the period-1 rows); 3: the parabola through the last three DGs
+    where the trail's last spacings are even (:func:`_even`; the period-2 rows, whose Newton on
+    G∘G otherwise stalls at the linear trend's O(h²) error: 3 iterations a row instead of 2 on
+    the bundled example's foot), else linear.
+    """
     last = trail[-1]
     if last.jacobian is None:
         return None
     if len(trail) < 2 or trail[-2].jacobian is None or not _near(trail, slope_deg):
         return last.jacobian.copy()
+    if points >= 3 and len(trail) >= 3 and trail[-3].jacobian is not None and _even(trail):
+        return _polynomial([p.slope_deg for p in trail[-3:]],
+                           [np.asarray(p.jacobian, dtype=float) for p in trail[-3:]], slope_deg)
     prev = trail[-2]
     prev_jac = np.asarray(prev.jacobian, dtype=float)
     rate = (last.jacobian - prev_jac) / (last.slope_deg - prev.slope_deg)
     return np.asarray(last.jacobian + rate * (slope_deg - last.slope_deg), dtype=float)
+
+
+def _even(trail: Sequence[BranchPoint]) -> bool:
+    """Whether the trail's last two spacings agree within :data:`NEAR` (no gap among them)."""
+    a = abs(trail[-1].slope_deg - trail[-2].slope_deg)
+    b = abs(trail[-2].slope_deg - trail[-3].slope_deg)
+    return max(a, b) <= NEAR * min(a, b)
 
 
 def _near(trail: Sequence[BranchPoint], slope_deg: float) -> bool:
@@ -131,11 +155,17 @@ def _near(trail: Sequence[BranchPoint], slope_deg: float) -> bool:
 
 def _extrapolated(points: Sequence[BranchPoint], slope_deg: float) -> FloatArray:
     """Return the polynomial through the points' states (constant, secant, parabola) at s."""
-    out = np.zeros_like(points[-1].state)
-    for i, p in enumerate(points):
+    return _polynomial([p.slope_deg for p in points], [p.state for p in points], slope_deg)
+
+
+def _polynomial(slopes: Sequence[float], values: Sequence[FloatArray], slope_deg: float
+                ) -> FloatArray:
+    """Lagrange's polynomial through (slope, value) pairs, evaluated at ``slope_deg``."""
+    out = np.zeros_like(values[-1])
+    for i, (si, vi) in enumerate(zip(slopes, values, strict=True)):
         weight = 1.0
-        for j, q in enumerate(points):
+        for j, sj in enumerate(slopes):
             if j != i:
-                weight *= (slope_deg - q.slope_deg) / (p.slope_deg - q.slope_deg)
-        out = out + weight * p.state
+                weight *= (slope_deg - sj) / (si - sj)
+        out = out + weight * vi
     return out

@@ -120,13 +120,13 @@ def _continued(section: Section, search: SearchSettings, trail: Trail, slope: fl
         for s in (float(v) for v in steps):
             walker = dataclasses.replace(section.walker, slope_rad=math.radians(s))
             orbit = _orbit(Section(walker, section.foot, search.rtol, tally=section.tally),
-                           search, predict_state(path, s), predict_jacobian(path, s))
+                           search, predict_state(path, s, 4), predict_jacobian(path, s, 3))
             if orbit is None:
                 break
             path.append(BranchPoint(s, orbit[2], orbit[3]))
         else:
-            jac = predict_jacobian(path, slope)
-            orbit = _orbit(section, search, predict_state(path, slope), jac)
+            jac = predict_jacobian(path, slope, 3)
+            orbit = _orbit(section, search, predict_state(path, slope, 4), jac)
             rule = rows_rule(search, (path[-1].jacobian, jac), forward_above)
             found = None if orbit is None else _checked(section, rule, *orbit[:2])
             if found is not None:

@@ -128,3 +128,30 @@ def test_the_rule_keeps_the_rows_within_its_accuracy(maps):
         gap = np.abs(section.restrict(a.state) - section.restrict(b.state)) / section.scale
         assert np.max(gap) <= 1e-6
     assert differ > 0  # the rule was taken somewhere
+
+
+def test_the_period_two_predictors_are_exact_on_cubics_and_quadratics():
+    """Without a tangent (the period-2 rows): a cubic through four evenly spaced orbits and a
+    parabola through the last three D(G∘G); across a gap the parabola and the linear trend."""
+    from dynamics.design.branch_predictor import BranchPoint, predict_jacobian, predict_state
+
+    rng = np.random.default_rng(5)
+    coef, jac = rng.standard_normal((4, 12)), rng.standard_normal((3, 8, 8))
+
+    def z(s):
+        return coef[0] + coef[1] * s + coef[2] * s**2 + coef[3] * s**3
+
+    def dg(s):
+        return jac[0] + jac[1] * s + jac[2] * s * s
+
+    slopes = (-1.0, -1.25, -1.5, -1.75)
+    trail = [BranchPoint(s, z(s), dg(s)) for s in slopes]
+    assert predict_state(trail, -2.0, 4) == pytest.approx(z(-2.0), rel=1e-10, abs=1e-10)
+    assert predict_jacobian(trail, -2.0, 3) == pytest.approx(dg(-2.0), rel=1e-10, abs=1e-10)
+    parabola = predict_state(trail[1:], -2.0)  # the default: three points
+    assert predict_state(trail, -2.0) == pytest.approx(parabola, rel=1e-12, abs=1e-12)
+    gap = [BranchPoint(s, z(s), dg(s)) for s in (-0.25, -1.25, -1.5, -1.75)]
+    assert predict_state(gap, -2.0, 4) == pytest.approx(predict_state(gap, -2.0), abs=0.0)
+    linear = dg(-1.75) + (dg(-1.75) - dg(-1.5)) * 1.0
+    uneven = [BranchPoint(s, z(s), dg(s)) for s in (-0.5, -1.5, -1.75)]
+    assert predict_jacobian(uneven, -2.0, 3) == pytest.approx(linear, rel=1e-12, abs=1e-12)
