@@ -54,7 +54,7 @@ period-2 search, when it runs, with the bar already full); the slope map is the 
 # Each stage's version is part of its cache key: bump it when its output changes
 # (the history: docs/ARCHITECTURE.md, "Stage versions").
 VERSIONS = {"keypoints": "7", "trajectory": "14", "foot": "6", "foot-given": "2",
-            "gait": "13", "design": "4"}
+            "gait": "14", "design": "4"}
 
 
 def bind_stage(

@@ -85,7 +85,8 @@ class LimitCycle:
         How DG was computed: ``"exact"`` or ``"fd"`` (:attr:`SearchSettings.jacobian`).
     step : StepResult or None
         The recorded step from ``state`` (stance foot 0) that the plausibility check took, when
-        known (in memory only: the slope map's friction ratio starts from it).
+        known (in memory only: the slope map's friction ratio starts from it); with tangent
+        ``floquet_directions`` the recorded step that also gave DG.
     """
 
     found: bool

@@ -36,8 +36,12 @@ from dynamics.analysis.newton import FloatArray
 from dynamics.analysis.section import Section
 
 TANGENT_STEP_DEG = 0.01
-"""δ of the slope difference ∂G/∂s (deg): its truncation ½ G_ss δ and the map's noise over δ
-(≤ 1e-7 scaled / 0.01) are both far below what a predictor needs (the correction removes them)."""
+"""δ of the slope difference ∂G/∂s (deg). Its truncation ½ G_ss δ is not small on the fitted feet:
+the tangent errs by 0.013 scaled per degree at −4° on the bundled example's foot (a central
+difference: 3e-5), so a smooth row's prediction is 5e-3 off at 0.25° — but Newton still takes its
+two corrections from a prediction 1e-4 off (its starting DG's error limits it), and a central
+difference costs a step a row: measured, not taken (ARCHITECTURE, "The slope map's rows: one
+step where two were")."""
 
 
 NEAR = 1.5

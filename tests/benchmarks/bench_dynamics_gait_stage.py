@@ -17,6 +17,8 @@ example's fitted foot; ``foot_example.csv``: the earlier example's), each test r
   search's rtol (default) or at 1e-8 (``SlopeMapSettings.rtol``), given the study's period-2
   record and D(G∘G) as the gait stage gives them (a `PeriodTwoSource`); also the right-hand
   sides of its plain and DG steps;
+* the study and the slope map as the gait stage runs them (the study in its own thread, the
+  map's period-2 rows waiting for its record), CPU, calls and right-hand sides of both;
 * the whole gait analysis of the gait stage (`pipeline.stages.analyse_gait`: search, 100-step
   study from 4 starts, friction, period-2, slope map), with the ``map_fn`` the stage passes;
 * ``run-pipeline --force gait`` on the bundled example, wall time of the whole command (import,
@@ -135,6 +137,37 @@ def test_bench_slope_map(benchmark, cycles, runner, rule, rows_rtol, monkeypatch
             f"{rhs['plain']}, DG {rhs['dg']})", smap.map_calls, smap.jacobian_calls, cpu)
     assert smap.jacobian_calls >= sum(p.found for p in smap.points)  # one DG a found row
     assert any(p.found for p in smap.points)
+
+
+@pytest.mark.parametrize("name", FEET)
+def test_bench_slope_map_and_study(benchmark, cycles, name, monkeypatch):
+    """The gait stage's study and slope map as `pipeline.stages.analyse_gait` runs them.
+
+    The study in a thread of its own, the map's period-2 rows waiting for its record (a
+    `PeriodTwoSource`), threads: process CPU, wall, the map's calls (with DG) and the
+    right-hand sides of every gait-map step of both (plain, with DG), the search excluded.
+    Runs against any tree of the project (public names only): before/after comparisons.
+    """
+    from concurrent.futures import ThreadPoolExecutor
+
+    foot = _foot(name)
+    rhs = _count_rhs(monkeypatch)
+
+    def both():
+        with ThreadPoolExecutor(max_workers=1) as pool:
+            running = pool.submit(study_gait, BIPED, foot, cycle=cycles[name])
+            smap = slope_map(BIPED, foot, cycles[name], map_fn=thread_map,
+                             period_two=lambda: (running.result().period_two,
+                                                 running.result().period_two_matrix))
+            return smap, running.result()
+
+    t0 = time.perf_counter()
+    (smap, study), cpu = benchmark.pedantic(_cpu, args=(both,), rounds=1, iterations=1)
+    wall = time.perf_counter() - t0
+    benchmark.extra_info.update(wall_s=round(wall, 2), plain_rhs=rhs["plain"], dg_rhs=rhs["dg"])
+    _record(benchmark, f"study + slope map on {name} ({wall:.2f} s wall; right-hand sides: "
+            f"plain {rhs['plain']}, DG {rhs['dg']})", smap.map_calls, smap.jacobian_calls, cpu)
+    assert study.found and any(p.found for p in smap.points)
 
 
 def test_bench_convergence_study(benchmark, cycles):
