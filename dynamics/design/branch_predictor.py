@@ -146,7 +146,7 @@ def _even(trail: Sequence[BranchPoint]) -> bool:
     """Whether the trail's last two spacings agree within :data:`NEAR` (no gap among them)."""
     a = abs(trail[-1].slope_deg - trail[-2].slope_deg)
     b = abs(trail[-2].slope_deg - trail[-3].slope_deg)
-    return max(a, b) <= NEAR * min(a, b)
+    return 0.0 < min(a, b) and max(a, b) <= NEAR * min(a, b)
 
 
 def _near(trail: Sequence[BranchPoint], slope_deg: float) -> bool:
