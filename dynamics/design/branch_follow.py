@@ -153,7 +153,8 @@ def evaluate_row(walker: Walker, foot: FootProfile, lc: LimitCycle, opts: SlopeM
     rows = [evaluate_cycle(walker, foot, lc, search=period_one or search, mu_fraction=mu)]
     if opts.period_two and search_p2 and lc.multipliers.has_flip:
         rows.append(period_two_row(walker, foot, lc.state, search, mu, trail=trail,
-                                   forward_above=opts.forward_above))
+                                   forward_above=opts.forward_above,
+                                   dg_rtol=opts.period_two_dg_rtol))
     return rows
 
 

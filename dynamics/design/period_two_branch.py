@@ -52,7 +52,8 @@ Broyden-updated, instead of 2n forward-difference calls."""
 def period_two_row(walker: Walker, foot: FootProfile, fixed_state: FloatArray,
                    search: SearchSettings, mu_fraction: tuple[float, float], *,
                    trail: Trail = (), max_halvings: int = 1,
-                   forward_above: float | None = None) -> GaitPoint:
+                   forward_above: float | None = None, dg_rtol: float | None = None
+                   ) -> GaitPoint:
     """Return the period-2 row at ``walker``'s slope (``found`` False when none was reached).
 
     Parameters
@@ -72,11 +73,15 @@ def period_two_row(walker: Walker, foot: FootProfile, fixed_state: FloatArray,
     forward_above : float, optional
         A continued orbit whose starting D(G∘G) has a multiplier |λ| at least this takes its
         two DG steps by the forward rule (`dynamics.design.slope_map_settings.rows_rule`).
+    dg_rtol : float, optional
+        The integrator tolerance of a continued orbit's two DG steps and its normals'
+        difference steps (default the search's, like its Newton;
+        `SlopeMapSettings.period_two_dg_rtol`).
     """
     section = Section(walker, foot, search.rtol)
     slope = round(math.degrees(walker.slope_rad), 9)
     if trail:
-        p2 = _continued(section, search, trail, slope, (max_halvings, forward_above))
+        p2 = _continued(section, search, trail, slope, (max_halvings, forward_above, dg_rtol))
     else:
         p2 = find_period_two(section, fixed_state, settings=search)
     return period_two_gait_point(section, p2, search, mu_fraction)
@@ -108,12 +113,13 @@ def period_two_from_record(walker: Walker, foot: FootProfile, record: dict[str, 
 
 
 def _continued(section: Section, search: SearchSettings, trail: Trail, slope: float,
-               controls: tuple[int, float | None]) -> PeriodTwo:
+               controls: tuple[int, float | None, float | None]) -> PeriodTwo:
     """Reach ``slope`` from the trail's end, through intermediate slopes on failure.
 
-    ``controls``: (max_halvings, forward_above) of :func:`period_two_row`.
+    ``controls``: (max_halvings, forward_above, dg_rtol) of :func:`period_two_row`.
     """
-    max_halvings, forward_above = controls
+    max_halvings, forward_above, dg_rtol = controls
+    checking = section if dg_rtol is None else dataclasses.replace(section, rtol=dg_rtol)
     for halving in range(max_halvings + 1):
         steps = np.linspace(trail[-1][0], slope, 2 ** halving + 1)[1:-1]
         path = [BranchPoint(s, np.asarray(x, dtype=float), j) for s, x, j in trail]
@@ -128,7 +134,7 @@ def _continued(section: Section, search: SearchSettings, trail: Trail, slope: fl
             jac = predict_jacobian(path, slope, 3)
             orbit = _orbit(section, search, predict_state(path, slope, 4), jac)
             rule = rows_rule(search, (path[-1].jacobian, jac), forward_above)
-            found = None if orbit is None else _checked(section, rule, *orbit[:2])
+            found = None if orbit is None else _checked(checking, rule, *orbit[:2])
             if found is not None:
                 return found
     return PeriodTwo(False, f"the period-2 branch from {trail[-1][0]:.4g} deg was lost")

@@ -57,6 +57,12 @@ class SlopeMapSettings:
         fitted feet (where the map is least smooth, near a branch's end), 1e-5 of max |λ| at
         |λ| ≥ 3 and ≤ 1e-6 on the period-2 rows (|λ| 60–240): the rows whose stability and
         flips are decided (|λ| near 1) keep the central rule.
+    period_two_dg_rtol : float or None
+        The integrator tolerance of a continued period-2 row's two DG steps and its normals'
+        difference steps (None: the search's rtol, like the row's Newton, which stays there:
+        two routes to an orbit converge alike). At 1e-8 (default) the map's right-hand sides
+        −7 % on the bundled example's foot, the period-2 rows' multipliers within 2.2e-6 of
+        max |λ| of an rtol-1e-11 reference (2.5e-7 at 1e-9).
     """
 
     slope_range_deg: tuple[float, float] = (-6.0, -0.25)
@@ -70,6 +76,7 @@ class SlopeMapSettings:
     floquet_differences: str = "central"
     rtol: float | None = 1e-8
     forward_above: float | None = 3.0
+    period_two_dg_rtol: float | None = 1e-8
 
     def __post_init__(self) -> None:
         lo, hi = sorted(self.slope_range_deg)
@@ -81,8 +88,10 @@ class SlopeMapSettings:
             raise ValueError(f"floquet_directions must be one of {DIRECTIONS}")
         if self.floquet_differences not in DIFFERENCES:
             raise ValueError(f"floquet_differences must be one of {DIFFERENCES}")
-        if self.rtol is not None and not (math.isfinite(self.rtol) and 0 < self.rtol < 1e-3):
-            raise ValueError("rtol must be None or a finite tolerance in (0, 1e-3)")
+        for tol in (self.rtol, self.period_two_dg_rtol):
+            if tol is not None and not (math.isfinite(tol) and 0 < tol < 1e-3):
+                raise ValueError("rtol and period_two_dg_rtol must be None or a finite "
+                                 "tolerance in (0, 1e-3)")
         if self.forward_above is not None and not self.forward_above > 1.0:
             raise ValueError("forward_above must be None or a multiplier modulus above 1")
 

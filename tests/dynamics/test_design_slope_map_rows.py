@@ -16,7 +16,8 @@ On the bundled example's fitted foot (tests/dynamics/data/foot_example_human.csv
   stable ranges identical; the rows' multipliers within 2e-5 of max |λ| (the forward rule's
   error, measured against rtol-1e-11 DGs over the full grid: 7.4e-6 at |λ| 3.5, ≤ 5.8e-6 at
   |λ| ≥ 4, period-2 rows 8e-7, where central is 5.9e-6 and 2.1e-7), fixed points within
-  1e-6 scaled (Newton's tolerance 1e-7 with different Jacobians).
+  1e-6 scaled (Newton's tolerance 1e-7 with different Jacobians);
+* the period-2 rows' DG steps at ``period_two_dg_rtol`` (1e-8) against the search's 1e-9.
 """
 
 import dataclasses
@@ -88,6 +89,10 @@ def test_the_forward_rule_only_where_every_dg_says_large_multipliers():
     for bad in (1.0, 0.5, -3.0, math.nan):
         with pytest.raises(ValueError, match="forward_above"):
             SlopeMapSettings(forward_above=bad)
+    assert SlopeMapSettings().period_two_dg_rtol == 1e-8
+    for bad in (0.0, -1e-8, math.nan, 1e-2):
+        with pytest.raises(ValueError, match="period_two_dg_rtol"):
+            SlopeMapSettings(period_two_dg_rtol=bad)
 
 
 def test_the_foot_is_packed_once():
@@ -99,9 +104,12 @@ def test_the_foot_is_packed_once():
 
 @pytest.fixture(scope="module")
 def maps(cycle):
-    return {above: slope_map(BIPED, FOOT, cycle, map_fn=serial_map,
-                             settings=SlopeMapSettings(**GRID, forward_above=above))
-            for above in (None, 3.0)}
+    out = {above: slope_map(BIPED, FOOT, cycle, map_fn=serial_map,
+                            settings=SlopeMapSettings(**GRID, forward_above=above))
+           for above in (None, 3.0)}
+    out["p2 at 1e-9"] = slope_map(BIPED, FOOT, cycle, map_fn=serial_map,
+                                  settings=SlopeMapSettings(**GRID, period_two_dg_rtol=None))
+    return out
 
 
 def test_the_rule_keeps_flags_events_and_ranges(maps):
@@ -155,3 +163,20 @@ def test_the_period_two_predictors_are_exact_on_cubics_and_quadratics():
     linear = dg(-1.75) + (dg(-1.75) - dg(-1.5)) * 1.0
     uneven = [BranchPoint(s, z(s), dg(s)) for s in (-0.5, -1.5, -1.75)]
     assert predict_jacobian(uneven, -2.0, 3) == pytest.approx(linear, rel=1e-12, abs=1e-12)
+
+
+def test_the_period_two_dg_steps_at_a_maps_tolerance(maps):
+    """The period-2 rows' DG steps at 1e-8 against the search's 1e-9 (their Newton at 1e-9 in
+    both): the same flags and events; multipliers within 1e-5 of max |λ| (each against an
+    rtol-1e-11 reference on the full grid: 2.2e-6 at 1e-8, 2.5e-7 at 1e-9), orbits within 1e-6
+    scaled (Newton from other starting D(G∘G), tolerance 1e-7)."""
+    ref, out = maps["p2 at 1e-9"], maps[3.0]
+    assert ref.events == out.events
+    assert [(p.slope_deg, p.branch, p.found, p.stable) for p in ref.points] == \
+        [(p.slope_deg, p.branch, p.found, p.stable) for p in out.points]
+    section = Section(BIPED, FOOT)
+    for a, b in zip(ref.points, out.points, strict=True):
+        if a.found and a.branch == "period-2":
+            assert abs(a.max_abs_multiplier - b.max_abs_multiplier) <= 1e-5 * a.max_abs_multiplier
+            gap = np.abs(section.restrict(a.state) - section.restrict(b.state)) / section.scale
+            assert np.max(gap) <= 1e-6
