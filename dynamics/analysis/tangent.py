@@ -29,6 +29,7 @@ from dynamics.analysis.section import Section
 from dynamics.model.constraints import foot_arrays, residual_k, support4
 from dynamics.model.models import body_vector, is_rigid
 from dynamics.model.phases import DSP, rhs
+from dynamics.simulation.step import StepResult
 
 CONSTRAINT_STEP = 1e-6
 """Central-difference step of Dc, relative to :attr:`Section.scale`."""
@@ -38,10 +39,12 @@ SENSITIVITY_TIGHTENING = 0.3
 the 8 columns the step control lets their error grow: on ``foot_example.csv`` at −2.25° the
 multipliers were 7.4e-5 (of max |λ|) from an rtol-1e-11 reference, against 6.1e-6 for the full
 DG; at 0.3 rtol 5.9e-6, for 6 % more CPU (on the bundled example's foot 3–5e-7 either way)."""
-FORWARD_TIGHTENING = 1.0
-"""The same fraction with forward differences (``SearchSettings.floquet_differences``): their
-rounding noise makes a tighter control take more steps (bundled example's foot: 31 930 right-hand
-sides at 1.0 rtol, 36 550 at 0.3, for the same multipliers' error, 1.0–1.3e-6 of max |λ|)."""
+FORWARD_TIGHTENING = 0.3
+"""The same fraction with forward differences (``SearchSettings.floquet_differences``; the slope
+map's rows at |λ| ≥ 3). At rtol 1e-9 on the bundled example's foot 1.0 and 0.3 gave the same
+multipliers' error (1.0–1.3e-6 of max |λ|; 31 930 against 36 550 right-hand sides); at the rows'
+1e-8 the looser control lets the error grow: at −3.5° 4.8e-6 at 1.0, 4.6e-7 at 0.3 (14 288
+against 15 694 right-hand sides; central 8.9e-7, 27 734), so 0.3 as for central differences."""
 
 
 def image_constraints(section: Section, z: FloatArray) -> FloatArray:
@@ -124,13 +127,34 @@ def tangent_jacobian(section: Section, z: FloatArray, step: float,
     tuple of ndarray or None
         G(z) (n,) and DG (n, n); None when a step fails or an event grazes.
     """
+    res, bases = tangent_step(section, z, forward_step)
+    return step_jacobian(section, z, (res, bases), step)
+
+
+def tangent_step(section: Section, z: FloatArray, forward_step: float | None = None, *,
+                 record: bool = False) -> tuple[StepResult, tuple[FloatArray, FloatArray]]:
+    """One step from ``z`` with DG along T (recorded if asked), and the bases (V, N) at ``z``.
+
+    The step of :func:`tangent_jacobian` (its error controlled at :func:`tangent_rtol`); a
+    recorded one integrates the same steps (the plausibility check and the friction steps of
+    a slope-map row read it: :func:`dynamics.analysis.candidates.candidate`).
+    """
     bases = split_basis(section, z)
-    out = section.with_jacobian(z, directions=bases[0],
-                                sensitivity_rtol=tangent_rtol(section, forward_step),
-                                forward_step=forward_step)
+    res = section.steps_in_threads([section.lift(z)], record=record, jacobian=True,
+                                   directions=bases[0],
+                                   sensitivity_rtol=tangent_rtol(section, forward_step),
+                                   forward_step=forward_step)[0]
+    return res, bases
+
+
+def step_jacobian(section: Section, z: FloatArray,
+                  taken: tuple[StepResult, tuple[FloatArray, FloatArray]], step: float
+                  ) -> tuple[FloatArray, FloatArray] | None:
+    """G(z) and DG(z) of a :func:`tangent_step` already taken (``taken``: it and its bases)."""
+    out = section.free_jacobian(taken[0])
     if out is None:
         return None
-    dg = completed_jacobian(section, z, out, bases, step)
+    dg = completed_jacobian(section, z, out, taken[1], step)
     return None if dg is None else (out[0], dg)
 
 
