@@ -1,4 +1,4 @@
-"""The four stages of a run (DESIGN §1, §7) and how their parameters are bound.
+"""The four stages of a run (DESIGN §1, §7); their config tables bind in `pipeline.stage_tables`.
 
 ``keypoints`` (OpenPose folder → `keypoints.KeypointTracks`), ``trajectory`` (→
 `keypoints.StanceTrajectories`), ``foot`` (→ `footdesign.FootFit`, or the user's foot with
@@ -20,13 +20,13 @@ import numpy as np
 from dynamics import CompliantBiped, SearchSettings, find_limit_cycle, study_gait
 from dynamics.design import SlopeMapSettings, serial_map, slope_map
 from dynamics.design.gait_analysis import GaitAnalysis
-from footdesign import FitParams, FootProfile, PlausibilityParams
-from keypoints import CleanParams, FilterParams, ParameterError, ReadParams, TrajectoryParams
-from pipeline.config import bind_table
-from pipeline.errors import ConfigError, PipelineError, user_error_types
+from footdesign import FootProfile
+from keypoints import FilterParams, ParameterError
+from pipeline.errors import ConfigError, PipelineError
 from pipeline.params import DesignParams, GaitParams
 from pipeline.runner import ProgressFn, Stage
 from pipeline.sources import StageInputs, file_sources, input_sources
+from pipeline.stage_tables import bind_stage, table_types, table_where
 
 if TYPE_CHECKING:  # the earlier stages' and the design's computations: imported where they run
     from dynamics.design import FootDesign, ReferencePath
@@ -48,24 +48,6 @@ period-2 search, when it runs, with the bar already full); the slope map is the 
 # (the history: docs/ARCHITECTURE.md, "Stage versions").
 VERSIONS = {"keypoints": "8", "trajectory": "15", "foot": "6", "foot-given": "2",
             "gait": "14", "design": "4"}
-
-
-def bind_stage(
-    name: str,
-    types: Mapping[str, type],
-    tables: Mapping[str, Any],
-    overrides: Mapping[str, Any],
-    config_path: Path | None,
-) -> dict[str, Any]:
-    """Bind the ``[name]`` table and command-line overrides onto a stage's dataclasses."""
-    errors = tuple(e for e in user_error_types() if e not in (OSError, PipelineError))
-    where = table_where(name, config_path)
-    return bind_table(types, tables.get(name, {}), overrides.get(name, {}), where, errors)
-
-
-def table_where(name: str, config_path: Path | None) -> str:
-    """Return the prefix of a config table's error messages, e.g. ``study.toml [gait]``."""
-    return f"{config_path} [{name}]" if config_path else f"[{name}]"
 
 
 def build_stages(
@@ -107,24 +89,6 @@ def build_stages(
         gait,
         *design,
     ]
-
-
-def table_types(*, foot_given: bool = False) -> dict[str, dict[str, type]]:
-    """Return, per config table, the parameter dataclasses its keys go to (part → class)."""
-    if foot_given:
-        return {"gait": gait_parts(), "design": {"design": DesignParams}}
-    return {
-        "keypoints": {"read": ReadParams, "clean": CleanParams},
-        "trajectory": {"filter": FilterParams, "stances": TrajectoryParams},
-        "foot": {"fit": FitParams, "plausibility": PlausibilityParams},
-        "gait": gait_parts(),
-        "design": {"design": DesignParams},
-    }  # fmt: skip
-
-
-def gait_parts() -> dict[str, type]:
-    """Return the ``[gait]`` table's dataclasses: study sizes and biped, search settings."""
-    return {"study": GaitParams, "search": SearchSettings}
 
 
 def keypoints_stage(folder: Path, video: Path | None, params: dict[str, Any]) -> Stage:

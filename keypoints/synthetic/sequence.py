@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -23,11 +23,10 @@ from keypoints.synthetic.recording import (
 )
 from keypoints.synthetic.sequence_spec import SequenceSpec
 from keypoints.synthetic.sticking import ghost_far_leg, stick_to_swing
+from keypoints.synthetic.true_stances import complete_forward_stances, margin_frames
 from keypoints.synthetic.truth import StanceTruth, Truth
 from keypoints.synthetic.warp import turn_angle_rad
 
-#: A complete stance starts and ends at least this long inside the recording (s).
-EDGE_S = 0.1
 _CROSSING_M = 0.12  # legs "cross" in a side view when the ankles are this close along x
 
 
@@ -72,29 +71,6 @@ class Sequence:
     keypoint_scale: int = 0
     image_size_px: tuple[int, int] = (1920, 1080)
     file_index: np.ndarray | None = None
-
-
-def _forward_stances(gait: Gait, clock: np.ndarray, phase: np.ndarray, window: tuple[float,
-                     float], fps: float) -> list[StanceTruth]:
-    """Complete stances walked forward (φ′ > 0 throughout) inside the window (clock times)."""
-    out = []
-    step, rising = gait.spec.step_s, np.diff(phase) > 0
-    for k in range(int(np.floor(phase.min() / step)) - 1, int(np.ceil(phase.max() / step)) + 1):
-        inside = (phase >= k * step) & (phase <= k * step + gait.stance_s)
-        idx = np.flatnonzero(inside)
-        for run in np.split(idx, np.flatnonzero(np.diff(idx) != 1) + 1):
-            if run.size < 3 or not rising[run[0]:run[-1]].all() or run[0] == 0:
-                continue
-            if run[-1] + 1 >= len(phase) or phase[run[-1] + 1] <= k * step + gait.stance_s:
-                continue
-            t0 = float(np.interp(k * step, phase[run[0] - 1:run[-1] + 2],
-                                 clock[run[0] - 1:run[-1] + 2]))
-            t1 = float(np.interp(k * step + gait.stance_s, phase[run[0] - 1:run[-1] + 2],
-                                 clock[run[0] - 1:run[-1] + 2]))
-            if t0 >= window[0] and t1 <= window[1]:
-                out.append(StanceTruth("R" if k % 2 == 0 else "L", t0, t1,
-                                       int(round(t0 * fps)), int(round(t1 * fps))))
-    return sorted(out, key=lambda e: e.heel_strike_s)
 
 
 def _segments(spec: SequenceSpec, t: np.ndarray) -> list[tuple[str, int, int]]:
@@ -155,7 +131,7 @@ def generate(spec: SequenceSpec) -> Sequence:
     world = _world(spec, gait, t, np.interp(t, clock, phase_clock))
     proj = Projector(spec.camera, pan_yaw_rad(world["MidHip"][:, 0], spec.camera, spec.fps,
                                               spec.pan_follow, rng) if spec.pan_follow else None)
-    forward = _events(spec, gait, clock, phase_clock, t)
+    forward = complete_forward_stances(spec, gait, clock, phase_clock, t)
     people, clean, swapped, hidden = _people(spec, world, t, rng, proj,
                                              far_windows=_far_windows(spec, forward))
     events = _complete(spec, forward, clean, hidden)
@@ -196,7 +172,7 @@ def _complete(spec: SequenceSpec, events: list[StanceTruth], clean: np.ndarray,
               hidden: np.ndarray) -> list[StanceTruth]:
     """Return the complete stances: in the picture (``clip_to_image``), events seen."""
     names = get_layout(spec.layout).names
-    margin = _margin_frames(spec)
+    margin = margin_frames(spec)
     if spec.clip_to_image:  # a stance cut by the border is not complete
         events = in_picture(events, spec.camera.inside(clean), names, margin)
     seen = ~hidden
@@ -288,28 +264,6 @@ def _passers(spec: SequenceSpec, world: dict[str, np.ndarray], t: np.ndarray,
             person[hidden_by(front, far_px, names)] = 0.0
         people.append(person)
     return people, hidden
-
-
-def _events(spec: SequenceSpec, gait: Gait, clock: np.ndarray, phase_clock: np.ndarray,
-            t: np.ndarray) -> list[StanceTruth]:
-    """Return the complete forward stances of the recording with their image directions.
-
-    Complete: the heel strike and the toe-off at least ``EDGE_S`` (or 1.5 frames) inside the
-    recording (up to its last picture taken: a repeated one shows an earlier moment), so that
-    the foot is seen in the air on both sides.
-    """
-    margin = max(1.5 * spec.frame_step * spec.repeat_frames / spec.fps, EDGE_S)
-    last = t[-1 - (len(t) - 1) % spec.repeat_frames]  # the last picture taken, not repeated
-    events = _forward_stances(gait, clock, phase_clock, (margin, last - margin), spec.fps)
-    turns = [b for _, b in spec.warp.turns(spec.placed_segments())]
-    return [replace(e, direction=spec.direction * (-1) ** sum(b < e.heel_strike_s
-                                                               for b in turns))
-            for e in events]
-
-
-def _margin_frames(spec: SequenceSpec) -> int:
-    """Frames around a stance that must be seen for it to be complete (``EDGE_S``, ≥ 2)."""
-    return max(2 * spec.frame_step * spec.repeat_frames, int(np.ceil(EDGE_S * spec.fps)))
 
 
 def _swapped(spec: SequenceSpec, world: dict[str, np.ndarray], clean: np.ndarray,

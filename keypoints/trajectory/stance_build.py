@@ -244,18 +244,15 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
     and reported as ``unseen`` in ``excluded_stances``.
 
     Each leg's stances are fused together (`fuse_stances`: one foot shape, one rolling line;
-    on a low-passed track its rolling check takes the noise from third differences alone,
-    ``FusionParams.frame_noise`` False: there the free fit was always kept, and issue 3's
-    accuracy targets on the circle walker rest on it).
+    ``FusionParams.frame_noise`` False on a low-passed track, see there).
     Heights are above the sole: the keypoints sit above it by the same amount on both feet, so
     each leg's rolling line (`rolling_line_m`) is moved to the legs' mean (``sole_offset_m``,
     one value: the two legs' estimates scatter by ±4 mm on the generator's cases, where it
     brings the stance heights from 2.9 to 2.1 mm RMS on the base case, 4.5 to 2.4 on
     ``everything``), and a stance fused without rolling is lowered by it. A line above the
     keypoints' ground line is no sole (the keypoints cannot lie below it) and does not count.
-    When both legs roll, each leg's floor is that mean ± half the step between the legs'
-    floors that their fused ankles show at equal foot angles (`leg_floors_m`;
-    ``leg_floor_m``): the legs' ground lines are not exactly one floor.
+    When both legs roll, each leg's floor is that mean ± half the step their fused ankles show
+    at equal foot angles (`leg_floors_m`; ``leg_floor_m``): not exactly one floor.
 
     Parameters
     ----------
