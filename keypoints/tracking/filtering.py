@@ -137,8 +137,12 @@ def _run_lengths(mask: np.ndarray) -> np.ndarray:
 
 def finite_runs(col: np.ndarray) -> list[tuple[int, int]]:
     """Return the [start, stop) index ranges of the runs of finite values of a 1-D array."""
-    good = np.isfinite(col).astype(np.int8)
-    edges = np.diff(np.concatenate([[0], good, [0]]))
+    return true_runs(np.isfinite(col))
+
+
+def true_runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """Return the [start, stop) index ranges of the runs of True of a 1-D boolean array."""
+    edges = np.diff(np.concatenate([[0], np.asarray(mask).astype(np.int8), [0]]))
     return list(zip(np.flatnonzero(edges == 1).tolist(), np.flatnonzero(edges == -1).tolist(),
                     strict=True))
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from keypoints.tracking.filtering import grid_step
+from keypoints.tracking.filtering import grid_step, true_runs
 
 _GRID_TOLERANCE = 0.01  # a value within 1 % of a grid step of a multiple lies on the grid
 
@@ -74,8 +74,6 @@ def gaps_holding(missing: np.ndarray, held: np.ndarray) -> np.ndarray:
     """
     out = np.zeros_like(missing)
     for j in np.flatnonzero((missing & held).any(axis=0)):
-        col = missing[:, j]
-        edges = np.flatnonzero(np.diff(np.concatenate([[0], col.astype(int), [0]])))
-        for a, b in zip(edges[::2], edges[1::2], strict=True):
+        for a, b in true_runs(missing[:, j]):
             out[a:b, j] = held[a:b, j].any()
     return out

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from keypoints.tracking.filtering import finite_runs
 from keypoints.trajectory.foot_state import SPEED_BASE_S, FootState
 from keypoints.trajectory.footfalls import Footfall
 
@@ -47,9 +48,7 @@ def running_median(values: np.ndarray, half: int) -> np.ndarray:
     flat = values.reshape(len(values), -1).astype(float)
     out = flat.copy()
     for j in range(flat.shape[1]):
-        seen = np.isfinite(flat[:, j])
-        edges = np.diff(np.concatenate([[0], seen.astype(np.int8), [0]]))
-        for a, b in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1), strict=True):
+        for a, b in finite_runs(flat[:, j]):
             if b - a >= width:
                 windows = np.lib.stride_tricks.sliding_window_view(flat[a:b, j], width)
                 out[a + half:b - half, j] = np.median(windows, axis=-1)
