@@ -35,6 +35,9 @@ class CameraSpec:
         Radial distortion (OpenCV's first coefficient, on normalised coordinates x/z, y/z):
         a wide action camera has k1 ≈ −0.2. Where the radial map folds back
         (r² ≥ 1 / (3 |k1|), beyond the picture of a real lens) points are NaN.
+    pixel_aspect : float
+        Width over height of a pixel as the pose estimator sees it: x is stretched by this
+        about the picture's centre (an anamorphic 4:3 picture shown 16:9: 4/3); 1: square.
     """
 
     distance_m: float = 6.0
@@ -45,6 +48,7 @@ class CameraSpec:
     pitch_rad: float = 0.0
     image_size_px: tuple[int, int] = (1920, 1080)
     k1: float = 0.0
+    pixel_aspect: float = 1.0
 
     def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Return (rvec, tvec, camera matrix) for `cv2.projectPoints`."""
@@ -80,6 +84,9 @@ class CameraSpec:
             with np.errstate(invalid="ignore", divide="ignore"):
                 r2 = (cam[:, 0] ** 2 + cam[:, 1] ** 2) / cam[:, 2] ** 2
             image[~(r2 < 1.0 / (3.0 * abs(self.k1)))] = np.nan
+        if self.pixel_aspect != 1.0:
+            centre = 0.5 * self.image_size_px[0]
+            image[:, 0] = centre + self.pixel_aspect * (image[:, 0] - centre)
         return image.reshape(*points_m.shape[:-1], 2)
 
     def aim_x_m(self) -> float:

@@ -14,6 +14,7 @@ from keypoints.synthetic.gait import Gait
 from keypoints.synthetic.habits import doubt_leg, hold_lost, lexicographic_names
 from keypoints.synthetic.panning import Projector, pan_yaw_rad
 from keypoints.synthetic.passers import crosser_m, hidden_by, second_walker_m
+from keypoints.synthetic.phone import frame_instants_s, rolling_shutter, zoomed
 from keypoints.synthetic.recording import (
     blur_foot_confidence,
     events_seen,
@@ -128,11 +129,15 @@ def generate(spec: SequenceSpec) -> Sequence:
     clock = np.arange(0.0, length + 1.0, 1e-3)
     phase_clock = spec.warp.phase(clock, length, spec._phase0(), spec.step_s,
                                   spec.motion.double_support_s)
-    world = _world(spec, gait, t, np.interp(t, clock, phase_clock))
+    shot = frame_instants_s(len(t), spec.fps, spec.frame_time_jitter, spec.seed)
+    times = [shot, shot + spec.rolling_shutter_s] if spec.rolling_shutter_s else [shot]
+    worlds = _world(spec, gait, times, [np.interp(s, clock, phase_clock) for s in times],
+                    np.interp(t, clock, phase_clock))
+    world = worlds[0]
     proj = Projector(spec.camera, pan_yaw_rad(world["MidHip"][:, 0], spec.camera, spec.fps,
                                               spec.pan_follow, rng) if spec.pan_follow else None)
     forward = complete_forward_stances(spec, gait, clock, phase_clock, t)
-    people, clean, swapped, hidden = _people(spec, world, t, rng, proj,
+    people, clean, swapped, hidden = _people(spec, worlds, shot, rng, proj,
                                              far_windows=_far_windows(spec, forward))
     events = _complete(spec, forward, clean, hidden)
     cam = spec.camera
@@ -181,31 +186,41 @@ def _complete(spec: SequenceSpec, events: list[StanceTruth], clean: np.ndarray,
     return events_seen(events, seen, names, margin, spec.absent_points)
 
 
-def _world(spec: SequenceSpec, gait: Gait, t: np.ndarray, phase: np.ndarray
-           ) -> dict[str, np.ndarray]:
-    """Return the walker's 3-D keypoints at frame times: turned, centred, on the belt."""
-    x0 = -spec.direction * gait.step_m / spec.step_s * float(np.mean(phase))
-    world = _turned(spec, walker_points(gait, phase, spec.direction, x0,
-                                        leg_depth_m=spec.leg_depth_m), t)
+def _world(spec: SequenceSpec, gait: Gait, times: list[np.ndarray],
+           phases: list[np.ndarray], grid_phase: np.ndarray) -> list[dict[str, np.ndarray]]:
+    """Return the walker's 3-D keypoints at each time array: turned, centred, on the belt.
+
+    ``grid_phase`` (the gait time on the nominal frame grid) sets the walk's centre and the
+    first time array (the frames' instants) the camera's; the others (a rolling shutter's
+    last row) are placed with the same offsets.
+    """
+    x0 = -spec.direction * gait.step_m / spec.step_s * float(np.mean(grid_phase))
+    worlds = [_turned(spec, walker_points(gait, phase, spec.direction, x0,
+                                          leg_depth_m=spec.leg_depth_m), t)
+              for t, phase in zip(times, phases, strict=True)]
     shift = spec.camera.aim_x_m()
     if spec.warp.segments:  # centre the hip's range of travel where the camera looks
-        shift -= 0.5 * (world["MidHip"][:, 0].min() + world["MidHip"][:, 0].max())
-    belt = shift - spec.direction * spec.treadmill_m_s * (t - t.mean())
-    offset = np.column_stack([belt, np.zeros((len(t), 2))])
-    world = {name: p + offset for name, p in world.items()}
-    return on_ramp(world, spec.ramp_rad, shift) if spec.ramp_rad else world
+        shift -= 0.5 * (worlds[0]["MidHip"][:, 0].min() + worlds[0]["MidHip"][:, 0].max())
+    out = []
+    for t, world in zip(times, worlds, strict=True):
+        belt = shift - spec.direction * spec.treadmill_m_s * (t - times[0].mean())
+        offset = np.column_stack([belt, np.zeros((len(t), 2))])
+        placed = {name: p + offset for name, p in world.items()}
+        out.append(on_ramp(placed, spec.ramp_rad, shift) if spec.ramp_rad else placed)
+    return out
 
 
-def _people(spec: SequenceSpec, world: dict[str, np.ndarray], t: np.ndarray,
+def _people(spec: SequenceSpec, worlds: list[dict[str, np.ndarray]], t: np.ndarray,
             rng: np.random.Generator, proj: Projector, *, far_windows: list[tuple[int, int]]
             ) -> tuple[list[np.ndarray], np.ndarray, np.ndarray, np.ndarray]:
     """Return the people per frame as a pose estimator gives them, the clean walker, swaps.
 
-    And the walker's points (n, K) a passer hides. ``far_windows``: the far leg's stances
-    (frames), where ``far_leg_confidence`` applies.
+    And the walker's points (n, K) a passer hides. ``worlds``: the walker at the frames'
+    instants ``t`` (and at the rolling shutter's last row); ``far_windows``: the far leg's
+    stances (frames), where ``far_leg_confidence`` applies.
     """
-    cam, names = spec.camera, get_layout(spec.layout).names
-    clean = proj.project(np.stack([world[name] for name in names], axis=1))
+    cam, names, world = spec.camera, get_layout(spec.layout).names, worlds[0]
+    clean = _recorded(spec, proj, worlds, t, names)
     shake = shake_offsets_px(len(t), spec.fps, spec.shake_px, spec.drift_px, rng) if \
         spec.shake_px or spec.drift_px else np.zeros((len(t), 2))
     clean = clean + shake[:, None]
@@ -221,8 +236,9 @@ def _people(spec: SequenceSpec, world: dict[str, np.ndarray], t: np.ndarray,
     if spec.far_leg_confidence is not None:
         doubt_leg(walker, names, _far_side(spec), far_windows,
                   confidence=spec.far_leg_confidence, rng=rng)
-    others = [proj.project(np.stack([bystander_points(t, 0.8, -1.5)[name] for name in names],
-                                    axis=1)) + shake[:, None]] if spec.bystander else []
+    others = [zoomed(proj.project(np.stack([bystander_points(t, 0.8, -1.5)[name]
+                                            for name in names], axis=1)),
+                     t, spec.zoom, cam.image_size_px) + shake[:, None]] if spec.bystander else []
     others = [corrupt(p, names, Jitter(sd_px=spec.noise_px), 0.0, rng) for p in others]
     passers, hidden = _passers(spec, world, t, clean, rng, proj=proj)
     walker[hidden] = 0.0
@@ -238,6 +254,18 @@ def _people(spec: SequenceSpec, world: dict[str, np.ndarray], t: np.ndarray,
         people = [people[j] for j in shown_frames(len(t), spec.repeat_frames,
                                                   spec.duplicate_rate, rng)]
     return people, clean, swapped, hidden
+
+
+def _recorded(spec: SequenceSpec, proj: Projector, worlds: list[dict[str, np.ndarray]],
+              t: np.ndarray, names: tuple[str, ...]) -> np.ndarray:
+    """Return the walker's keypoints (n, K, 2) as the sensor records them (`phone`).
+
+    Projected at the frames' instants, skewed by the rolling shutter, zoomed.
+    """
+    early, *late = (proj.project(np.stack([w[name] for name in names], axis=1))
+                    for w in worlds)
+    points = rolling_shutter(early, late[0], spec.camera.image_size_px[1]) if late else early
+    return zoomed(points, t, spec.zoom, spec.camera.image_size_px)
 
 
 def _passers(spec: SequenceSpec, world: dict[str, np.ndarray], t: np.ndarray,

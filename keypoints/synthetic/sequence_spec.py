@@ -119,6 +119,13 @@ class SequenceSpec:
     renamed : bool
         The files numbered as a user renaming unpadded names sorted as text would
         (`habits.lexicographic_names`): the file index no longer follows time.
+    frame_time_jitter : float
+        Variable frame timing (a phone's VFR): each frame taken at (i + u) / fps, u uniform
+        in ± this many frames (`keypoints.synthetic.phone`); the files stay one per frame.
+    rolling_shutter_s : float
+        The sensor reads its rows top to bottom over this time (a phone: 0.02–0.033 s).
+    zoom : float
+        The picture scales about its centre by 1 + zoom · t / T over the clip (pinch zoom).
     layout : str
         Keypoint layout written.
     seed : int
@@ -170,6 +177,9 @@ class SequenceSpec:
     hold_frames: tuple[int, int] = (2, 5)
     far_leg_confidence: tuple[float, float] | None = None
     renamed: bool = False
+    frame_time_jitter: float = 0.0
+    rolling_shutter_s: float = 0.0
+    zoom: float = 0.0
     layout: str = "BODY_25"
     seed: int = 0
 
@@ -191,6 +201,9 @@ class SequenceSpec:
                 self.hold_frames[1]:
             raise ParameterError("SequenceSpec: noise_corr_s and hold_rate must be >= 0, "
                                  "hold_frames (shortest, longest) >= 1")
+        if not 0 <= self.frame_time_jitter < 0.5 or self.rolling_shutter_s < 0:
+            raise ParameterError("SequenceSpec: frame_time_jitter must be in [0, 0.5) frames "
+                                 "and rolling_shutter_s >= 0")
 
     def foot_used(self) -> Any:
         """Return the foot used (the default circle as points)."""

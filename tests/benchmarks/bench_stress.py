@@ -15,11 +15,18 @@ subject would give them) and compared with its truth. One row per case and seed:
 
 Issue 9's targets: every complete stance found and none invented, events within one frame,
 heights ≤ 2 mm at 1.5–2 px (≤ 4 mm at 3 px).
+
+``--fuzz N --seed S``: N sequences drawn at random (`keypoints.synthetic.fuzz.fuzz_spec`,
+seeds S … S + N − 1; one seed reproduces one sequence), each row with its drawn conditions,
+the profile RMS (mm, `compare_foot`), the leg angle RMS (°) and the mean path RMS (mm), then
+the rows again worst first, classified (`classify`): a plausible foot far off, a traceback,
+an exit 2, stances missed or invented, heights over 4 mm, an implausible foot far off.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import tempfile
 from pathlib import Path
@@ -30,7 +37,8 @@ import keypoints as kp
 import keypoints.synthetic as ks
 from footdesign import FootFit
 from keypoints.synthetic.cases import case
-from keypoints.synthetic.compare import event_errors, height_rms_m
+from keypoints.synthetic.compare import compare, compare_foot, event_errors, height_rms_m
+from keypoints.synthetic.fuzz import fuzz_spec
 from pipeline.cli import app
 
 STRESS_CASES = ("fps_24", "fps_25", "far", "close", "entering_leaving", "shake", "slow", "fast",
@@ -62,7 +70,11 @@ def per_leg(traj: kp.StanceTrajectories | None, truth: ks.Truth) -> dict[str, tu
 
 def run_case(root: Path, name: str, seed: int) -> dict[str, object]:
     """Write, run and compare one case; return its row."""
-    spec = case(name, seed)
+    return run_spec(root, name, seed, case(name, seed))
+
+
+def run_spec(root: Path, name: str, seed: int, spec: ks.SequenceSpec) -> dict[str, object]:
+    """Write, run and compare one sequence; return its row."""
     sequence = ks.generate(spec)
     folder = root / f"{name}_s{seed}"
     ks.write_openpose(sequence, folder)
@@ -83,15 +95,89 @@ def run_case(root: Path, name: str, seed: int) -> dict[str, object]:
         hs, to = event_errors(traj, sequence.truth, spec.fps)
         row["hs"], row["to"] = max(map(abs, hs), default=-1), max(map(abs, to), default=-1)
         row["height_mm"] = 1e3 * height_rms_m(traj, sequence.truth)
+        row.update(fuzz_scores(traj, sequence.truth))
     if (run / "foot" / "fit.json").is_file():
-        info = FootFit.load(run / "foot").fit_json()
+        fit = FootFit.load(run / "foot")
+        info = fit.fit_json()
+        shape = compare_foot(fit.profile, sequence.truth)
+        row["profile_mm"] = 1e3 * shape.profile_rms_m
+        row["foot_ends_mm"] = (1e3 * shape.heel_error_m, 1e3 * shape.toe_error_m)
         row["foot"] = (1e3 * info["foot_length_m"], 1e3 * info["ankle_height_m"])
         true = sequence.truth.to_json(spec.fps)["foot"]
         row["ends"] = (1e3 * (true["heel_xy_m"][0] - info["heel_xy_m"][0]),
                        1e3 * (info["toe_xy_m"][0] - true["toe_xy_m"][0]))
+        row["true_foot"] = (1e3 * true["foot_length_m"], 1e3 * true["ankle_height_m"])
         row["plausible"] = info["plausible"]
         row["warnings"] = [w.split(":")[0] for w in info["warnings"]]
     return row
+
+
+def fuzz_scores(traj: kp.StanceTrajectories, truth: ks.Truth) -> dict[str, float]:
+    """Leg angle RMS (deg) and mean-path RMS (mm) against the truth (`compare`)."""
+    if not truth.stances:
+        return {}
+    result = compare(traj, truth)
+    return {"angle_deg": math.degrees(result.angle_rms_rad), "path_mm": 1e3 * result.path_rms_m}
+
+
+#: Offender classes, worst first (`classify`).
+CLASSES = ("plausible far off", "traceback", "error", "stances", "heights > 4 mm", "foot off",
+           "ok")
+
+
+def classify(row: dict[str, object]) -> str:
+    """The worst thing a row shows (`CLASSES`): a believed wrong foot first.
+
+    Far off: foot length more than 15 % from the truth or profile RMS over 5 mm; stances:
+    any true complete stance not matched, or any found one not matching.
+    """
+    foot, true = row.get("foot"), row.get("true_foot")
+    off = isinstance(foot, tuple) and isinstance(true, tuple) and (
+        abs(foot[0] / true[0] - 1) > 0.15 or float(row.get("profile_mm", 0.0)) > 5.0)  # type: ignore[arg-type]
+    legs = row["legs"]
+    assert isinstance(legs, dict)
+    missed_or_invented = any(t != m or f != m for t, f, m in legs.values())
+    checks = (off and row.get("plausible") is True, str(row.get("error", "")).startswith(
+        "TRACEBACK"), bool(row["exit"]), missed_or_invented,
+        float(row.get("height_mm", 0.0)) > 4.0, off)  # type: ignore[arg-type]
+    return next((c for c, hit in zip(CLASSES, checks, strict=False) if hit), "ok")
+
+
+def severity(row: dict[str, object]) -> tuple[int, float]:
+    """Sort key, worst first: class, then the foot's length error and the heights."""
+    foot, true = row.get("foot"), row.get("true_foot")
+    length = abs(foot[0] - true[0]) if isinstance(foot, tuple) and isinstance(true, tuple) \
+        else 0.0
+    return CLASSES.index(classify(row)), -(length + float(row.get("height_mm", 0.0)))  # type: ignore[arg-type]
+
+
+def fuzz_row(row: dict[str, object], conditions: dict[str, object]) -> str:
+    """A campaign line: class, the usual cells, profile / angle / path, the conditions."""
+    extra = (f"prof {row.get('profile_mm', math.nan):.1f} mm | ang "
+             f"{row.get('angle_deg', math.nan):.2f}° | path {row.get('path_mm', math.nan):.1f} mm")
+    true = row.get("true_foot")
+    truth = f"true {true[0]:.0f}/{true[1]:.0f}" if isinstance(true, tuple) else ""
+    drawn = " ".join(f"{k}={v}" for k, v in conditions.items())
+    return f"[{classify(row)}] {format_row(row)} | {extra} | {truth}\n    {drawn}"
+
+
+def run_fuzz(count: int, seed: int, out: Path | None) -> None:
+    """Run ``count`` drawn sequences (seeds ``seed`` …), print them worst first."""
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="bench-fuzz-") as tmp:
+        for k in range(seed, seed + count):
+            draw = fuzz_spec(k)
+            row = run_spec(Path(tmp), "fuzz", k, draw.spec)
+            rows.append((row, draw.conditions))
+            print(fuzz_row(row, draw.conditions), flush=True)
+            if out is not None:
+                with out.open("a") as f:
+                    f.write(json.dumps({"row": row, "conditions": draw.conditions},
+                                       default=str) + "\n")
+    print("\n# worst first")
+    for row, conditions in sorted(rows, key=lambda rc: severity(rc[0])):
+        print(fuzz_row(row, conditions))
+    print("# classes:", {c: sum(classify(r) == c for r, _ in rows) for c in CLASSES})
 
 
 def truth_foot(name: str) -> str:
@@ -126,7 +212,14 @@ def main() -> None:
     parser.add_argument("--cases", nargs="+", default=list(STRESS_CASES))
     parser.add_argument("--round4", action="store_true", help="the fourth round's cases only")
     parser.add_argument("--round5", action="store_true", help="the fifth round's cases only")
+    parser.add_argument("--fuzz", type=int, default=0,
+                        help="run this many randomly drawn sequences instead (fuzz_spec)")
+    parser.add_argument("--seed", type=int, default=0, help="the first fuzz seed")
+    parser.add_argument("--out", type=Path, default=None, help="append the fuzz rows as JSON")
     args = parser.parse_args()
+    if args.fuzz:
+        run_fuzz(args.fuzz, args.seed, args.out)
+        return
     if args.round4 or args.round5:
         args.cases = list(ROUND_4 if args.round4 else ROUND_5)
     print("case           seed | L t/f/m | R t/f/m | hs/to fr | h mm | foot mm | heel/toe end mm "

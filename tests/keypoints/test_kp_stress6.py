@@ -1,0 +1,117 @@
+"""Issue 9, sixth stress round: a phone's conditions in the generator and the fuzz draws."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+import keypoints.synthetic as ks
+from keypoints.errors import ParameterError
+from keypoints.synthetic.cases import case
+from keypoints.synthetic.fuzz import FUZZ_FPS, fuzz_spec
+from keypoints.synthetic.phone import frame_instants_s, rolling_shutter, zoomed
+
+
+def test_frame_instants_jitter_bounded_ordered_and_own_stream() -> None:
+    """±10 % of a frame, in time order, the nominal grid at 0, the same for the same seed."""
+    fps = 30.0
+    t = frame_instants_s(2000, fps, 0.1, seed=3)
+    grid = np.arange(2000) / fps
+    offset = (t - grid) * fps
+    assert np.abs(offset).max() <= 0.1
+    assert np.abs(offset).max() > 0.095  # uniform over ±0.1: 2000 draws reach its edge
+    assert abs(offset.mean()) < 0.01  # SD of the mean 0.1/√3/√2000 = 0.0013
+    assert np.all(np.diff(t) > 0)
+    assert np.array_equal(frame_instants_s(2000, fps, 0.0, seed=3), grid)
+    assert np.array_equal(t, frame_instants_s(2000, fps, 0.1, seed=3))
+
+
+def test_vfr_keeps_the_other_draws_and_moves_points_by_their_speed() -> None:
+    """The jitter is its own stream: confidences and missing points are unchanged; each point
+    moves by at most its speed × 0.1 frame (+ the noise-free second-order term)."""
+    spec = case("everything", 0)
+    plain, vfr = ks.generate(spec), ks.generate(replace(spec, frame_time_jitter=0.1))
+    for a, b in zip(plain.people, vfr.people, strict=True):
+        assert np.array_equal(a[..., 2], b[..., 2])
+    step = np.abs(np.diff(plain.walker_px, axis=0))  # px per frame, each side of a frame
+    speed = np.maximum(step[:-1], step[1:])
+    moved = np.abs(vfr.walker_px - plain.walker_px)[1:-1]
+    fine = np.isfinite(speed) & np.isfinite(moved)
+    assert np.mean(moved[fine] > 0.1 * speed[fine] + 0.05) < 0.01
+    fast = fine & (speed > 5.0)
+    assert np.median(moved[fast] / speed[fast]) == pytest.approx(0.05, abs=0.01)
+    assert moved[fine].max() > 1.0  # the swing feet do move
+
+
+def test_rolling_shutter_skews_by_row() -> None:
+    """A point in row y is seen y / H of the readout later: top row unchanged, bottom fully."""
+    early = np.array([[[100.0, 0.0], [100.0, 540.0], [100.0, 1080.0], [100.0, 2000.0]]])
+    late = early + np.array([10.0, 0.0])
+    out = rolling_shutter(early, late, 1080.0)
+    np.testing.assert_allclose(out[0, :, 0], [100.0, 105.0, 110.0, 110.0])
+    np.testing.assert_allclose(out[..., 1], early[..., 1])
+
+
+def test_rolling_shutter_in_a_walk_moves_the_feet_by_speed_times_delay() -> None:
+    """In a generated walk a point in row y is where the still camera sees it readout · y / H
+    later: between this frame and the next (0.9 frame at 30 ms, 30 fps) by that fraction (to
+    0.3 px on 99 % of points, 0.6 px at worst: the motion is not linear between frames)."""
+    readout = 0.03
+    spec = case("human_foot", 0)
+    plain, skew = ks.generate(spec), ks.generate(replace(spec, rolling_shutter_s=readout))
+    height = spec.camera.image_size_px[1]
+    now, after = plain.walker_px[:-1], plain.walker_px[1:]
+    fraction = readout * spec.fps * np.clip(now[..., 1:2] / height, 0, 1)
+    err = np.abs(skew.walker_px[:-1] - (now + fraction * (after - now)))
+    assert np.nanpercentile(err, 99) < 0.3 and np.nanmax(err) < 0.6
+    assert np.nanmax(np.abs(skew.walker_px - plain.walker_px)) > 20.0  # the swing foot, ~4 m/s
+
+
+def test_pixel_aspect_stretches_x_about_the_centre() -> None:
+    """4:3 shown 16:9: x − cx × 4/3, y unchanged."""
+    cam = ks.CameraSpec(px_per_m=250.0)
+    points = np.array([[0.5, 0.2, 0.0], [-1.0, 1.5, 0.1]])
+    square, wide = cam.project(points), replace(cam, pixel_aspect=4 / 3).project(points)
+    np.testing.assert_allclose(wide[:, 0] - 960.0, 4 / 3 * (square[:, 0] - 960.0), atol=1e-9)
+    np.testing.assert_allclose(wide[:, 1], square[:, 1], atol=1e-9)
+
+
+def test_zoom_scales_about_the_centre_linearly() -> None:
+    """Frame 0 unchanged, the last frame 1 + zoom times as far from the centre."""
+    t = np.linspace(0.0, 4.0, 5)
+    points = np.tile(np.array([[1060.0, 640.0]]), (5, 1, 1))
+    out = zoomed(points, t, 0.1, (1920, 1080))
+    np.testing.assert_allclose(out[:, 0, 0] - 960.0, 100.0 * np.array([1, 1.025, 1.05, 1.075,
+                                                                        1.1]))
+    np.testing.assert_allclose(out[:, 0, 1] - 540.0, 100.0 * np.array([1, 1.025, 1.05, 1.075,
+                                                                        1.1]))
+
+
+def test_spec_checks_the_phone_fields() -> None:
+    """Jitter of half a frame or more would reorder frames; a negative readout is no sensor."""
+    with pytest.raises(ParameterError, match="frame_time_jitter"):
+        replace(case("human_foot"), frame_time_jitter=0.5)
+    with pytest.raises(ParameterError, match="rolling_shutter_s"):
+        replace(case("human_foot"), rolling_shutter_s=-0.01)
+
+
+def test_fuzz_draws_reproduce_and_stay_in_their_ranges() -> None:
+    """A seed gives the same spec and sequence; the draws stay in the stated ranges."""
+    a, b = fuzz_spec(5), fuzz_spec(5)
+    assert a.conditions == b.conditions
+    first, again = ks.generate(a.spec), ks.generate(b.spec)
+    assert all(np.array_equal(p, q) for p, q in zip(first.people, again.people, strict=True))
+    assert fuzz_spec(6).conditions != a.conditions
+    for seed in range(40):
+        draw = fuzz_spec(seed)
+        spec, cam = draw.spec, draw.spec.camera
+        assert spec.fps in FUZZ_FPS and spec.clip_to_image and spec.seed == seed
+        assert abs(np.degrees(cam.yaw_rad)) <= 10 and abs(np.degrees(cam.roll_rad)) <= 3
+        assert 0.5 <= spec.noise_px <= 3.0 and 0 <= spec.leg_depth_m <= 0.12
+        assert 0 <= spec.frame_time_jitter <= 0.1 and 0 <= spec.rolling_shutter_s <= 0.033
+        assert 4.0 <= cam.distance_m <= 10.0 and cam.pixel_aspect in (1.0, 4 / 3)
+        # framed: 0–1.85 m of body inside the picture's height
+        half_m = 0.5 * cam.image_size_px[1] / cam.px_per_m
+        assert half_m >= max(cam.height_m + 0.15, 1.85 - cam.height_m) - 1e-9
