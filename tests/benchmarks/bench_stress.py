@@ -5,8 +5,9 @@ Each case is written as OpenPose JSON (`keypoints.synthetic.cases`), run through
 process (``--fps`` and ``--leg-length-m`` of the case, as a user who knows the camera and the
 subject would give them) and compared with its truth. One row per case and seed:
 
-- ``L t/f/m``, ``R t/f/m``: complete stances true / found / found matching a true one (same leg,
-  both events within 0.1 s) per leg;
+- ``L t/f/m/e``, ``R t/f/m/e``: complete stances true / found / found matching a true one (same
+  leg, both events within 0.1 s) / found matching a real stance that the truth leaves out as
+  incomplete (its trailing foot outside the picture at an event: not invented) per leg;
 - ``hs``, ``to``: the largest |heel-strike| and |toe-off| error in frames over matched stances;
 - ``h mm``: stance ankle height RMS against the truth;
 - ``foot mm``: the fitted foot's length / ankle height (truth in the header line);
@@ -31,6 +32,7 @@ import math
 import tempfile
 from pathlib import Path
 
+import numpy as np
 from typer.testing import CliRunner
 
 import keypoints as kp
@@ -39,6 +41,8 @@ from footdesign import FootFit
 from keypoints.synthetic.cases import case
 from keypoints.synthetic.compare import compare, compare_foot, event_errors, height_rms_m
 from keypoints.synthetic.fuzz import fuzz_spec
+from keypoints.synthetic.true_stances import complete_forward_stances
+from keypoints.synthetic.truth import StanceTruth
 from pipeline.cli import app
 
 STRESS_CASES = ("fps_24", "fps_25", "far", "close", "entering_leaving", "shake", "slow", "fast",
@@ -56,16 +60,40 @@ ROUND_4 = STRESS_CASES[-25:-12]
 ROUND_5 = STRESS_CASES[-12:]
 
 
-def per_leg(traj: kp.StanceTrajectories | None, truth: ks.Truth) -> dict[str, tuple[int, ...]]:
-    """Per leg: (true, found, matched) complete stances (events within 0.1 s)."""
-    out = {}
+def _matches(stance: kp.Stance, true: list[tuple[float, float]]) -> bool:
+    """Whether a found stance has both events within 0.1 s of one of ``true``."""
+    return any(abs(stance.t_s[0] - t0) <= 0.1 and abs(stance.t_s[-1] - t1) <= 0.1
+               for t0, t1 in true)
+
+
+def per_leg(traj: kp.StanceTrajectories | None, truth: ks.Truth,
+            edge: list[StanceTruth] | None = None) -> dict[str, tuple[int, ...]]:
+    """Per leg: (true, found, matched) complete stances (events within 0.1 s).
+
+    With ``edge`` (forward stances inside the recording that the truth leaves out as
+    incomplete: cut by the picture's border, or an event hidden), a fourth count: found
+    stances matching one of those, real stances and not invented ones.
+    """
+    out: dict[str, tuple[int, ...]] = {}
     for leg in ("L", "R"):
         true = [(t0, t1) for lg, t0, t1 in truth.stances if lg == leg]
         found = [s for s in (traj.stances if traj else []) if s.leg == leg]
-        matched = sum(any(abs(s.t_s[0] - t0) <= 0.1 and abs(s.t_s[-1] - t1) <= 0.1
-                          for t0, t1 in true) for s in found)
+        matched = sum(_matches(s, true) for s in found)
         out[leg] = (len(true), len(found), matched)
+        if edge is not None:
+            near = [(e.heel_strike_s, e.toe_off_s) for e in edge if e.leg == leg]
+            out[leg] += (sum(not _matches(s, true) and _matches(s, near) for s in found),)
     return out
+
+
+def edge_stances(spec: ks.SequenceSpec, truth: ks.Truth) -> list[StanceTruth]:
+    """Forward stances inside the recording's margins that the truth does not count."""
+    gait = truth.gait
+    assert gait is not None  # a generated truth keeps its gait
+    t = np.arange(int(round(spec.length_s() * spec.fps))) / spec.fps
+    inside = complete_forward_stances(spec, gait, truth.clock_s, truth.phase_s, t)
+    kept = {(e.leg, e.heel_strike_s) for e in truth.events}
+    return [e for e in inside if (e.leg, e.heel_strike_s) not in kept]
 
 
 def run_case(root: Path, name: str, seed: int) -> dict[str, object]:
@@ -90,7 +118,7 @@ def run_spec(root: Path, name: str, seed: int, spec: ks.SequenceSpec) -> dict[st
     run = data / folder.name
     traj = kp.StanceTrajectories.load(run / "trajectory") if (run / "trajectory").is_dir() \
         else None
-    row["legs"] = per_leg(traj, sequence.truth)
+    row["legs"] = per_leg(traj, sequence.truth, edge_stances(spec, sequence.truth))
     if traj is not None and traj.stances:
         hs, to = event_errors(traj, sequence.truth, spec.fps)
         row["hs"], row["to"] = max(map(abs, hs), default=-1), max(map(abs, to), default=-1)
@@ -129,14 +157,16 @@ def classify(row: dict[str, object]) -> str:
     """The worst thing a row shows (`CLASSES`): a believed wrong foot first.
 
     Far off: foot length more than 15 % from the truth or profile RMS over 5 mm; stances:
-    any true complete stance not matched, or any found one not matching.
+    any true complete stance not matched, or any found one matching neither a complete nor
+    an edge stance (`edge_stances`).
     """
     foot, true = row.get("foot"), row.get("true_foot")
     off = isinstance(foot, tuple) and isinstance(true, tuple) and (
         abs(foot[0] / true[0] - 1) > 0.15 or float(row.get("profile_mm", 0.0)) > 5.0)  # type: ignore[arg-type]
     legs = row["legs"]
     assert isinstance(legs, dict)
-    missed_or_invented = any(t != m or f != m for t, f, m in legs.values())
+    missed_or_invented = any(t != m or f != m + e for t, f, m, *e_ in legs.values()
+                             for e in [e_[0] if e_ else 0])
     checks = (off and row.get("plausible") is True, str(row.get("error", "")).startswith(
         "TRACEBACK"), bool(row["exit"]), missed_or_invented,
         float(row.get("height_mm", 0.0)) > 4.0, off)  # type: ignore[arg-type]
@@ -146,8 +176,8 @@ def classify(row: dict[str, object]) -> str:
 def severity(row: dict[str, object]) -> tuple[int, float]:
     """Sort key, worst first: class, then the foot's length error and the heights."""
     foot, true = row.get("foot"), row.get("true_foot")
-    length = abs(foot[0] - true[0]) if isinstance(foot, tuple) and isinstance(true, tuple) \
-        else 0.0
+    length = abs(float(foot[0]) - float(true[0])) if isinstance(foot, tuple) and \
+        isinstance(true, tuple) else 0.0
     return CLASSES.index(classify(row)), -(length + float(row.get("height_mm", 0.0)))  # type: ignore[arg-type]
 
 
