@@ -27,6 +27,10 @@ from keypoints.tracking.time_order import check_time_order, interlopers
 from keypoints.tracking.tracking import Selection, assign_tracks, select_walker
 from keypoints.tracking.tracks import NO_FILTER, KeypointTracks, TrackInfo
 
+#: Held runs up to this many frames are bridged at any frame rate (0.2 s at 30 fps, where the
+#: bridge was measured; OpenPose holds a lost point 2–5 frames, a count and not a time).
+HELD_FRAMES = 6
+
 
 def walker_grid(raw: RawFrames, track_of: np.ndarray, track: int) -> tuple[np.ndarray,
                                                                             np.ndarray]:
@@ -78,13 +82,23 @@ def clean_xy(xy: np.ndarray, rate_hz: float, params: CleanParams,
     max_gap = int(np.floor(params.max_gap_s * rate_hz + 1e-9))
     filled_flat, was_filled = fill_gaps(flat, max_gap)
     if held is not None and held.any():
-        bridged, _ = fill_gaps(flat, int(np.floor(params.max_held_s * rate_hz + 1e-9)))
+        bridged, _ = fill_gaps(flat, held_gap_frames(params.max_held_s, rate_hz))
         take = gaps_holding(np.isnan(filled_flat), np.repeat(held, 2, axis=1)) & \
             np.isfinite(bridged)
         filled_flat[take], was_filled = bridged[take], was_filled | take
     flat = filled_flat
     filled = np.asarray(was_filled.reshape(n, k, 2).any(axis=2))
     return flat.reshape(n, k, 2), filled, int(bad.sum())
+
+
+def held_gap_frames(max_held_s: float, rate_hz: float) -> int:
+    """Return the longest held run (frames) bridged: ``max_held_s``, at least `HELD_FRAMES`.
+
+    A tracker holds a lost point for a count of frames (OpenPose: 2–5), not a time: at
+    24 fps 0.2 s is 4 frames and a 5-frame hold split the stance it fell in (issue 9, sixth
+    stress round: 2 of 3 stances of a leg lost). At 30 fps and above nothing changes.
+    """
+    return max(int(np.floor(max_held_s * rate_hz + 1e-9)), HELD_FRAMES)
 
 
 def track_walker(raw: RawFrames, params: CleanParams | None = None) -> KeypointTracks:

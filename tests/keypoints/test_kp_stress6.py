@@ -2,16 +2,21 @@
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+import keypoints as kp
 import keypoints.synthetic as ks
 from keypoints.errors import ParameterError
 from keypoints.synthetic.cases import case
+from keypoints.synthetic.compare import height_rms_m
 from keypoints.synthetic.fuzz import FUZZ_FPS, fuzz_spec
 from keypoints.synthetic.phone import frame_instants_s, rolling_shutter, zoomed
+from keypoints.tracking.clean import HELD_FRAMES, held_gap_frames
 
 
 def test_frame_instants_jitter_bounded_ordered_and_own_stream() -> None:
@@ -115,3 +120,76 @@ def test_fuzz_draws_reproduce_and_stay_in_their_ranges() -> None:
         # framed: 0–1.85 m of body inside the picture's height
         half_m = 0.5 * cam.image_size_px[1] / cam.px_per_m
         assert half_m >= max(cam.height_m + 0.15, 1.85 - cam.height_m) - 1e-9
+
+
+def _extract(spec: ks.SequenceSpec, folder: Path) -> tuple[kp.StanceTrajectories, ks.Sequence]:
+    """Write a spec, read it, track it and extract its stances (warnings silenced), the
+    subject's leg length given (as ``--leg-length-m``)."""
+    sequence = ks.generate(spec)
+    ks.write_openpose(sequence, folder)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        tracks = kp.track_walker(kp.read_openpose(folder, fps=spec.fps))
+        params = kp.TrajectoryParams(subject_leg_length_m=spec.leg_length_m)
+        return kp.extract_trajectories(tracks, params), sequence
+
+
+def _matched(traj: kp.StanceTrajectories, truth: ks.Truth) -> dict[str, tuple[int, int]]:
+    """Per leg: (true complete stances, found ones within 0.1 s of a true one)."""
+    out = {}
+    for leg in "LR":
+        true = [(a, b) for lg, a, b in truth.stances if lg == leg]
+        found = [s for s in traj.stances if s.leg == leg]
+        out[leg] = (len(true), sum(any(abs(s.t_s[0] - a) <= 0.1 and abs(s.t_s[-1] - b) <= 0.1
+                                       for a, b in true) for s in found))
+    return out
+
+
+def test_held_runs_bridged_in_frames() -> None:
+    """At 24 fps 0.2 s is 4 frames: a 5-frame hold is bridged all the same (6 frames)."""
+    assert held_gap_frames(0.2, 24.0) == HELD_FRAMES == 6
+    assert held_gap_frames(0.2, 30.0) == 6 and held_gap_frames(0.2, 60.0) == 12
+
+
+def test_held_points_at_24fps_keep_every_stance(tmp_path: Path) -> None:
+    """`held_points` at 24 fps, seed 1 (2 % of points a frame held 2–5 frames): before, the
+    unbridged 5-frame holds split stances (L 2 of 3, R 3 of 4 found); now all found."""
+    spec = replace(case("held_points", 1), fps=24.0)
+    traj, sequence = _extract(spec, tmp_path)
+    assert _matched(traj, sequence.truth) == {"L": (3, 3), "R": (4, 4)}
+    assert height_rms_m(traj, sequence.truth) < 0.003  # 2.00 mm (1.5 px t jitter: 2 mm target)
+
+
+def test_fuzz_38_keeps_every_stance(tmp_path: Path) -> None:
+    """Fuzz draw 38 (24 fps, held points 1.9 %, 0.75 px correlated jitter, a rolling shutter):
+    before, 1 of 3 left stances; now 3 of 3 on each leg, heights within the 4 mm bound."""
+    traj, sequence = _extract(fuzz_spec(38).spec, tmp_path)
+    assert _matched(traj, sequence.truth) == {"L": (3, 3), "R": (3, 3)}
+    assert height_rms_m(traj, sequence.truth) < 0.004  # 3.78 mm
+
+
+@pytest.mark.xfail(strict=True, reason="two holds in a row (8–9 frames at 24 fps, 0.35 s) are "
+                   "not bridged: `held_points` at 24 fps seed 2 finds 2 of 3 left stances")
+def test_chained_holds_at_24fps_keep_every_stance(tmp_path: Path) -> None:
+    spec = replace(case("held_points", 2), fps=24.0)
+    traj, sequence = _extract(spec, tmp_path)
+    assert _matched(traj, sequence.truth) == {"L": (3, 3), "R": (4, 4)}
+
+
+@pytest.mark.xfail(strict=True, reason="non-square pixels (4:3 shown 16:9) are not detected: "
+                   "the rolling foot reads the stretched x as a foot rolling on a line 34 mm "
+                   "low, heights +34 mm (34.2 mm RMS on human_foot seed 0), ankle 112 mm for "
+                   "80, and the foot is called plausible")
+def test_anamorphic_pixels_are_found_or_refused(tmp_path: Path) -> None:
+    spec = case("human_foot", 0)
+    spec = replace(spec, camera=replace(spec.camera, pixel_aspect=4 / 3))
+    traj, sequence = _extract(spec, tmp_path)
+    assert height_rms_m(traj, sequence.truth) < 0.004
+
+
+@pytest.mark.xfail(strict=True, reason="a 10 % zoom over the clip moves the floor's row by "
+                   "~4 px (15 mm) within a stance: human_foot seed 0 heights 6.2 mm RMS (2.0 "
+                   "without), profile 10.7 mm, called plausible")
+def test_zoom_keeps_the_heights(tmp_path: Path) -> None:
+    traj, sequence = _extract(replace(case("human_foot", 0), zoom=0.1), tmp_path)
+    assert height_rms_m(traj, sequence.truth) < 0.004
