@@ -174,11 +174,12 @@ def classify(row: dict[str, object]) -> str:
 
 
 def severity(row: dict[str, object]) -> tuple[int, float]:
-    """Sort key, worst first: class, then the foot's length error and the heights."""
+    """Sort key, worst first: class, then profile + heights (mm) + a tenth of the length error."""
     foot, true = row.get("foot"), row.get("true_foot")
     length = abs(float(foot[0]) - float(true[0])) if isinstance(foot, tuple) and \
         isinstance(true, tuple) else 0.0
-    return CLASSES.index(classify(row)), -(length + float(row.get("height_mm", 0.0)))  # type: ignore[arg-type]
+    errors = float(row.get("profile_mm", 0.0)) + float(row.get("height_mm", 0.0))  # type: ignore[arg-type]
+    return CLASSES.index(classify(row)), -(errors + 0.1 * length)
 
 
 def fuzz_row(row: dict[str, object], conditions: dict[str, object]) -> str:

@@ -193,3 +193,21 @@ def test_anamorphic_pixels_are_found_or_refused(tmp_path: Path) -> None:
 def test_zoom_keeps_the_heights(tmp_path: Path) -> None:
     traj, sequence = _extract(replace(case("human_foot", 0), zoom=0.1), tmp_path)
     assert height_rms_m(traj, sequence.truth) < 0.004
+
+
+def _fuzz_17_reduced() -> ks.SequenceSpec:
+    """Fuzz draw 17 reduced to what keeps its failure: straight legs at 25 fps, a ghost far
+    leg (3–8 frames at each crossing), a 29 ms rolling shutter, 0.125 s correlated jitter."""
+    spec = fuzz_spec(17).spec
+    camera = replace(spec.camera, pixel_aspect=1.0, k1=0.0, yaw_rad=0.0, roll_rad=0.0)
+    return replace(spec, camera=camera, bystander=False, hold_rate=0.0, dropout=0.0,
+                   leg_depth_m=0.0, foot=case("human_foot").foot)
+
+
+@pytest.mark.xfail(strict=True, reason="ghost far leg + rolling shutter + correlated jitter "
+                   "(any two of them pass): the far leg's stances taken for the near leg's, L 0 "
+                   "of 3 and R 0 of 2 matched, heights 102 mm RMS (the full draw 17: 51 mm, "
+                   "leg angle 14.6°, a foot called plausible)")
+def test_ghost_with_shutter_and_correlated_jitter(tmp_path: Path) -> None:
+    traj, sequence = _extract(_fuzz_17_reduced(), tmp_path)
+    assert _matched(traj, sequence.truth) == {"L": (3, 3), "R": (2, 2)}
