@@ -211,3 +211,14 @@ def _fuzz_17_reduced() -> ks.SequenceSpec:
 def test_ghost_with_shutter_and_correlated_jitter(tmp_path: Path) -> None:
     traj, sequence = _extract(_fuzz_17_reduced(), tmp_path)
     assert _matched(traj, sequence.truth) == {"L": (3, 3), "R": (2, 2)}
+
+
+@pytest.mark.xfail(strict=True, reason="fuzz draw 7 (23.976 fps, straight legs, sticky feet, a "
+                   "25 ms rolling shutter, 0.13 s correlated 2 px jitter, swaps, a bystander): "
+                   "L 0 of 4 and R 1 of 3 matched, heights 62.7 mm RMS, leg angle 21.5° (through "
+                   "the CLI: a foot called plausible); without the sticking 23.6 mm, without "
+                   "the shutter 25.5 mm")
+def test_sticky_feet_with_shutter_and_correlated_jitter(tmp_path: Path) -> None:
+    traj, sequence = _extract(fuzz_spec(7).spec, tmp_path)
+    assert _matched(traj, sequence.truth) == {"L": (4, 4), "R": (3, 3)}
+    assert height_rms_m(traj, sequence.truth) < 0.004
