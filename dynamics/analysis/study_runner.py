@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -113,13 +114,19 @@ def study_gait(
     if not lc.found:
         return _not_found(lc, friction_coefficient)
     section = Section(walker, foot, opts.rtol)
-    walks = _perturbed_walks(section, lc, n_steps, (n_starts, perturbation, seed), linear_tol)
-    converged = sum(_converged(section, lc.state, w) for w in walks)
-    say(f"perturbed starts: {converged} of {n_starts} converged over {n_steps} steps")
-    mu = (friction_coefficient, friction_normal_fraction)
-    rep, forces, impulse_ratio = _friction(section, lc.state, n_force_steps, mu)
-    say(f"forces: max |F_T/F_N| = {rep.max_ratio:.3f} (mu = {friction_coefficient})")
-    record, matrix = _period_two(section, lc, opts, say) if period_two else ({}, None)
+    with ThreadPoolExecutor(max_workers=1) as pool:  # the period-2 search beside the walks
+        orbit = pool.submit(_period_two, Section(walker, foot, opts.rtol), lc, opts,
+                            period_two)
+        walks = _perturbed_walks(section, lc, n_steps, (n_starts, perturbation, seed),
+                                 linear_tol)
+        converged = sum(_converged(section, lc.state, w) for w in walks)
+        say(f"perturbed starts: {converged} of {n_starts} converged over {n_steps} steps")
+        mu = (friction_coefficient, friction_normal_fraction)
+        rep, forces, impulse_ratio = _friction(section, lc.state, n_force_steps, mu)
+        say(f"forces: max |F_T/F_N| = {rep.max_ratio:.3f} (mu = {friction_coefficient})")
+        record, matrix, message = orbit.result()
+    if message:
+        say(message)
     return _found(lc, walks, converged, rep, forces=forces, impulse_ratio=impulse_ratio,
                   period_two=record, period_two_matrix=matrix)
 
@@ -152,18 +159,21 @@ def _friction(section: Section, state: FloatArray, n_steps: int, mu_fraction: tu
     return rep, _force_table(t_s, force_n, rep.ratio), impulse_ratio
 
 
-def _period_two(section: Section, lc: LimitCycle, opts: SearchSettings,
-                say: Callable[[str], None]) -> tuple[dict[str, object], FloatArray | None]:
-    """Return the period-2 search's record and its D(G∘G) at the orbit's first state.
+def _period_two(section: Section, lc: LimitCycle, opts: SearchSettings, wanted: bool
+                ) -> tuple[dict[str, object], FloatArray | None, str]:
+    """Return the period-2 search's record, its D(G∘G) at the orbit's first state, and news.
 
-    ({}, None) when ``lc`` is not flip-unstable; the matrix is None when no orbit was found.
+    ({}, None, "") when not ``wanted`` or ``lc`` is not flip-unstable; the matrix is None when
+    no orbit was found. ``section`` is the search's own (it runs in a thread beside the
+    walks: the gait stage's slope map waits for its record, and a section's memo and tally
+    are not shared across threads); the record is the one of a search after the walks.
     """
-    if not lc.multipliers.has_flip:
-        return {}, None
+    if not wanted or not lc.multipliers.has_flip:
+        return {}, None, ""
     found = find_period_two(section, lc.state, settings=opts, jacobian=lc.multipliers.matrix)
-    say(f"period-2 gait: {'found' if found.found else 'not found'}"
-        + (f", max |multiplier| {found.multipliers.max_abs:.3g}" if found.found else ""))
-    return found.record(), found.multipliers.matrix if found.found else None
+    news = (f"period-2 gait: {'found' if found.found else 'not found'}"
+            + (f", max |multiplier| {found.multipliers.max_abs:.3g}" if found.found else ""))
+    return found.record(), found.multipliers.matrix if found.found else None, news
 
 
 def _found(lc: LimitCycle, walks: list[Walk], converged: int, rep: FrictionReport, *,

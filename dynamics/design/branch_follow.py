@@ -29,6 +29,7 @@ from dynamics.design.branch_predictor import (
     slope_tangent,
 )
 from dynamics.design.period_two_branch import Trail, period_two_row
+from dynamics.design.period_two_rows import PeriodTwoRows
 from dynamics.design.slope_map_settings import SlopeMapSettings, rows_rule
 from dynamics.design.walk_point import GaitPoint, evaluate_cycle
 from dynamics.model.models import Walker
@@ -92,8 +93,9 @@ def follow_branch(job: BranchJob) -> BranchResult:
             missing, end, tally = _period_one_chain(job, solved)
         finally:
             solved.put(None)
-        found, events = rows.result()
+        found, events, dropped = rows.result()
     points = found + missing
+    tally.update(dropped)
     calls = tally["map calls"] + sum(p.map_calls for p in points)
     jac = tally["jacobian calls"] + sum(p.jacobian_calls for p in points)
     return BranchResult(tuple(points), tuple(events + end), calls, time.perf_counter() - t0,
@@ -120,25 +122,27 @@ def _period_one_chain(job: BranchJob, out: Queue[tuple[float, LimitCycle] | None
 
 
 def _rows_along(job: BranchJob, solved: Queue[tuple[float, LimitCycle] | None]
-                ) -> tuple[list[GaitPoint], list[str]]:
-    """Return the rows of each solved slope from ``solved`` in order (until None), and events."""
+                ) -> tuple[list[GaitPoint], list[str], Counter[str]]:
+    """Return the rows of each solved slope from ``solved`` in order (until None), and events.
+
+    The period-1 rows (friction) here; the period-2 rows by :class:`PeriodTwoRows`, each row's
+    checks in a thread of their own beside the next row's Newton. Also the map calls of the
+    Newton solves it dropped.
+    """
     points: list[GaitPoint] = []
-    events: list[str] = []
-    trail = job.period_two_trail if job.deferred_trail is None else job.deferred_trail()
-    flipped = job.start.multipliers.has_flip
-    while (item := solved.get()) is not None:
-        slope, lc = item
-        rows = evaluate_row(_at_slope(job.walker, slope), job.foot, lc, job.settings, job.search,
-                            trail=trail, search_p2=bool(trail) or not flipped,
-                            period_one=job.settings.period_one_search(job.search))
-        p2 = next((r for r in rows if r.branch == "period-2"), None)
-        if p2 is not None and not p2.found and trail:
-            events.append(f"period-2 branch lost between {trail[-1][0]:.4g} and {slope:.4g} deg")
-        if p2 is not None:
-            trail = (*trail, (slope, p2.state, p2.floquet_matrix)) if p2.found else ()
-        flipped = lc.multipliers.has_flip
-        points.extend(rows)
-    return points, events
+    period_one = job.settings.period_one_search(job.search)
+    mu = (job.settings.friction_coefficient, job.settings.friction_normal_fraction)
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        trail = job.period_two_trail if job.deferred_trail is None else job.deferred_trail()
+        rows = PeriodTwoRows(job.walker, job.foot, job.settings, job.search, pool, trail,
+                             job.start.multipliers.has_flip)
+        while (item := solved.get()) is not None:
+            slope, lc = item
+            points.append(evaluate_cycle(_at_slope(job.walker, slope), job.foot, lc,
+                                         search=period_one, mu_fraction=mu))
+            rows.add(slope, lc)
+        rows.settle()
+    return points + rows.points, rows.events, rows.dropped
 
 
 def evaluate_row(walker: Walker, foot: FootProfile, lc: LimitCycle, opts: SlopeMapSettings,

@@ -142,6 +142,34 @@ def predict_jacobian(trail: Sequence[BranchPoint], slope_deg: float, points: int
     return np.asarray(last.jacobian + rate * (slope_deg - last.slope_deg), dtype=float)
 
 
+def predict_lagged_jacobian(trail: Sequence[BranchPoint], slope_deg: float, points: int = 3
+                            ) -> FloatArray | None:
+    """Newton's starting DG at ``slope_deg`` when the trail's last point has none yet.
+
+    The period-2 rows' checks of the last orbit (its D(G∘G) among them) run beside the next
+    orbit's Newton (:mod:`dynamics.design.period_two_rows`): the DG then comes from the points
+    before the last, the parabola through their last three DGs (where the trail's last three
+    spacings are even and ``slope_deg`` is near: two spacings from the newest DG), else the
+    newest DG as it is. :func:`predict_jacobian` when the last point has its DG.
+    """
+    if trail[-1].jacobian is not None or len(trail) < 2:
+        return predict_jacobian(trail, slope_deg, points)
+    head = trail[:-1]
+    if head[-1].jacobian is None:
+        return None
+    known = all(p.jacobian is not None for p in head[-3:])
+    if points >= 3 and len(head) >= 3 and known and _even(head) and _even(trail) \
+            and _near(trail, slope_deg):
+        return _polynomial([p.slope_deg for p in head[-3:]],
+                           [np.asarray(p.jacobian, dtype=float) for p in head[-3:]], slope_deg)
+    return np.array(head[-1].jacobian, dtype=float)
+
+
+def latest_jacobian(trail: Sequence[BranchPoint]) -> FloatArray | None:
+    """Return the newest DG of the trail (None when no point has one)."""
+    return next((p.jacobian for p in reversed(trail) if p.jacobian is not None), None)
+
+
 def _even(trail: Sequence[BranchPoint]) -> bool:
     """Whether the trail's last two spacings agree within :data:`NEAR` (no gap among them)."""
     a = abs(trail[-1].slope_deg - trail[-2].slope_deg)

@@ -36,7 +36,13 @@ from dynamics.analysis.period_two import (
 from dynamics.analysis.search_settings import SearchSettings
 from dynamics.analysis.section import Section
 from dynamics.analysis.tangent import orbit_bases, orbit_jacobian, tangent_rtol
-from dynamics.design.branch_predictor import BranchPoint, predict_jacobian, predict_state
+from dynamics.design.branch_predictor import (
+    BranchPoint,
+    latest_jacobian,
+    predict_jacobian,
+    predict_lagged_jacobian,
+    predict_state,
+)
 from dynamics.design.slope_map_settings import rows_rule
 from dynamics.design.walk_point import GaitPoint, friction_ratio, period_two_gait_point
 from dynamics.model.models import Walker
@@ -79,11 +85,10 @@ def period_two_row(walker: Walker, foot: FootProfile, fixed_state: FloatArray,
         `SlopeMapSettings.period_two_dg_rtol`).
     """
     section = Section(walker, foot, search.rtol)
-    slope = round(math.degrees(walker.slope_rad), 9)
     if trail:
-        p2 = _continued(section, search, trail, slope, (max_halvings, forward_above, dg_rtol))
-    else:
-        p2 = find_period_two(section, fixed_state, settings=search)
+        return continued_row(section, search, trail, (max_halvings, forward_above, dg_rtol),
+                             mu_fraction)
+    p2 = find_period_two(section, fixed_state, settings=search)
     return period_two_gait_point(section, p2, search, mu_fraction)
 
 
@@ -112,32 +117,95 @@ def period_two_from_record(walker: Walker, foot: FootProfile, record: dict[str, 
                      states[0])
 
 
-def _continued(section: Section, search: SearchSettings, trail: Trail, slope: float,
-               controls: tuple[int, float | None, float | None]) -> PeriodTwo:
+Orbit = tuple[FloatArray, FloatArray, FloatArray, FloatArray | None]
+"""Newton's orbit on G∘G: (z₁, z₂ = G(z₁), state of z₁ (12,), its last D(G∘G)) (`_orbit`)."""
+
+
+@dataclass(frozen=True)
+class Attempt:
+    """The first Newton on G∘G at a slope from the trail's prediction (`continued_orbit`).
+
+    Attributes
+    ----------
+    orbit : Orbit or None
+        Newton's orbit (None: it failed, or found the period-1 gait).
+    search : SearchSettings
+        The checks' settings (`rows_rule`: the forward rule where |λ| is large).
+    """
+
+    orbit: Orbit | None
+    search: SearchSettings
+
+
+def continued_orbit(section: Section, search: SearchSettings, trail: Trail,
+                    forward_above: float | None) -> Attempt:
+    """Newton on G∘G at ``section``'s slope from the trail's prediction (the first attempt).
+
+    The state is the cubic through the trail's last four orbits, the starting D(G∘G) the
+    parabola through the last three (:func:`predict_jacobian`); a trail whose last orbit has
+    no D(G∘G) yet (its checks still running: :mod:`dynamics.design.period_two_rows`) starts
+    from the ones before it (:func:`predict_lagged_jacobian`).
+    """
+    slope = round(math.degrees(section.walker.slope_rad), 9)
+    path = [BranchPoint(s, np.asarray(x, dtype=float), j) for s, x, j in trail]
+    jac = predict_lagged_jacobian(path, slope, 3)
+    orbit = _orbit(section, search, predict_state(path, slope, 4), jac)
+    last = path[-1].jacobian if path[-1].jacobian is not None else latest_jacobian(path[:-1])
+    return Attempt(orbit, rows_rule(search, (last, jac), forward_above))
+
+
+def continued_row(section: Section, search: SearchSettings, trail: Trail,
+                  controls: tuple[int, float | None, float | None],
+                  mu_fraction: tuple[float, float], *, first: Attempt | None = None
+                  ) -> GaitPoint:
+    """Return the continued period-2 row at ``section``'s slope (`period_two_row`).
+
+    ``first``: its first attempt already made (`continued_orbit`); its checks, and on
+    failure the intermediate slopes, are made here.
+    """
+    p2 = _continued(section, search, trail, controls, first=first)
+    return period_two_gait_point(section, p2, search, mu_fraction)
+
+
+def _continued(section: Section, search: SearchSettings, trail: Trail,
+               controls: tuple[int, float | None, float | None], *, first: Attempt | None = None
+               ) -> PeriodTwo:
     """Reach ``slope`` from the trail's end, through intermediate slopes on failure.
 
-    ``controls``: (max_halvings, forward_above, dg_rtol) of :func:`period_two_row`.
+    ``controls``: (max_halvings, forward_above, dg_rtol) of :func:`period_two_row`;
+    ``first``: the direct attempt when already made.
     """
     max_halvings, forward_above, dg_rtol = controls
     checking = section if dg_rtol is None else dataclasses.replace(section, rtol=dg_rtol)
     for halving in range(max_halvings + 1):
-        steps = np.linspace(trail[-1][0], slope, 2 ** halving + 1)[1:-1]
-        path = [BranchPoint(s, np.asarray(x, dtype=float), j) for s, x, j in trail]
-        for s in (float(v) for v in steps):
-            walker = dataclasses.replace(section.walker, slope_rad=math.radians(s))
-            orbit = _orbit(Section(walker, section.foot, search.rtol, tally=section.tally),
-                           search, predict_state(path, s, 4), predict_jacobian(path, s, 3))
-            if orbit is None:
-                break
-            path.append(BranchPoint(s, orbit[2], orbit[3]))
-        else:
-            jac = predict_jacobian(path, slope, 3)
-            orbit = _orbit(section, search, predict_state(path, slope, 4), jac)
-            rule = rows_rule(search, (path[-1].jacobian, jac), forward_above)
-            found = None if orbit is None else _checked(checking, rule, *orbit[:2])
-            if found is not None:
-                return found
+        attempt = (first or continued_orbit(section, search, trail, forward_above)
+                   if halving == 0 else _halved(section, search, trail, halving, forward_above))
+        if attempt is None or attempt.orbit is None:
+            continue
+        found = _checked(checking, attempt.search, *attempt.orbit[:2])
+        if found is not None:
+            return found
     return PeriodTwo(False, f"the period-2 branch from {trail[-1][0]:.4g} deg was lost")
+
+
+def _halved(section: Section, search: SearchSettings, trail: Trail, halving: int,
+            forward_above: float | None) -> Attempt | None:
+    """Return the attempt at the slope through 2^halving − 1 intermediate ones (or None).
+
+    Each intermediate orbit is Newton's (no checks) and carries Newton's own D(G∘G).
+    """
+    slope = round(math.degrees(section.walker.slope_rad), 9)
+    path = [BranchPoint(s, np.asarray(x, dtype=float), j) for s, x, j in trail]
+    for s in (float(v) for v in np.linspace(trail[-1][0], slope, 2 ** halving + 1)[1:-1]):
+        walker = dataclasses.replace(section.walker, slope_rad=math.radians(s))
+        orbit = _orbit(Section(walker, section.foot, search.rtol, tally=section.tally),
+                       search, predict_state(path, s, 4), predict_jacobian(path, s, 3))
+        if orbit is None:
+            return None
+        path.append(BranchPoint(s, orbit[2], orbit[3]))
+    jac = predict_jacobian(path, slope, 3)
+    orbit = _orbit(section, search, predict_state(path, slope, 4), jac)
+    return Attempt(orbit, rows_rule(search, (path[-1].jacobian, jac), forward_above))
 
 
 @dataclass
@@ -165,8 +233,7 @@ class _Twice:
 
 
 def _orbit(section: Section, search: SearchSettings, guess: FloatArray,
-           jacobian: FloatArray | None = None
-           ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray | None] | None:
+           jacobian: FloatArray | None = None) -> Orbit | None:
     """Newton on G∘G from ``guess`` (12,): (z₁, z₂ = G(z₁), state of z₁, last D(G∘G)) or None.
 
     The last D(G∘G) is Newton's (Broyden-updated). ``jacobian``: a D(G∘G) to start from (the

@@ -112,29 +112,15 @@ def maps(cycle):
     return out
 
 
-def test_the_rule_keeps_flags_events_and_ranges(maps):
+def test_the_rule_keeps_flags_events_and_ranges(maps, same_verdicts):
     ref, out = maps[None], maps[3.0]
-    assert ref.events == out.events
-    assert ref.stable_ranges_deg() == out.stable_ranges_deg()
-    assert [(p.slope_deg, p.branch, p.found, p.stable) for p in ref.points] == \
-        [(p.slope_deg, p.branch, p.found, p.stable) for p in out.points]
-    assert sum(p.found and p.branch == "period-2" for p in ref.points) >= 2
+    assert same_verdicts(ref, out) >= 2
     assert ref.map_calls == out.map_calls and ref.jacobian_calls == out.jacobian_calls
 
 
-def test_the_rule_keeps_the_rows_within_its_accuracy(maps):
+def test_the_rule_keeps_the_rows_within_its_accuracy(maps, close_rows):
     ref, out = maps[None], maps[3.0]
-    section = Section(BIPED, FOOT)
-    differ = 0
-    for a, b in zip(ref.points, out.points, strict=True):
-        if not a.found:
-            continue
-        for name in ("max_abs_multiplier", "min_real_multiplier"):
-            gap = abs(getattr(a, name) - getattr(b, name))
-            assert gap <= 2e-5 * a.max_abs_multiplier
-            differ += gap > 0
-        gap = np.abs(section.restrict(a.state) - section.restrict(b.state)) / section.scale
-        assert np.max(gap) <= 1e-6
+    differ = close_rows(ref, out, BIPED, FOOT, rel=2e-5, state_tol=1e-6)
     assert differ > 0  # the rule was taken somewhere
 
 

@@ -55,13 +55,9 @@ def test_the_rows_tolerance_is_a_maps_and_checked():
             SlopeMapSettings(rtol=bad)
 
 
-def test_rows_at_the_maps_tolerance_keep_flags_events_and_ranges(maps):
+def test_rows_at_the_maps_tolerance_keep_flags_events_and_ranges(maps, same_verdicts):
     ref, out = maps[None], maps[1e-8]
-    assert ref.events == out.events
-    assert ref.stable_ranges_deg() == out.stable_ranges_deg()
-    assert [(p.slope_deg, p.branch, p.found, p.stable) for p in ref.points] == \
-        [(p.slope_deg, p.branch, p.found, p.stable) for p in out.points]
-    assert sum(p.found and p.branch == "period-2" for p in ref.points) >= 2
+    assert same_verdicts(ref, out) >= 2
 
 
 def test_rows_at_the_maps_tolerance_agree_within_its_accuracy(maps):

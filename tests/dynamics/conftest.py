@@ -1,0 +1,47 @@
+"""Shared checks of the slope-map tests: two maps' verdicts, and their rows' gaps."""
+
+import numpy as np
+import pytest
+
+from dynamics import Section
+
+
+def _same_verdicts(ref, out):
+    """Assert equal events, stable ranges and (slope, branch, found, stable) rows.
+
+    Returns the number of period-2 rows found.
+    """
+    assert ref.events == out.events
+    assert ref.stable_ranges_deg() == out.stable_ranges_deg()
+    assert [(p.slope_deg, p.branch, p.found, p.stable) for p in ref.points] == \
+        [(p.slope_deg, p.branch, p.found, p.stable) for p in out.points]
+    return sum(p.found and p.branch == "period-2" for p in ref.points)
+
+
+def _close_rows(ref, out, walker, foot, *, rel, state_tol, branch=None):
+    """Assert found rows' max |λ|, min real λ within ``rel`` of max |λ|, states (scaled) within
+    ``state_tol``; only ``branch``'s rows when given. Returns how many multipliers differ."""
+    section = Section(walker, foot)
+    differ = 0
+    for a, b in zip(ref.points, out.points, strict=True):
+        if not a.found or branch not in (None, a.branch):
+            continue
+        for name in ("max_abs_multiplier", "min_real_multiplier"):
+            gap = abs(getattr(a, name) - getattr(b, name))
+            assert gap <= rel * a.max_abs_multiplier, (a.slope_deg, a.branch, name)
+            differ += gap > 0
+        gap = np.abs(section.restrict(a.state) - section.restrict(b.state)) / section.scale
+        assert np.max(gap) <= state_tol, (a.slope_deg, a.branch)
+    return differ
+
+
+@pytest.fixture
+def same_verdicts():
+    """`_same_verdicts`: two slope maps' events, ranges and flags are equal."""
+    return _same_verdicts
+
+
+@pytest.fixture
+def close_rows():
+    """`_close_rows`: two slope maps' rows agree within tolerances."""
+    return _close_rows
