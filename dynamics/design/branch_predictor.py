@@ -142,26 +142,32 @@ def predict_jacobian(trail: Sequence[BranchPoint], slope_deg: float, points: int
     return np.asarray(last.jacobian + rate * (slope_deg - last.slope_deg), dtype=float)
 
 
-def predict_lagged_jacobian(trail: Sequence[BranchPoint], slope_deg: float, points: int = 3
+def predict_lagged_jacobian(trail: Sequence[BranchPoint], slope_deg: float, points: int = 4
                             ) -> FloatArray | None:
     """Newton's starting DG at ``slope_deg`` when the trail's last point has none yet.
 
     The period-2 rows' checks of the last orbit (its D(G∘G) among them) run beside the next
     orbit's Newton (:mod:`dynamics.design.period_two_rows`): the DG then comes from the points
-    before the last, the parabola through their last three DGs (where the trail's last three
-    spacings are even and ``slope_deg`` is near: two spacings from the newest DG), else the
-    newest DG as it is. :func:`predict_jacobian` when the last point has its DG.
+    before the last, the polynomial through up to ``points`` of their last DGs (the cubic
+    through four, else the parabola through three, where the spacings among them and to the
+    last point are even and ``slope_deg`` is near: two spacings from the newest DG), else the
+    newest DG as it is. Measured on the period-2 rows of the pipeline's fitted feet (−4.25° …
+    −6°): Newton on G∘G took 50 map calls from the current rows' parabola, 62 from the
+    lagged parabola, 50 from the lagged cubic (the bundled example; `human_foot`: 54, 64, 58).
+    :func:`predict_jacobian` when the last point has its DG.
     """
     if trail[-1].jacobian is not None or len(trail) < 2:
-        return predict_jacobian(trail, slope_deg, points)
+        return predict_jacobian(trail, slope_deg, min(points, 3))
     head = trail[:-1]
     if head[-1].jacobian is None:
         return None
-    known = all(p.jacobian is not None for p in head[-3:])
-    if points >= 3 and len(head) >= 3 and known and _even(head) and _even(trail) \
-            and _near(trail, slope_deg):
-        return _polynomial([p.slope_deg for p in head[-3:]],
-                           [np.asarray(p.jacobian, dtype=float) for p in head[-3:]], slope_deg)
+    near = _near(trail, slope_deg) and len(head) >= 3 and _even(head) and _even(trail)
+    for n in range(min(points, 4), 2, -1):
+        last = head[-n:]
+        if near and len(head) >= n and all(p.jacobian is not None for p in last) and (
+                n < 4 or _even(head[:-1])):
+            return _polynomial([p.slope_deg for p in last],
+                               [np.asarray(p.jacobian, dtype=float) for p in last], slope_deg)
     return np.array(head[-1].jacobian, dtype=float)
 
 

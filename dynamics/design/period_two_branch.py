@@ -144,11 +144,11 @@ def continued_orbit(section: Section, search: SearchSettings, trail: Trail,
     The state is the cubic through the trail's last four orbits, the starting D(G∘G) the
     parabola through the last three (:func:`predict_jacobian`); a trail whose last orbit has
     no D(G∘G) yet (its checks still running: :mod:`dynamics.design.period_two_rows`) starts
-    from the ones before it (:func:`predict_lagged_jacobian`).
+    from the cubic through the four before it (:func:`predict_lagged_jacobian`).
     """
     slope = round(math.degrees(section.walker.slope_rad), 9)
     path = [BranchPoint(s, np.asarray(x, dtype=float), j) for s, x, j in trail]
-    jac = predict_lagged_jacobian(path, slope, 3)
+    jac = predict_lagged_jacobian(path, slope, 4)
     orbit = _orbit(section, search, predict_state(path, slope, 4), jac)
     last = path[-1].jacobian if path[-1].jacobian is not None else latest_jacobian(path[:-1])
     return Attempt(orbit, rows_rule(search, (last, jac), forward_above))

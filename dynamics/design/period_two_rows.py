@@ -12,13 +12,14 @@ then waits for them. The branch's rows were a chain of Newton + checks + Newton 
 now each row's checks overlap the next row's Newton.
 
 Every row is the same function of the rows before it whatever the threads' timing: a row's
-Newton always starts from the trail without the last row's D(G∘G) once three are known
-before it (before that it waits, as the lagged parabola would be a constant or a secant two
-spacings out: measured, 14 → 28 map calls at the second row), and when the last row's checks
+Newton always starts from the trail without the last row's D(G∘G) once four are known
+before it (before that it waits: a lagged constant or secant two spacings out costs more
+Newton, measured 14 → 28 map calls at the second row), and when the last row's checks
 reject its orbit (the row is retried through an intermediate slope there, or the branch is
 lost) the Newton made beside them is dropped — its map calls still counted — and redone from
 the trail as it now is (none when the branch is lost). The cost: Newton on G∘G from the
-lagged D(G∘G) takes one iteration more on most rows (2 map calls: +2 a row of ≈ 12).
+lagged cubic takes as many iterations as from the current parabola on the bundled example's
+rows, one more (2 map calls) on a few of `human_foot`'s.
 """
 
 from __future__ import annotations
@@ -47,9 +48,9 @@ from dynamics.design.walk_point import GaitPoint
 from dynamics.model.models import Walker
 from footdesign import FootProfile
 
-LAG_AFTER = 3
+LAG_AFTER = 4
 """A row's Newton starts beside the last row's checks once this many rows before the last have
-their D(G∘G) (the lagged parabola through three); before that it waits for them."""
+their D(G∘G) (the lagged cubic through four); before that it waits for them."""
 
 
 @dataclass(frozen=True)

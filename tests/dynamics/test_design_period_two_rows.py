@@ -1,9 +1,9 @@
 """The period-2 rows with two slopes in flight (`dynamics.design.period_two_rows`, issue 11).
 
-* the lagged D(G∘G) predictor: exact on a matrix parabola two spacings out, the plain
+* the lagged D(G∘G) predictor: exact on a matrix cubic two spacings out, the plain
   predictor when the last point has its DG, the newest DG across uneven spacings;
 * the rows' bookkeeping with stand-in stages (no gait map): which trail each Newton sees (the
-  last orbit's D(G∘G) missing once three are known before it), a row rejected after the next
+  last orbit's D(G∘G) missing once four are known before it), a row rejected after the next
   Newton was started (that Newton dropped, its map calls counted, the branch lost there, no
   row after it), a row found through intermediate slopes (the next Newton redone from it),
   and the same rows whatever the checks' timing;
@@ -43,15 +43,17 @@ BIPED = CompliantBiped()
 
 def _dg(s):
     rng = np.random.default_rng(3)
-    a, b, c = rng.standard_normal((3, 8, 8))
-    return a + b * s + c * s * s
+    a, b, c, d = rng.standard_normal((4, 8, 8))
+    return a + b * s + c * s * s + d * s**3
 
 
-def test_the_lagged_predictor_is_exact_on_parabolas_two_spacings_out():
+def test_the_lagged_predictor_is_exact_on_cubics_two_spacings_out():
     slopes = (-3.0, -3.25, -3.5, -3.75)
     trail = [BranchPoint(s, np.full(12, s), _dg(s)) for s in slopes]
     pending = [*trail, BranchPoint(-4.0, np.full(12, -4.0), None)]
-    assert predict_lagged_jacobian(pending, -4.25) == pytest.approx(_dg(-4.25), abs=1e-9)
+    assert predict_lagged_jacobian(pending, -4.25) == pytest.approx(_dg(-4.25), abs=1e-8)
+    parabola = predict_lagged_jacobian(pending, -4.25, 3)
+    assert not np.allclose(parabola, _dg(-4.25), atol=1e-3)  # the cubic term is felt
     assert np.array_equal(predict_lagged_jacobian(trail, -4.0), predict_jacobian(trail, -4.0, 3))
     uneven = [BranchPoint(s, np.full(12, s), _dg(s)) for s in (-1.0, -3.25, -3.5)]
     late = [*uneven, BranchPoint(-3.75, np.full(12, -3.75), None)]
@@ -108,13 +110,13 @@ def _run(monkeypatch, stages, flips=None):
     return rows
 
 
-def test_each_newton_sees_the_trail_without_the_last_dg_once_three_are_known(monkeypatch):
+def test_each_newton_sees_the_trail_without_the_last_dg_once_four_are_known(monkeypatch):
     stages = _Stages()
     rows = _run(monkeypatch, stages)
     assert [p.slope_deg for p in rows.points] == list(SLOPES)
     assert all(p.found for p in rows.points) and rows.events == []
     lagged = {s: late for s, _, late in stages.seen}
-    assert [lagged[s] for s in SLOPES] == [False, False, False, True, True, True, True, True]
+    assert [lagged[s] for s in SLOPES] == [False, False, False, False, True, True, True, True]
     assert all(trail[-1] == round(s + 0.25, 9) for s, trail, _ in stages.seen)
     assert rows.dropped == {}
 
