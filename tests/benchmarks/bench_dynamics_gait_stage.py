@@ -215,6 +215,9 @@ TIMELINE = (  # (module, attribute, label): the gait stage's parts, timed where 
     ("pipeline.stages", "slope_map", "slope map"),
     ("dynamics.design.branch_follow", "_period_one_chain", "  period-1 chain"),
     ("dynamics.design.branch_follow", "_rows_along", "  rows (friction, period-2)"),
+    ("dynamics.design.period_two_rows", "continued_orbit", "    period-2 Newton (rows' thread)"),
+    ("dynamics.design.period_two_rows", "continued_row",
+     "    period-2 checks (their worker; CPU: without the DG steps' threads)"),
     ("pipeline.runner", "commit_directory", "writes (save, hashes, manifest)"),
     ("pipeline.study", "write_report", "report and figures"),
 )
