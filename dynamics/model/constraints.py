@@ -21,10 +21,10 @@ import weakref
 from typing import Any
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from dynamics.errors import DynamicsError
+from dynamics.model.jit import njit
 from dynamics.model.state import as_state
 
 FloatArray = NDArray[np.float64]

@@ -20,9 +20,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
+from dynamics.model.jit import njit
 from dynamics.model.models import Walker, body_vector
 from dynamics.model.state import as_state
 

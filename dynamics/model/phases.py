@@ -22,11 +22,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
 from dynamics.model.constraints import dsp_map, ssp_map
 from dynamics.model.equations import mass_and_bias_k
+from dynamics.model.jit import njit
 
 FloatArray = NDArray[np.float64]
 

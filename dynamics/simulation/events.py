@@ -17,10 +17,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
 from dynamics.model.constraints import support4
+from dynamics.model.jit import njit
 from dynamics.model.phases import SSP, Env, phase_map
 
 FloatArray = NDArray[np.float64]

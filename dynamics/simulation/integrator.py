@@ -17,9 +17,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
+from dynamics.model.jit import njit
 from dynamics.model.phases import DSP, SSP, Env, rhs
 from dynamics.simulation.events import HEEL_STRIKE, N_EVENTS, event_values
 from dynamics.simulation.kinks import (

@@ -28,9 +28,9 @@ the side that stays in the piece, (f(Y_s) − f(Y_s − εT)) / ε), at ε‖T�
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
+from dynamics.model.jit import njit
 from dynamics.model.phases import DSP, Env, rhs
 from dynamics.simulation.kinks import cell_of
 
