@@ -20,8 +20,9 @@ Target (issue 11): ``--force gait`` ≤ 3 s, stretch ≤ 1 s.
 imported, ``run_stages`` entered, numba's first cache load done (its target context refreshed:
 numba's registries and scipy.linalg), the search at the study slope done, the gait stage
 computed, the stages done, the report written, the exit; each with the process CPU seconds,
-and the numba cache loads (count, seconds). Medians are printed. Target (issue 11): the search
-done ≤ 1.0 s from the process start (stretch 0.7).
+and the numba cache loads (count, seconds); at the search's end, the number of modules loaded and
+whether scipy.linalg and pydantic are among them (1/0: neither is needed there). Medians are
+printed. Target (issue 11): the search done ≤ 0.8 s from the process start (stretch 0.6).
 
 With pytest (``pytest tests/benchmarks/bench_pipeline.py -p no:cacheprovider``) the same two runs
 are timed with pytest-benchmark.
@@ -107,7 +108,7 @@ def measure_force_gait(repeat: int) -> dict[str, float]:
 
 
 STARTUP_CHILD = r"""
-import functools, importlib.abc, importlib.util, json, os, sys, time
+import functools, importlib.abc, importlib.util, json, math, os, sys, time
 
 def _process_start():
     with open("/proc/self/stat") as f:
@@ -121,6 +122,10 @@ MARKS, LOADS = {}, []
 
 def mark(label):
     MARKS.setdefault(label, (time.time() - T0, time.process_time()))
+    if label == "search done":
+        MARKS.setdefault("modules loaded at the search's end", (len(sys.modules), math.nan))
+        for heavy in ("scipy.linalg", "pydantic"):
+            MARKS.setdefault(f"{heavy} loaded then", (float(heavy in sys.modules), math.nan))
 
 def wrapped(fn, before, after):
     @functools.wraps(fn)
@@ -187,7 +192,9 @@ with open(out, "w") as f:
 
 STARTUP_ORDER = ("pipeline.cli imported", "run_study entered", "pipeline.stages imported",
                  "run_stages entered", "numba's first cache load done", "search done",
-                 "gait computed", "stages done", "report written", "exit")
+                 "gait computed", "stages done", "report written", "exit",
+                 "modules loaded at the search's end", "scipy.linalg loaded then",
+                 "pydantic loaded then")
 
 
 def startup_timeline(repeat: int) -> dict[str, tuple[float, float]]:
@@ -228,7 +235,10 @@ def main() -> None:
     args = parser.parse_args()
     if args.startup:
         for label, (wall, cpu) in startup_timeline(args.repeat).items():
-            print(f"{label:<32} {wall:7.3f} s   (CPU {cpu:.3f} s)")
+            if math.isnan(cpu) and label != "wall of the command":  # a count, not a time
+                print(f"{label:<36} {wall:7.0f}")
+            else:
+                print(f"{label:<36} {wall:7.3f} s   (CPU {cpu:.3f} s)")
         return
     if args.force_gait:
         medians = measure_force_gait(args.repeat)
