@@ -244,7 +244,10 @@ def _run_stages_of(request: RunRequest, reporter: ConsoleReporter) -> _Staged:
                            cached=_answer_from_cache(run_dir, cached, reporter))
     if inputs.video is not None and inputs.keypoint_dir is not None:
         check_video_frames(inputs.video, inputs.keypoint_dir)
+    from dynamics.model.jit import preload_cython_blas
     from pipeline.stages import build_stages  # the stage packages: only when a stage may run
+
+    preload_cython_blas()  # before numba's first cache load, which then spares scipy.linalg
 
     workers = request.workers if request.workers is not None else default_workers()
     with job_runner(workers, request.scheduler) as runner:

@@ -1,7 +1,8 @@
 """The kernels' ``njit`` (numba's), with numba's first cache load spared scipy.linalg's import.
 
 Every compiled kernel of ``dynamics`` is decorated with the ``njit`` imported from here. The
-module's one addition is :func:`preload_cython_blas`, run once when it is imported: numba's
+module's one addition is :func:`preload_cython_blas`, which the pipeline calls before its stages
+(importing this module does nothing but import numba): numba's
 first dispatch (even a cache hit) loads its registries, one of which
 (``numba.np.arraymath``) checks that a BLAS is there with ``import scipy.linalg.cython_blas``
 — which executes the whole ``scipy.linalg`` package first (0.09–0.17 s of a ``--force gait``
@@ -69,6 +70,3 @@ def _blas_spec() -> importlib.machinery.ModuleSpec | None:
             if found is not None:
                 return found
     return None
-
-
-preload_cython_blas()

@@ -21,7 +21,9 @@ def test_a_kernel_runs_from_the_cache_without_importing_scipy_linalg():
     got = fresh(
         "import json, sys\n"
         "import numpy as np\n"
+        "from dynamics.model.jit import preload_cython_blas\n"
         "from dynamics.model.equations import energy_k\n"
+        "assert preload_cython_blas()\n"
         "from dynamics.model.models import CompliantBiped, body_vector\n"
         "q = np.array([0.0, 0.0, 0.1, 0.9, -0.1, 0.9])\n"
         "t, v, k = energy_k(body_vector(CompliantBiped()), q, np.zeros(6))\n"
@@ -35,6 +37,8 @@ def test_scipy_linalg_imports_and_works_after_the_preload():
         "import json, sys\n"
         "import numpy as np\n"
         "import dynamics.model.jit as jit\n"
+        "assert jit.BLAS_MODULE not in sys.modules  # importing the module preloads nothing\n"
+        "assert jit.preload_cython_blas()\n"
         "preloaded = sys.modules[jit.BLAS_MODULE]\n"
         "import scipy.linalg\n"
         "from scipy.linalg import cython_blas\n"
