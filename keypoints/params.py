@@ -104,6 +104,17 @@ class CleanParams(_FromDict):
         Runs of held keypoints (a lost point repeated at its last value, removed by
         `keypoints.tracking.held`) up to this long are interpolated too (OpenPose holds a lost
         point 2–5 frames: 0.17 s at 30 fps).
+    pixel_aspect : float or None
+        Width over height of the picture's pixels as the keypoints have them (x measured = a ×
+        x true; 4/3: a 4:3 picture shown 16:9); None: estimated from the walker's thigh and
+        shank lengths (`keypoints.aspect`) and x divided by it when significant; 1: never
+        corrected.
+    aspect_tolerance : float
+        An estimated aspect is acted on only when a ± ``aspect_sigmas`` SE lies wholly beyond
+        1 ± this (relative): real non-square pixels are 6.7 % off or more (16:15, 10:11, 4:3),
+        a camera yawed 14° squeezes the walker's plane by 3 %.
+    aspect_sigmas : float
+        Standard errors the estimate must clear beyond the tolerance.
     """
 
     gate_heights: float = 0.5
@@ -116,11 +127,15 @@ class CleanParams(_FromDict):
     hampel_sigmas: float = 3.0
     max_gap_s: float = 0.12
     max_held_s: float = 0.2
+    pixel_aspect: float | None = None
+    aspect_tolerance: float = 0.03
+    aspect_sigmas: float = 4.0
 
     def __post_init__(self) -> None:
         _positive(self, "gate_heights", "max_lost_s", "merge_gap_s", "min_travel_heights",
                   "swap_prior_px2", "partial_swap_prior_px2", "hampel_window_s",
-                  "hampel_sigmas", "max_gap_s", "max_held_s")
+                  "hampel_sigmas", "max_gap_s", "max_held_s", "pixel_aspect",
+                  "aspect_tolerance", "aspect_sigmas")
 
 
 @dataclass(frozen=True, kw_only=True)

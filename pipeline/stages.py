@@ -92,13 +92,14 @@ def build_stages(
 
 
 def keypoints_stage(folder: Path, video: Path | None, params: dict[str, Any]) -> Stage:
-    """OpenPose folder or TRC / C3D file → the walker's cleaned track (`keypoints.track_walker`)."""
+    """OpenPose folder or TRC / C3D file → the walker's cleaned track (`track_square_walker`)."""
 
     def compute(_: Inputs, p: dict[str, Any], progress: ProgressFn) -> KeypointTracks:
-        from keypoints import read_input, track_walker
+        from keypoints import read_input
+        from keypoints.stage import track_square_walker
 
         raw = read_input(folder, p["read"], video=video, progress=progress)
-        return track_walker(raw, p["clean"])
+        return track_square_walker(raw, p["clean"])
 
     return _stage(
         "keypoints", params, compute, load_tracks_artifact,

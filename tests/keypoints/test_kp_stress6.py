@@ -12,6 +12,7 @@ import pytest
 import keypoints as kp
 import keypoints.synthetic as ks
 from keypoints.errors import ParameterError
+from keypoints.stage import track_square_walker
 from keypoints.synthetic.cases import case
 from keypoints.synthetic.compare import height_rms_m
 from keypoints.synthetic.fuzz import FUZZ_FPS, fuzz_spec
@@ -123,13 +124,13 @@ def test_fuzz_draws_reproduce_and_stay_in_their_ranges() -> None:
 
 
 def _extract(spec: ks.SequenceSpec, folder: Path) -> tuple[kp.StanceTrajectories, ks.Sequence]:
-    """Write a spec, read it, track it and extract its stances (warnings silenced), the
-    subject's leg length given (as ``--leg-length-m``)."""
+    """Write a spec, read it, track it as the pipeline does (`track_square_walker`) and extract
+    its stances (warnings silenced), the subject's leg length given (as ``--leg-length-m``)."""
     sequence = ks.generate(spec)
     ks.write_openpose(sequence, folder)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        tracks = kp.track_walker(kp.read_openpose(folder, fps=spec.fps))
+        tracks = track_square_walker(kp.read_openpose(folder, fps=spec.fps))
         params = kp.TrajectoryParams(subject_leg_length_m=spec.leg_length_m)
         return kp.extract_trajectories(tracks, params), sequence
 
@@ -176,15 +177,16 @@ def test_chained_holds_at_24fps_keep_every_stance(tmp_path: Path) -> None:
     assert _matched(traj, sequence.truth) == {"L": (3, 3), "R": (4, 4)}
 
 
-@pytest.mark.xfail(strict=True, reason="non-square pixels (4:3 shown 16:9) are not detected: "
-                   "the rolling foot reads the stretched x as a foot rolling on a line 34 mm "
-                   "low, heights +34 mm (34.2 mm RMS on human_foot seed 0), ankle 112 mm for "
-                   "80, and the foot is called plausible")
 def test_anamorphic_pixels_are_found_or_refused(tmp_path: Path) -> None:
+    """Non-square pixels (4:3 shown 16:9): before, heights 34.2 mm RMS on human_foot seed 0
+    (the stretched x read as a foot rolling on a line 34 mm low); now the pixel aspect is
+    found from the thigh and shank (1.339 ± 0.003, `keypoints.aspect`) and x divided by it:
+    1.69 mm, every stance."""
     spec = case("human_foot", 0)
     spec = replace(spec, camera=replace(spec.camera, pixel_aspect=4 / 3))
     traj, sequence = _extract(spec, tmp_path)
     assert height_rms_m(traj, sequence.truth) < 0.004
+    assert _matched(traj, sequence.truth) == {"L": (3, 3), "R": (3, 3)}
 
 
 @pytest.mark.xfail(strict=True, reason="a 10 % zoom over the clip moves the floor's row by "

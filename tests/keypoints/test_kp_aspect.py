@@ -1,0 +1,163 @@
+"""Issue 9: non-square pixels found from the walker's thigh and shank, and corrected."""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import replace
+from functools import cache
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import keypoints as kp
+import keypoints.synthetic as ks
+from keypoints.aspect import AspectEstimate, estimate_pixel_aspect, stretch_x
+from keypoints.errors import ParameterError
+from keypoints.stage import track_square_walker
+from keypoints.synthetic.cases import case
+
+NAMES = ("LHip", "LKnee", "LAnkle", "RHip", "RKnee", "RAnkle")
+
+
+def _swinging_legs(aspect: float, n: int = 300, noise_px: float = 0.0, seed: int = 0
+                   ) -> np.ndarray:
+    """Two legs of 120 / 115 px (L) and 118 / 113 px (R) segments, thigh ±25°, shank ±40°
+    from vertical at 1 Hz (the legs in antiphase), hip walking at 80 px/s, the distance
+    scale falling 10 % over the clip; x stretched by ``aspect`` about column 960."""
+    t = np.arange(n) / 30.0
+    scale = 1.0 - 0.1 * t / t[-1]
+    xy = np.zeros((n, 6, 2))
+    for leg, (thigh, shank, phase) in enumerate(((120.0, 115.0, 0.0), (118.0, 113.0, np.pi))):
+        a_thigh = np.radians(25.0) * np.sin(2 * np.pi * t + phase)
+        a_shank = np.radians(40.0) * np.sin(2 * np.pi * t + phase - 0.6)
+        hip = np.column_stack([500.0 + 80.0 * t, np.full(n, 400.0)])
+        knee = hip + scale[:, None] * thigh * np.column_stack([np.sin(a_thigh), np.cos(a_thigh)])
+        ankle = knee + scale[:, None] * shank * np.column_stack([np.sin(a_shank),
+                                                                 np.cos(a_shank)])
+        xy[:, 3 * leg:3 * leg + 3] = np.stack([hip, knee, ankle], axis=1)
+    xy = xy + np.random.default_rng(seed).normal(0.0, noise_px, xy.shape)
+    return stretch_x(xy, aspect, 960.0)
+
+
+@pytest.mark.parametrize("aspect", [1.0, 4 / 3, 0.75, 1.1])
+def test_noise_free_segments_give_the_aspect_exactly(aspect: float) -> None:
+    """Rigid segments, a smooth distance scale (a cubic fits the linear one exactly): the
+    model is exact, so a is recovered to the solver's tolerance."""
+    est = estimate_pixel_aspect(_swinging_legs(aspect), NAMES)
+    assert est.aspect == pytest.approx(aspect, rel=1e-6)
+    assert est.spread_fitted < 1e-6 < est.spread_square or aspect == 1.0
+
+
+@pytest.mark.parametrize("aspect", [1.0, 4 / 3, 0.75])
+def test_noisy_segments_within_their_standard_error(aspect: float) -> None:
+    """2 px noise on 115-px segments: a within 4 SE; the SE itself within a factor 2 of the
+    spread of 20 independent draws (the jackknife is a fair account of the noise)."""
+    draws = [estimate_pixel_aspect(_swinging_legs(aspect, noise_px=2.0, seed=s), NAMES)
+             for s in range(20)]
+    values = np.array([d.aspect for d in draws])
+    ses = np.array([d.se for d in draws])
+    assert np.all(np.abs(values - aspect) < 4 * ses)
+    assert 0.5 < np.median(ses) / values.std(ddof=1) < 2.0
+
+
+def test_swaps_and_dropouts_do_not_move_it() -> None:
+    """5 % of frames with the lower legs swapped (knee–ankle vectors across legs) and 20 % of
+    keypoints missing: the robust fit keeps a within 4 SE of the truth."""
+    xy = _swinging_legs(4 / 3, noise_px=1.0, seed=3)
+    rng = np.random.default_rng(4)
+    swapped = rng.random(len(xy)) < 0.05
+    xy[np.ix_(swapped, [2, 5])] = xy[np.ix_(swapped, [5, 2])]
+    xy[rng.random(xy.shape[:2]) < 0.2] = np.nan
+    est = estimate_pixel_aspect(xy, NAMES)
+    assert abs(est.aspect - 4 / 3) < 4 * est.se
+
+
+def test_too_few_segments_give_no_estimate() -> None:
+    """No leg keypoints: NaN aspect, infinite SE, never significant."""
+    est = estimate_pixel_aspect(np.full((100, 6, 2), np.nan), NAMES)
+    assert np.isnan(est.aspect) and est.se == np.inf and not est.significant(0.03, 4.0)
+
+
+def test_decision_needs_both_the_tolerance_and_the_se() -> None:
+    """Significant only when a ± k SE lies wholly outside 1 ± tolerance (in log)."""
+    assert AspectEstimate(4 / 3, 0.003, 500, 0.04, 0.01).significant(0.03, 4.0)
+    assert not AspectEstimate(1.02, 0.001, 500, 0.01, 0.01).significant(0.03, 4.0)
+    assert not AspectEstimate(1.12, 0.03, 500, 0.02, 0.01).significant(0.03, 4.0)
+    with pytest.raises(ParameterError, match="pixel_aspect"):
+        kp.CleanParams(pixel_aspect=0.0)
+
+
+@cache
+def _raw(name: str, aspect: float, folder: str) -> tuple[kp.RawFrames, ks.Sequence]:
+    """A generated case at a pixel aspect, written and read back."""
+    spec = case(name, 0)
+    spec = replace(spec, camera=replace(spec.camera, pixel_aspect=aspect))
+    sequence = ks.generate(spec)
+    ks.write_openpose(sequence, Path(folder))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return kp.read_openpose(folder, fps=spec.fps), sequence
+
+
+@pytest.mark.parametrize("name", ["human_foot", "knee_flexion", "noise_3", "fps_24"])
+@pytest.mark.parametrize("aspect", [1.0, 4 / 3, 0.75, 1.1])
+def test_generator_aspect_within_its_se(tmp_path: Path, name: str, aspect: float) -> None:
+    """The walker's track gives the camera's pixel aspect within 4 SE (measured: at most
+    2.8 SE; 0.5 % bias at 1.5 px noise, SE 0.3 %; at 3 px SE 1.2 %)."""
+    raw, _ = _raw(name, aspect, str(tmp_path))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        tracks = kp.track_walker(raw)
+    est = estimate_pixel_aspect(tracks.xy_px, tracks.names, ~tracks.filled)
+    assert abs(np.log(est.aspect / aspect)) < 4 * est.se / est.aspect
+    assert est.se < 0.015
+    assert est.significant(0.03, 4.0) == (aspect != 1.0)
+
+
+@pytest.mark.parametrize("name", ["human_foot", "yaw", "approaching", "oblique_25",
+                                  "high_camera", "everything"])
+def test_square_pixels_change_nothing(tmp_path: Path, name: str) -> None:
+    """Square pixels (even a 25° yaw or a pitched camera, which squeeze one axis of the
+    walker's plane by up to 13 %, within their SE): the very track `track_walker` gives."""
+    raw, _ = _raw(name, 1.0, str(tmp_path))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no correction warning
+        warnings.filterwarnings("ignore", message="(?!non-square)")
+        plain, square = kp.track_walker(raw), track_square_walker(raw)
+    assert square.info == plain.info
+    for field in ("xy_px", "xy_raw_px", "confidence", "filled", "frame"):
+        assert np.array_equal(getattr(square, field), getattr(plain, field), equal_nan=True)
+
+
+def test_anamorphic_pixels_corrected_with_a_note(tmp_path: Path) -> None:
+    """4:3 shown 16:9: a warning and a ``source_notes`` line name the estimate; the corrected
+    x is the true one within the estimate's SE (0.3 % of the walker's span)."""
+    raw, _ = _raw("human_foot", 4 / 3, str(tmp_path / "wide"))
+    square_raw, _ = _raw("human_foot", 1.0, str(tmp_path / "square"))
+    with pytest.warns(UserWarning, match=r"non-square pixels: pixel aspect 1\.3\d+ \(estimated"):
+        tracks = track_square_walker(raw)
+    assert "pixel aspect 1.3" in tracks.info.source_notes[-1]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        truth = kp.track_walker(square_raw)
+    _, mine, true = np.intersect1d(tracks.frame, truth.frame, return_indices=True)
+    x, x_true = tracks.point("MidHip")[mine, 0], truth.point("MidHip")[true, 0]
+    seen = np.isfinite(x) & np.isfinite(x_true)
+    x, x_true = x[seen], x_true[seen]
+    span = x_true.max() - x_true.min()
+    slope = np.polyfit(x_true - x_true.mean(), x - x.mean(), 1)[0]
+    assert slope == pytest.approx(1.0, abs=0.012)  # 4 SE of 0.3 %
+    assert span > 500.0
+
+
+def test_given_aspect_is_used_and_one_switches_it_off(tmp_path: Path) -> None:
+    """``pixel_aspect`` given: that value, no estimate; 1: never corrected."""
+    raw, _ = _raw("human_foot", 4 / 3, str(tmp_path))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        off = track_square_walker(raw, kp.CleanParams(pixel_aspect=1.0))
+        given = track_square_walker(raw, kp.CleanParams(pixel_aspect=4 / 3))
+        plain = kp.track_walker(raw)
+    assert off.info == plain.info and np.array_equal(off.xy_px, plain.xy_px, equal_nan=True)
+    assert "pixel aspect 1.3333 (given)" in given.info.source_notes[-1]
