@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import tarfile
 import warnings
 from dataclasses import replace
 from functools import cache
@@ -161,3 +162,29 @@ def test_given_aspect_is_used_and_one_switches_it_off(tmp_path: Path) -> None:
         plain = kp.track_walker(raw)
     assert off.info == plain.info and np.array_equal(off.xy_px, plain.xy_px, equal_nan=True)
     assert "pixel aspect 1.3333 (given)" in given.info.source_notes[-1]
+
+
+REAL = Path(__file__).resolve().parents[2].parent / "shared" / "real"
+
+
+def test_real_clip_is_left_alone(tmp_path: Path) -> None:
+    """The shared real clip (MediaPipe keypoints, a 1280 × 720 video): its thigh and shank
+    disagree (1.46 and 1.15 alone, Birge ratio 1.5), so its 1.22 is within 4 inflated SE of
+    1 and its track is `track_walker`'s own (its foot: 5 stances, 277 mm, plausible)."""
+    archive = REAL / "sports2d_demo4_keypoints.tar.gz"
+    if not archive.is_file():
+        pytest.skip(f"{archive} is absent (the shared real clip is not in this checkout)")
+    with tarfile.open(archive) as tar:
+        tar.extractall(tmp_path, filter="data")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        raw = kp.read_openpose(tmp_path / "sports2d_demo4", fps=30.0)
+        plain = kp.track_walker(raw)
+    est = estimate_pixel_aspect(plain.xy_px, plain.names, ~plain.filled)
+    assert est.birge_ratio > 1.2 and not est.significant(0.03, 4.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        warnings.filterwarnings("ignore", message="(?!non-square)")
+        square = track_square_walker(raw)
+    assert square.info == plain.info
+    assert np.array_equal(square.xy_px, plain.xy_px, equal_nan=True)
