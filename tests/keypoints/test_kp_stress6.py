@@ -180,7 +180,7 @@ def test_chained_holds_at_24fps_keep_every_stance(tmp_path: Path) -> None:
 def test_anamorphic_pixels_are_found_or_refused(tmp_path: Path) -> None:
     """Non-square pixels (4:3 shown 16:9): before, heights 34.2 mm RMS on human_foot seed 0
     (the stretched x read as a foot rolling on a line 34 mm low); now the pixel aspect is
-    found from the thigh and shank (1.339 ± 0.003, `keypoints.aspect`) and x divided by it:
+    found from the thigh and shank (1.339 ± 0.005, `keypoints.aspect`) and x divided by it:
     1.69 mm, every stance."""
     spec = case("human_foot", 0)
     spec = replace(spec, camera=replace(spec.camera, pixel_aspect=4 / 3))
