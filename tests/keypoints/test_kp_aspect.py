@@ -17,6 +17,7 @@ from keypoints.aspect import AspectEstimate, estimate_pixel_aspect, stretch_x
 from keypoints.errors import ParameterError
 from keypoints.stage import track_square_walker
 from keypoints.synthetic.cases import case
+from keypoints.synthetic.fuzz import fuzz_spec
 
 NAMES = ("LHip", "LKnee", "LAnkle", "RHip", "RKnee", "RAnkle")
 
@@ -188,3 +189,22 @@ def test_real_clip_is_left_alone(tmp_path: Path) -> None:
         square = track_square_walker(raw)
     assert square.info == plain.info
     assert np.array_equal(square.xy_px, plain.xy_px, equal_nan=True)
+
+
+@pytest.mark.parametrize(("seed", "anamorphic"), [(12, True), (53, True), (8, False),
+                                                  (43, False)])
+def test_fuzz_draws(tmp_path: Path, seed: int, anamorphic: bool) -> None:
+    """Fuzz draws (issue 9, sixth round): 12 (4:3 → 16:9, 25 fps, 2.1 px) and 53 (60 fps,
+    2.9 px, 5° yaw) found within 4 SE; 8 and 43, square pixels read as 1.080 ± 0.023 and
+    1.067 ± 0.024 (the draws 0–59 farthest from 1 in SE), left alone. Over draws 0–59: all 8
+    anamorphic ones found, none of the 52 others."""
+    spec = fuzz_spec(seed).spec
+    assert (spec.camera.pixel_aspect != 1.0) == anamorphic
+    ks.write_openpose(ks.generate(spec), tmp_path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        tracks = kp.track_walker(kp.read_openpose(tmp_path, fps=spec.fps))
+    est = estimate_pixel_aspect(tracks.xy_px, tracks.names, ~tracks.filled)
+    assert est.significant(0.03, 4.0) == anamorphic
+    if anamorphic:  # (the square draws 8 and 43 are 3.7 and 2.9 SE from 1: yaw, shutter)
+        assert abs(np.log(est.aspect / (4 / 3))) < 4 * est.se / est.aspect
