@@ -107,8 +107,11 @@ class CleanParams(_FromDict):
     pixel_aspect : float or None
         Width over height of the picture's pixels as the keypoints have them (x measured = a ×
         x true; 4/3: a 4:3 picture shown 16:9); None: estimated from the walker's thigh and
-        shank lengths (`keypoints.aspect`) and x divided by it when significant; 1: never
-        corrected.
+        shank lengths (`keypoints.aspect`) and, when significant, warned of (x divided by it
+        only with ``correct_aspect``); 1: never estimated nor corrected.
+    correct_aspect : bool
+        Divide x by a significant estimated aspect (off by default: the estimate also reads
+        pose-dependent errors of real keypoints, 1.22 on the shared real clip).
     aspect_tolerance : float
         An estimated aspect is acted on only when a ± ``aspect_sigmas`` SE lies wholly beyond
         1 ± this (relative): real non-square pixels are 6.7 % off or more (16:15, 10:11, 4:3),
@@ -130,6 +133,7 @@ class CleanParams(_FromDict):
     pixel_aspect: float | None = None
     aspect_tolerance: float = 0.03
     aspect_sigmas: float = 4.0
+    correct_aspect: bool = False
 
     def __post_init__(self) -> None:
         _positive(self, "gate_heights", "max_lost_s", "merge_gap_s", "min_travel_heights",

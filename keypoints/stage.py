@@ -86,8 +86,11 @@ def track_square_walker(raw: RawFrames, params: CleanParams | None = None) -> Ke
     -------
     KeypointTracks
         `track_walker`'s own result when the pixels are square (within the SE and the
-        tolerance) or the input is 3-D markers; else the track of the corrected keypoints,
-        ``info.source_notes`` ending with the correction's note.
+        tolerance) or the input is 3-D markers; an estimated aspect that is not 1 is only
+        warned of and noted (``info.source_notes``) unless ``params.correct_aspect``: the
+        estimate reads pose-dependent keypoint errors too (the shared real clip: 1.22 ± 0.065
+        with square pixels); a given aspect, or an estimated one with ``correct_aspect``, gives
+        the track of the corrected keypoints, ``info.source_notes`` ending with its note.
     """
     params = params or CleanParams()
     tracks = track_walker(raw, params)
@@ -95,6 +98,13 @@ def track_square_walker(raw: RawFrames, params: CleanParams | None = None) -> Ke
     if found is None:
         return tracks
     aspect, why = found
+    if why != "given" and not params.correct_aspect:
+        note = (f"pixels look non-square: pixel aspect {aspect:.4f} ({why}); x left as read: if "
+                f"the video's pixels are not square, set pixel_aspect = {aspect:.4f} under "
+                "[keypoints] in the config")
+        warnings.warn(note, stacklevel=2)
+        return replace(tracks, info=replace(tracks.info,
+                                            source_notes=(*tracks.info.source_notes, note)))
     centre = 0.5 * float(np.nanmin(raw.points[..., 0]) + np.nanmax(raw.points[..., 0]))
     note = (f"non-square pixels: pixel aspect {aspect:.4f} ({why}); x divided by it about "
             f"column {centre:.0f} px before tracking")

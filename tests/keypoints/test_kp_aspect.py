@@ -138,7 +138,7 @@ def test_anamorphic_pixels_corrected_with_a_note(tmp_path: Path) -> None:
     raw, _ = _raw("human_foot", 4 / 3, str(tmp_path / "wide"))
     square_raw, _ = _raw("human_foot", 1.0, str(tmp_path / "square"))
     with pytest.warns(UserWarning, match=r"non-square pixels: pixel aspect 1\.3\d+ \(estimated"):
-        tracks = track_square_walker(raw)
+        tracks = track_square_walker(raw, kp.CleanParams(correct_aspect=True))
     assert "pixel aspect 1.3" in tracks.info.source_notes[-1]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -151,6 +151,21 @@ def test_anamorphic_pixels_corrected_with_a_note(tmp_path: Path) -> None:
     slope = np.polyfit(x_true - x_true.mean(), x - x.mean(), 1)[0]
     assert slope == pytest.approx(1.0, abs=0.012)  # 4 SE of 0.3 %
     assert span > 500.0
+
+
+def test_an_estimated_aspect_is_only_warned_of_by_default(tmp_path: Path) -> None:
+    """Without ``correct_aspect`` a significant estimate is said (a warning naming the value to
+    give, a ``source_notes`` line) and x is left as read: `track_walker`'s keypoints."""
+    raw, _ = _raw("human_foot", 4 / 3, str(tmp_path))
+    with pytest.warns(UserWarning, match=r"pixels look non-square: pixel aspect 1\.3\d+ .*"
+                      r"set pixel_aspect = 1\.3\d+ under \[keypoints\]"):
+        tracks = track_square_walker(raw)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        plain = kp.track_walker(raw)
+    assert np.array_equal(tracks.xy_px, plain.xy_px, equal_nan=True)
+    assert tracks.info.source_notes[:-1] == plain.info.source_notes
+    assert "x left as read" in tracks.info.source_notes[-1]
 
 
 def test_given_aspect_is_used_and_one_switches_it_off(tmp_path: Path) -> None:

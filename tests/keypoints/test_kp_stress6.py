@@ -123,14 +123,15 @@ def test_fuzz_draws_reproduce_and_stay_in_their_ranges() -> None:
         assert half_m >= max(cam.height_m + 0.15, 1.85 - cam.height_m) - 1e-9
 
 
-def _extract(spec: ks.SequenceSpec, folder: Path) -> tuple[kp.StanceTrajectories, ks.Sequence]:
+def _extract(spec: ks.SequenceSpec, folder: Path, clean: kp.CleanParams | None = None
+             ) -> tuple[kp.StanceTrajectories, ks.Sequence]:
     """Write a spec, read it, track it as the pipeline does (`track_square_walker`) and extract
     its stances (warnings silenced), the subject's leg length given (as ``--leg-length-m``)."""
     sequence = ks.generate(spec)
     ks.write_openpose(sequence, folder)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        tracks = track_square_walker(kp.read_openpose(folder, fps=spec.fps))
+        tracks = track_square_walker(kp.read_openpose(folder, fps=spec.fps), clean)
         params = kp.TrajectoryParams(subject_leg_length_m=spec.leg_length_m)
         return kp.extract_trajectories(tracks, params), sequence
 
@@ -181,10 +182,10 @@ def test_anamorphic_pixels_are_found_or_refused(tmp_path: Path) -> None:
     """Non-square pixels (4:3 shown 16:9): before, heights 34.2 mm RMS on human_foot seed 0
     (the stretched x read as a foot rolling on a line 34 mm low); now the pixel aspect is
     found from the thigh and shank (1.339 ± 0.005, `keypoints.aspect`) and x divided by it:
-    1.69 mm, every stance."""
+    1.69 mm, every stance (with ``correct_aspect``; by default it is only warned of)."""
     spec = case("human_foot", 0)
     spec = replace(spec, camera=replace(spec.camera, pixel_aspect=4 / 3))
-    traj, sequence = _extract(spec, tmp_path)
+    traj, sequence = _extract(spec, tmp_path, kp.CleanParams(correct_aspect=True))
     assert height_rms_m(traj, sequence.truth) < 0.004
     assert _matched(traj, sequence.truth) == {"L": (3, 3), "R": (3, 3)}
 
