@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from footdesign.fit import (
+    anderson,
     basis,
     crossval,
     inverse,
@@ -104,15 +105,61 @@ def support_range(gamma_rad: FloatArray, stance: IntArray, count: int, need: int
 
 
 def run_joint(data: StanceData, params: FitParams) -> JointState:
-    """Alternate solves and re-assignments until the foot angles settle (``max_iterations``)."""
+    """Alternate solves and re-assignments until the foot angles settle (``max_iterations``).
+
+    Once frozen, the alternation is Anderson-accelerated (:func:`accelerated_step`).
+    """
     state = initial_state(data, params)
+    history = anderson.History()
     while state.iterations < params.max_iterations and not state.converged:
-        step(state, data, params)
+        if state.frozen:
+            accelerated_step(state, data, params, history)
+        else:
+            step(state, data, params)
     return state
 
 
 def step(state: JointState, data: StanceData, params: FitParams) -> None:
-    """One weighted solve, projection, re-weighting and re-orientation (``state`` in place)."""
+    """One weighted solve, projection, re-weighting and re-orientation (``state`` in place).
+
+    Settled when the projection moves no foot angle by more than :func:`_tolerance` (a step
+    test: the bootstrap's few frozen iterations from the full fit's angles).
+    """
+    g = _advance(state, data, params)
+    settled = np.max(np.abs(g - state.gamma_rad)) < _tolerance(data, state, params)
+    if state.frozen and settled:
+        state.gamma_rad, state.converged = g, True
+        return
+    state.gamma_rad = _mapped(state, data, g, params)
+
+
+def accelerated_step(state: JointState, data: StanceData, params: FitParams,
+                     history: anderson.History) -> None:
+    """One frozen alternation x ↦ F(x), Anderson-mixed with the previous ones (in place).
+
+    The frozen alternation contracts as slowly as ≈ 0.993 per iteration (the pivot arcs of
+    :func:`_tolerance`), so it stops on the estimated distance to its fixed point,
+    ‖F(x) − x‖ ρ / (1 − ρ) with ρ from the history's secants (:func:`anderson.remaining`),
+    below :func:`_tolerance`, once the history is full (fewer, early secants after the freeze
+    underestimated ρ: 0.70 for 0.95 on a heavy-tailed round trip); not on the step.
+    """
+    x = state.gamma_rad
+    g = _advance(state, data, params)
+    anderson.record(history, x, _mapped(state, data, g, params))
+    if anderson.full(history) and anderson.remaining(history) < _tolerance(data, state, params):
+        state.gamma_rad, state.converged = g, True
+        return
+    state.gamma_rad = np.clip(anderson.next_iterate(history), -0.5 * math.pi, 0.5 * math.pi)
+
+
+def _mapped(state: JointState, data: StanceData, g: FloatArray, params: FitParams) -> FloatArray:
+    """Re-orient the projected angles: F(x) of the alternation (rad, (n,))."""
+    # a sample the rotation takes past ±90° stays at the table's end (its foot upright)
+    return np.clip(g + _rotation(state, data, g, params), -0.5 * math.pi, 0.5 * math.pi)
+
+
+def _advance(state: JointState, data: StanceData, params: FitParams) -> FloatArray:
+    """Knots (unless frozen), the weighted solve, projection and re-weighting; the angles (n,)."""
     freeze = not state.frozen and state.iterations + 1 >= params.smoothing_iterations
     ridge = state.scale_m / params.height_offset_sd_m
     if freeze and params.pivot_search and data.count >= 2:
@@ -135,14 +182,8 @@ def step(state: JointState, data: StanceData, params: FitParams) -> None:
         state.scale_m = robust.robust_scale_m(dist)
         state.weights = robust.huber_weights(dist, state.scale_m, params.huber_k)
     state.frozen = state.frozen or freeze
-    settled = np.max(np.abs(g - state.gamma_rad)) < _tolerance(data, state, params)
     state.distance_m = dist
-    if state.frozen and settled:
-        state.gamma_rad, state.converged = g, True
-        return
-    # a sample the rotation takes past ±90° stays at the table's end (its foot upright)
-    state.gamma_rad = np.clip(g + _rotation(state, data, g, params), -0.5 * math.pi,
-                              0.5 * math.pi)
+    return g
 
 
 def _knots(state: JointState, data: StanceData, params: FitParams) -> basis.Knots:
