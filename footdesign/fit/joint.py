@@ -29,6 +29,7 @@ from footdesign.fit import (
     basis,
     crossval,
     inverse,
+    leg_tie,
     lsq,
     orientation,
     pivots,
@@ -68,6 +69,7 @@ class JointState:
     converged: bool = False
     distance_m: FloatArray | None = None
     offsets_m: tuple[FloatArray, FloatArray] | None = None
+    tie_sd_rad: float | None = None
 
     def offsets(self) -> tuple[FloatArray, FloatArray]:
         """Per-stance ground and height offsets (m), shapes (S,)."""
@@ -181,9 +183,34 @@ def _advance(state: JointState, data: StanceData, params: FitParams) -> FloatArr
     if not state.frozen and params.loss == "huber":
         state.scale_m = robust.robust_scale_m(dist)
         state.weights = robust.huber_weights(dist, state.scale_m, params.huber_k)
+    if params.leg_tie and (state.frozen or freeze):
+        g, dist = _tied(state, data, g)
     state.frozen = state.frozen or freeze
     state.distance_m = dist
     return g
+
+
+def _tied(state: JointState, data: StanceData, g: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Move the projections ``g`` by the leg-angle tie (:mod:`footdesign.fit.leg_tie`).
+
+    From the freeze on: λ, the weights and the heel and toe edges are chosen on the path
+    alone (as without the tie), and σ_θ once, at the freeze, from the orthogonal projections
+    (the tie never feeds its own SD). Tied from the start instead (σ_θ re-estimated each
+    iteration), the 1.5 mm round trips' profile was 1.64 mm mean over seeds 0-23 against
+    1.43 mm (main's early stop 1.61, the untied fixed point 1.89).
+    Returns the tied angles and their samples' distances from the model ankle (rad, m).
+    """
+    assert state.table is not None
+    if state.tie_sd_rad is None:
+        s = leg_tie.path_sd_rad(state.table, g, state.scale_m)
+        state.tie_sd_rad = leg_tie.tie_sd_rad(data.leg_angle_rad - g, s, data.stance,
+                                              state.weights)
+    d, e = state.offsets()
+    xy = (data.x_m - d[data.stance], data.y_m - e[data.stance])
+    tied = leg_tie.tied_angles(state.table, xy, g, data.leg_angle_rad, data.stance,
+                               weights=state.weights, scale_m=state.scale_m,
+                               sd_rad=state.tie_sd_rad)
+    return tied, project.distances(state.table, 0.0, xy, tied)
 
 
 def _knots(state: JointState, data: StanceData, params: FitParams) -> basis.Knots:

@@ -132,6 +132,10 @@ class FitParams:
     pivot_search : bool
         Joint fit: choose where the sole ends (heel and toe pivots beyond) by leave-one-stance-
         out cross-validation when λ is frozen (:mod:`footdesign.fit.pivots`; default on).
+    leg_tie : bool
+        Joint fit: tie each sample's foot angle to its measured leg angle up to a constant per
+        stance, with the SD the residuals give (:mod:`footdesign.fit.leg_tie`; default on):
+        the ankle path alone leaves the stretch of the angles nearly free.
     bootstrap_replicates : int
         Stance-bootstrap replicates of the joint fit's uncertainty (0: none); each resamples
         the stances with replacement and refits, warm-started from the full fit.
@@ -157,6 +161,7 @@ class FitParams:
     support_stances: int = 2
     max_radius_m: float = 1.5
     pivot_search: bool = True
+    leg_tie: bool = True
     bootstrap_replicates: int = 30
     bootstrap_iterations: int = 4
     bootstrap_seed: int = 0

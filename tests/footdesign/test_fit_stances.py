@@ -78,8 +78,13 @@ def test_uncertainty_keys_and_band(fits):
 
 
 def test_bootstrap_sd_shrinks_with_less_noise():
-    quiet = fit_foot_stances(stance_set(TRUTH, noise_m=0.0005, seed=1))
-    loud = fit_foot_stances(stance_set(TRUTH, noise_m=0.003, seed=1))
+    # The band is of both measurements: with the default 1° leg-angle errors the rotation's
+    # share (1°/√5 stances × |h′| ≤ 0.06 m ≈ 0.5-1 mm) is the same at either noise (measured
+    # 1.1 / 0.8 mm at 0.5 / 3 mm, seed 1); with 0.2° the positions' noise dominates (0.13 /
+    # 0.78 mm, seeds 1-3: 0.13-0.32 / 0.78-0.92 mm).
+    legs = {"leg_noise_deg": 0.2, "leg_offset_deg": 0.2}
+    quiet = fit_foot_stances(stance_set(TRUTH, noise_m=0.0005, seed=1, **legs))
+    loud = fit_foot_stances(stance_set(TRUTH, noise_m=0.003, seed=1, **legs))
     assert quiet.uncertainty.profile_sd_max_m < loud.uncertainty.profile_sd_max_m
 
 
@@ -98,12 +103,10 @@ def test_outliers_are_down_weighted():
     assert np.min(robust.weights) < 0.2
 
 
-@pytest.mark.xfail(strict=True, reason="the alternation's fixed point (Anderson-accelerated, "
-                   "joint.accelerated_step) is 1.3-3.7 mm RMS over seeds 4-7 (3.18 / 1.28 / "
-                   "3.70 / 2.25 mm; seed 7 2.25 > 2 mm); the 50-iteration step test stopped "
-                   "short of it at 1.67 / 0.93 / 2.78 / 0.98 mm")
 def test_heavy_tails_keep_the_profile():
-    # Student-t (3 degrees of freedom) noise of SD 1.5 mm, seed 7
+    # Student-t (3 degrees of freedom) noise of SD 1.5 mm, seed 7. Measured at the fixed point
+    # with the leg-angle tie: 0.79 mm (seeds 4-7: 0.58 / 1.33 / 2.45 / 0.79 mm); untied 3.16 /
+    # 1.28 / 3.67 / 2.28 mm, main's early stop 1.67 / 0.93 / 2.78 / 0.98 mm.
     fit = fit_foot_stances(stance_set(TRUTH, noise_m=0.0015, tail_df=3.0, seed=7),
                            bootstrap_replicates=0)
     assert touched_errors(fit)[0] < 2e-3
@@ -126,11 +129,11 @@ def test_per_stance_height_offsets_are_absorbed(offset_errors):
     assert np.sqrt(np.mean((dh - dh.mean()) ** 2)) < 2e-3  # shape: measured 0.9 mm
 
 
-@pytest.mark.xfail(strict=True, reason="the alternation's fixed point puts the common height "
-                   "4.5 mm off (3.4 SDs of the offsets' mean, 1.3 mm)")
 def test_per_stance_height_offsets_common_height(offset_errors):
     dh = offset_errors
-    assert abs(dh.mean()) < 3.0 * 0.003 / math.sqrt(5)  # the common height, 3 SDs
+    # the common height, 3 SDs of the offsets' mean: measured 0.78 mm (untied 4.5 mm: the
+    # stances slid along the pivots' arcs with their offsets; main's early stop 2.8 mm)
+    assert abs(dh.mean()) < 3.0 * 0.003 / math.sqrt(5)
 
 
 def test_round_trip_through_files(fits, tmp_path):

@@ -57,22 +57,22 @@ def noisy():
     return {seed: compared(0.0015, seed, (-20.0, 30.0)) for seed in range(3)}
 
 
-@pytest.mark.parametrize("seed", [0, 2, pytest.param(1, marks=pytest.mark.xfail(
-    strict=True, reason="2.13 mm at the alternation's fixed point (1.18 mm where the step test "
-    "stopped it); seeds 0-7 mean 1.54 mm (1.34 then), 6 of 8 within 2 mm"))])
+@pytest.mark.parametrize("seed", range(3))
 def test_profile_within_2_mm_at_1_5_mm_noise(noisy, seed):
-    assert noisy[seed].profile_rms_m < 2e-3  # issue 9 target; measured 1.55, 2.13, 0.86 mm
+    # issue 9 target; measured 1.88, 0.77, 1.38 mm (the fit's fixed point with the leg-angle
+    # tie, footdesign.fit.leg_tie; seeds 0-23 mean 1.43 mm, the untied fixed point 1.89 mm)
+    assert noisy[seed].profile_rms_m < 2e-3
 
 
-@pytest.mark.xfail(strict=True, reason="issue 9's 4 mm not met at 1.5 mm noise: heel 4.0, 8.3, "
-                   "9.5 mm, toe 5.5, 4.8, 6.9 mm (seeds 0-2)")
+@pytest.mark.xfail(strict=True, reason="issue 9's 4 mm not met at 1.5 mm noise: heel 3.0, 8.3, "
+                   "15.0 mm, toe 5.0, 1.0, 5.6 mm (seeds 0-2)")
 @pytest.mark.parametrize("seed", range(3))
 def test_ends_within_4_mm_at_1_5_mm_noise(noisy, seed):
     assert max(noisy[seed].heel_error_m, noisy[seed].toe_error_m) < 4e-3
 
 
 @pytest.mark.xfail(strict=True, reason="issue 9's 2° not met at 1.5 mm noise: roll starts "
-                   "10.3, 6.6, 3.9° late and ends 15.8, 3.8, 3.9° early (seeds 0-2): the fit "
+                   "10.3, 6.6, 3.8° late and ends 15.7, 3.8, 3.8° early (seeds 0-2): the fit "
                    "pivots where the 3 cm heel arc and 5 cm toe rocker roll")
 @pytest.mark.parametrize("seed", range(3))
 def test_roll_range_within_2_deg_at_1_5_mm_noise(noisy, seed):
@@ -111,23 +111,20 @@ def noisy_bootstrapped():
 
 @pytest.mark.parametrize("seed", range(3))
 def test_a_heel_end_off_by_more_than_4_mm_is_stated(noisy_bootstrapped, seed):
-    # Measured: heel 4.4, 8.9, 9.0 mm off; its robust bootstrap SD 4.2, 12.3, 11.6 mm (the
-    # plain SD 8.0, 11.5, 17.2 mm; with the edges held it was 1.7, 3.4, 9.6 mm). Asserted: the
-    # heel is named, and its SD is not below half its error (one SD covers a normal error 68 %
-    # of the time; half an SD of margin for 30 replicates and 3 seeds).
+    # Measured: heel 3.0, 8.3, 15.0 mm off; its robust bootstrap SD 3.6, 4.8, 19.4 mm (all
+    # three named). Asserted: a heel more than 4 mm off is named, and its SD is not below half
+    # its error (one SD covers a normal error 68 % of the time; half an SD of margin for 30
+    # replicates and 3 seeds).
     fit, c = noisy_bootstrapped[seed]
-    assert c.heel_error_m > 4e-3 and "heel" in uncertain_ends(fit)
+    assert c.heel_error_m <= 4e-3 or "heel" in uncertain_ends(fit)
     assert fit.uncertainty.heel_sd_m > 0.5 * c.heel_error_m
 
 
-TOE_UNSTATED = pytest.mark.xfail(strict=True, reason="toe 4.27 mm off, SD 2.7 mm, its pivot's "
-                                 "ambiguity under 4 mm: unstated (seed 1)")
-
-
-@pytest.mark.parametrize("seed", [0, pytest.param(1, marks=TOE_UNSTATED), 2])
+@pytest.mark.parametrize("seed", range(3))
 def test_a_toe_end_off_by_more_than_4_mm_is_stated(noisy_bootstrapped, seed):
-    # seed 2: toe 7.1 mm off, robust SD 12.4 mm, named by the bootstrap; seed 0: toe 6.1 mm
-    # off with SD 1.1 mm (the bootstrap misses the fit's bias to a toe pivot, which every
-    # stance shares), named by the pivot's ambiguity (`plausibility.end_warnings`)
+    # seed 2: toe 5.6 mm off, robust SD 13.5 mm, named by the bootstrap; seed 0: toe 5.0 mm
+    # off with SD 1.4 mm (the bootstrap misses the fit's bias to a toe pivot, which every
+    # stance shares), named by the pivot's ambiguity (`plausibility.end_warnings`); seed 1:
+    # 1.0 mm
     fit, c = noisy_bootstrapped[seed]
     assert c.toe_error_m <= 4e-3 or "toe" in uncertain_ends(fit)
