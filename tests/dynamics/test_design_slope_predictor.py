@@ -133,4 +133,6 @@ def test_the_branch_end_says_why():
     assert smap.at(-0.5).found and not smap.at(-0.25).found
     (end,) = smap.events
     assert end.startswith("branch ends between -0.5 and -0.25 deg")
-    assert "last attempt at -0.4688 deg: " in end  # 3 halvings: −0.5 + 0.25 / 8
+    # the last pass (3 halvings, 0.25 / 8 apart) reaches −0.4688 and fails at −0.4375 (measured:
+    # "Newton rejected: spurious: step period 2.82 s > 2.48 s")
+    assert "last attempt at -0.4375 deg: Newton rejected: spurious: step period " in end

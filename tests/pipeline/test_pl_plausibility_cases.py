@@ -5,10 +5,11 @@ ankle 80 mm, heel arc, 0.6 m sole, toe rocker; paper Fig. 5) or on a 0.1 m circl
 conditions of issue 9. The fitted foot is compared with the truth's support function over the
 foot angles the stances touched (truth.json ``theta_range_rad``).
 
-Measured (seed 0): profile shape (RMS of the height error less its mean) 0.3-1.3 mm, the mean
-1-3 mm (the trajectory stage's stance heights sit that far off the truth: upstream of the fit;
+Measured (seed 0, the joint fit with the leg-angle tie): profile shape (RMS of the height error
+less its mean) 0.65-0.97 mm, the mean +0.4 to +1.8 mm (the trajectory stage's stance heights sit
+that far off the truth: upstream of the fit;
 on human_foot its left stances are 6 mm low, its right ones 1 mm, which the L/R check flags);
-heel and toe points 0.5-21 mm off (issue 9's 4 mm is NOT met; noise-free the same fit follows
+heel and toe points 3.0-20.1 mm off (issue 9's 4 mm is NOT met; noise-free the same fit follows
 the jump from the 3 cm heel arc to the 0.6 m sole exactly, tests/footdesign/test_fit_targets.py;
 fitted to the true ankle paths human_foot's ends are 1.4 / 3.0 mm off, so most of it is the
 trajectory stage's stance heights). The fit names the ends it cannot place (the last test).
@@ -96,12 +97,14 @@ def test_circle_foot_is_recovered_and_called_implausible(runs):
 # distance of the true contact points over the touched angles to the fitted profile (its
 # absolute height included, so the trajectory stage's 1-8 mm stance height bias counts), the
 # contact points at heel strike and toe-off, and where rolling starts and stops (clipped to
-# the touched range). Measured (seed 0): profile 1.9 / 8.6 / 5.4 mm, heel 15.9 / 0.5 / 14.8 mm,
-# toe 2.8 / 21.0 / 15.1 mm, roll range start +2.0 / +5.0 / +1.8°, end -5.4 / -12.4 / -8.6°
-# (human_foot / noise_2 / everything). What limits the ends is the noise, not the model:
+# the touched range). Measured (seed 0, the joint fit with the leg-angle tie): profile 1.97 /
+# 7.96 / 6.09 mm, heel 16.0 / 5.1 / 20.1 mm, toe 3.0 / 19.7 / 16.6 mm, roll range start +2.0 /
+# +6.5 / +1.8°, end -5.4 / -12.6 / -8.5° (human_foot / noise_2 / everything; without the tie,
+# the step test's early stop: profile 1.95 / 7.22 / 6.43 mm, heel 16.0 / 5.7 / 19.3 mm, toe
+# 2.9 / 18.5 / 17.2 mm, the same roll range). What limits the ends is the noise, not the model:
 # tests/footdesign/test_fit_targets.py (noise-free round trips come back exactly).
-PROFILE_MISSED = {"noise_2": "8.6 mm (a stance height bias upstream)",
-                  "everything": "5.4 mm (a stance height bias upstream)"}
+PROFILE_MISSED = {"noise_2": "7.96 mm (a stance height bias upstream)",
+                  "everything": "6.09 mm (a stance height bias upstream)"}
 
 
 def _xfail_unless(met: dict[str, str], what: str) -> list:
@@ -114,8 +117,8 @@ def test_issue_target_profile_within_2_mm(runs, name):
     assert runs[name][2].profile_rms_m < 2e-3
 
 
-ENDS_MISSED = {"human_foot": "heel 15.9 mm, toe 2.8 mm", "noise_2": "heel 0.5 mm, toe 21.0 mm",
-               "everything": "heel 14.8 mm, toe 15.1 mm"}
+ENDS_MISSED = {"human_foot": "heel 16.0 mm, toe 3.0 mm", "noise_2": "heel 5.1 mm, toe 19.7 mm",
+               "everything": "heel 20.1 mm, toe 16.6 mm"}
 
 
 @pytest.mark.parametrize("name", _xfail_unless(ENDS_MISSED, "ends 4 mm not met"))
@@ -124,8 +127,8 @@ def test_issue_target_ends_within_4_mm(runs, name):
     assert max(c.heel_error_m, c.toe_error_m) < 4e-3
 
 
-ROLL_MISSED = {"human_foot": "start +2.0°, end -5.4°", "noise_2": "start +5.0°, end -12.4°",
-               "everything": "start +1.8°, end -8.6°"}
+ROLL_MISSED = {"human_foot": "start +2.0°, end -5.4°", "noise_2": "start +6.5°, end -12.6°",
+               "everything": "start +1.8°, end -8.5°"}
 
 
 @pytest.mark.parametrize("name", _xfail_unless(ROLL_MISSED, "roll range 2° not met"))
@@ -142,8 +145,9 @@ def test_issue_target_roll_range_within_2_deg(runs, name):
 # shared floor error are named by the L/R check. Asserted: every end more than 10 mm off is
 # named, or the L/R check flags the input. (Before the L/R check counted the legs' shared floor
 # error it called the identical feet of these cases different, 3-21 SD, which "named" them.)
-END_UNSTATED = {"noise_2": "toe 18.5 mm off, rolling to the data's last angle (no pivot to "
-                "weigh), robust bootstrap SD under 4 mm"}
+# (noise_2's toe, 19.7 mm off, is now named: a pivot through 17° that an arc could replace;
+# without the tie it rolled to the data's last angle, 18.5 mm off, unnamed.)
+END_UNSTATED: dict[str, str] = {}
 
 
 @pytest.mark.parametrize("name", _xfail_unless(END_UNSTATED, "an end far off unstated"))
