@@ -78,8 +78,13 @@ def test_uncertainty_keys_and_band(fits):
 
 
 def test_bootstrap_sd_shrinks_with_less_noise():
-    quiet = fit_foot_stances(stance_set(TRUTH, noise_m=0.0005, seed=1))
-    loud = fit_foot_stances(stance_set(TRUTH, noise_m=0.003, seed=1))
+    # The band is of both measurements: with the default 1° leg-angle errors the rotation's
+    # share (1°/√5 stances × |h′| ≤ 0.06 m ≈ 0.5-1 mm) is the same at either noise (measured
+    # 1.1 / 0.8 mm at 0.5 / 3 mm, seed 1); with 0.2° the positions' noise dominates (0.13 /
+    # 0.78 mm, seeds 1-3: 0.13-0.32 / 0.78-0.92 mm).
+    legs = {"leg_noise_deg": 0.2, "leg_offset_deg": 0.2}
+    quiet = fit_foot_stances(stance_set(TRUTH, noise_m=0.0005, seed=1, **legs))
+    loud = fit_foot_stances(stance_set(TRUTH, noise_m=0.003, seed=1, **legs))
     assert quiet.uncertainty.profile_sd_max_m < loud.uncertainty.profile_sd_max_m
 
 
@@ -99,23 +104,36 @@ def test_outliers_are_down_weighted():
 
 
 def test_heavy_tails_keep_the_profile():
-    # Student-t (3 degrees of freedom) noise of SD 1.5 mm: measured 0.9-3.1 mm RMS over seeds
-    # 4-7; seed 7: 1.2 mm
+    # Student-t (3 degrees of freedom) noise of SD 1.5 mm, seed 7. Measured at the fixed point
+    # with the leg-angle tie: 0.79 mm (seeds 4-7: 0.58 / 1.33 / 2.45 / 0.79 mm); untied 3.16 /
+    # 1.28 / 3.67 / 2.28 mm, main's early stop 1.67 / 0.93 / 2.78 / 0.98 mm.
     fit = fit_foot_stances(stance_set(TRUTH, noise_m=0.0015, tail_df=3.0, seed=7),
                            bootstrap_replicates=0)
     assert touched_errors(fit)[0] < 2e-3
 
 
-def test_per_stance_height_offsets_are_absorbed():
-    # Each stance 3 mm (SD) up or down: their mean, SD 3/√5 = 1.3 mm, is a foot height no data
-    # can tell from the foot's own; the rest must not become foot shape.
+@pytest.fixture(scope="module")
+def offset_errors():
+    """Support-function error (m) over the touched angles, stances 3 mm (SD) up or down."""
     paths = stance_set(TRUTH, noise_m=0.001, height_offset_m=0.003, seed=5)
     fit = fit_foot_stances(paths, bootstrap_replicates=0)
     g = np.linspace(max(math.radians(-20.0), fit.gamma_rad.min()),
                     min(math.radians(30.0), fit.gamma_rad.max()), 300)
-    dh = TRUTH.support(g)[0] - fit.profile.support(g)[0]
+    return TRUTH.support(g)[0] - fit.profile.support(g)[0]
+
+
+def test_per_stance_height_offsets_are_absorbed(offset_errors):
+    # Each stance 3 mm (SD) up or down: their mean, SD 3/√5 = 1.3 mm, is a foot height no data
+    # can tell from the foot's own; the rest must not become foot shape.
+    dh = offset_errors
     assert np.sqrt(np.mean((dh - dh.mean()) ** 2)) < 2e-3  # shape: measured 0.9 mm
-    assert abs(dh.mean()) < 3.0 * 0.003 / math.sqrt(5)  # the common height, 3 SDs
+
+
+def test_per_stance_height_offsets_common_height(offset_errors):
+    dh = offset_errors
+    # the common height, 3 SDs of the offsets' mean: measured 0.78 mm (untied 4.5 mm: the
+    # stances slid along the pivots' arcs with their offsets; main's early stop 2.8 mm)
+    assert abs(dh.mean()) < 3.0 * 0.003 / math.sqrt(5)
 
 
 def test_round_trip_through_files(fits, tmp_path):
