@@ -88,16 +88,13 @@ def study_gait(
         The body and its feet.
     friction_coefficient, friction_normal_fraction : float
         μ of the slip check, over the stance carrying at least this fraction of the peak load.
-    n_starts, n_steps, n_force_steps : int
-        Perturbed starts, steps simulated from each, steps with forces from the fixed point.
-    perturbation, seed : float, int
-        Each start's offset, a fraction of `Section.scale`; its direction's seed.
+    n_starts, n_steps, n_force_steps, perturbation, seed : int, int, int, float, int
+        Perturbed starts, steps simulated from each, steps with forces from the fixed point;
+        each start's offset (a fraction of `Section.scale`) and its direction's seed.
     period_two : bool
-        Look for a period-2 gait when the period-1 gait is flip-unstable.
-    cycle : LimitCycle, optional
-        A limit cycle already found for this walker and foot (skips the search).
-    settings : SearchSettings, optional
-        Tolerances of the search and of every simulated step.
+        Look for a period-2 gait (beside the walks) when the period-1 gait is flip-unstable.
+    cycle, settings : LimitCycle, SearchSettings, optional
+        A limit cycle already found (skips the search); the search's and steps' tolerances.
     progress : callable, optional
         Called with a one-line message after each stage.
     linear_tol : float or None
@@ -113,15 +110,12 @@ def study_gait(
     say(f"limit cycle: {'found' if lc.found else 'not found'} in {lc.seconds:.2f} s")
     if not lc.found:
         return _not_found(lc, friction_coefficient)
-    section = Section(walker, foot, opts.rtol)
-    with ThreadPoolExecutor(max_workers=1) as pool:  # the period-2 search beside the walks
-        orbit = pool.submit(_period_two, Section(walker, foot, opts.rtol), lc, opts,
-                            period_two)
-        walks = _perturbed_walks(section, lc, n_steps, (n_starts, perturbation, seed),
-                                 linear_tol)
+    section, mu = Section(walker, foot, opts.rtol), (friction_coefficient, friction_normal_fraction)
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        orbit = pool.submit(_period_two, Section(walker, foot, opts.rtol), lc, opts, period_two)
+        walks = _perturbed_walks(section, lc, n_steps, (n_starts, perturbation, seed), linear_tol)
         converged = sum(_converged(section, lc.state, w) for w in walks)
         say(f"perturbed starts: {converged} of {n_starts} converged over {n_steps} steps")
-        mu = (friction_coefficient, friction_normal_fraction)
         rep, forces, impulse_ratio = _friction(section, lc.state, n_force_steps, mu)
         say(f"forces: max |F_T/F_N| = {rep.max_ratio:.3f} (mu = {friction_coefficient})")
         record, matrix, message = orbit.result()
