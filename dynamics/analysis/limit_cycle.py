@@ -27,7 +27,7 @@ from numpy.typing import ArrayLike
 
 from dynamics.analysis.candidates import Candidate, candidate, polish, refine, same_point
 from dynamics.analysis.floquet import FloquetMultipliers
-from dynamics.analysis.newton import FloatArray
+from dynamics.analysis.newton import FixedPointResult, FloatArray
 from dynamics.analysis.search import direct_search, follow, morph_search, slope_search
 from dynamics.analysis.search_settings import SearchLog, SearchSettings
 from dynamics.analysis.section import Section
@@ -138,6 +138,7 @@ def find_limit_cycle(
     *,
     settings: SearchSettings | None = None,
     jacobian: ArrayLike | None = None,
+    max_jump: float | None = None,
 ) -> LimitCycle:
     """Find the period-1 gait of ``walker`` on ``foot`` and its Floquet multipliers.
 
@@ -156,6 +157,10 @@ def find_limit_cycle(
     jacobian : array_like, shape (n_free, n_free), optional
         A DG near the guess (e.g. ``multipliers.matrix`` of the neighbouring slope's cycle):
         Newton from the guess starts from it, Broyden-updated, instead of computing one.
+    max_jump : float, optional
+        With a guess: a converged Newton farther than this from it (scaled, max over the free
+        coordinates) is a jump to another branch, rejected before its step is checked and its
+        DG computed (the slope map's rows: the DG step and its normals not spent on it).
 
     Returns
     -------
@@ -170,8 +175,11 @@ def find_limit_cycle(
     if guess is not None:
         z0 = section.restrict(as_state(guess, what="guess"))
         jac = None if jacobian is None else np.asarray(jacobian, dtype=float)
-        found, outcome = candidate(section, polish(section, z0, opts, jacobian=jac), opts, log,
-                                   "guess")
+        res = polish(section, z0, opts, jacobian=jac)
+        if (jumped := _jump(section, res, z0, max_jump)):
+            log.add(f"guess: Newton {res.reason}; {jumped}", res)
+            return _not_found(f"no plausible period-1 gait: {jumped}", log, t0)
+        found, outcome = candidate(section, res, opts, log, "guess")
         if found is None:
             log.outcome(f"from the guess: Newton {outcome}")
     else:
@@ -179,6 +187,16 @@ def find_limit_cycle(
     if found is None:
         return _not_found("no plausible period-1 gait: " + " | ".join(log.outcomes), log, t0)
     return _finalise(section, found, opts, log, t0)
+
+
+def _jump(section: Section, res: FixedPointResult, z0: FloatArray, max_jump: float | None
+          ) -> str:
+    """Why a converged Newton from ``z0`` is a jump to another branch ("" when it is not)."""
+    if max_jump is None or not res.converged:
+        return ""
+    jump = float(np.max(np.abs(res.x - z0) / section.scale))
+    return f"jumped to another branch ({jump:.2g} scaled from the prediction)" if (
+        jump > max_jump) else ""
 
 
 def _not_found(reason: str, log: SearchLog, t0: float) -> LimitCycle:

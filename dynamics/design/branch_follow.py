@@ -20,6 +20,7 @@ from queue import Queue
 import numpy as np
 
 from dynamics.analysis.limit_cycle import LimitCycle, find_limit_cycle
+from dynamics.analysis.newton import FloatArray
 from dynamics.analysis.search_settings import SearchSettings
 from dynamics.analysis.section import Section
 from dynamics.design.branch_predictor import (
@@ -191,23 +192,26 @@ def _corrected(job: BranchJob, trail: Sequence[_Solved], slope: float, tally: Co
 
     Newton starts from the tangent prediction with the extrapolated DG
     (:mod:`dynamics.design.branch_predictor`); a correction farther than ``max_jump`` from the
-    prediction is a jump to another branch. On failure: why. The calls go to ``tally``.
+    prediction is a jump to another branch, rejected before the row's DG step
+    (``find_limit_cycle(..., max_jump=)``). The direction's last slope gets no tangent (no
+    slope is predicted from it). On failure: why. The calls go to ``tally``.
     """
     walker = _at_slope(job.walker, slope)
     points = [t.point for t in trail]
     guess, jac = predict_state(points, slope), predict_jacobian(points, slope)
     search = rows_rule(job.settings.period_one_search(job.search), (points[-1].jacobian, jac),
                        job.settings.forward_above)
-    lc = find_limit_cycle(walker, job.foot, guess, settings=search, jacobian=jac)
+    lc = find_limit_cycle(walker, job.foot, guess, settings=search, jacobian=jac,
+                          max_jump=job.settings.max_jump)
     tally.update({"map calls": lc.map_calls, "jacobian calls": lc.jacobian_calls})
     if not lc.found:
-        return lc.reason.removeprefix("no plausible period-1 gait: from the guess: ")
-    section = Section(walker, job.foot, search.rtol)
-    jump = np.abs(section.restrict(lc.state) - section.restrict(guess)) / section.scale
-    if float(np.max(jump)) > job.settings.max_jump:
-        return f"jumped to another branch ({float(np.max(jump)):.2g} scaled from the prediction)"
-    tangent, spent = slope_tangent(section, lc.state, lc.multipliers.matrix)
-    tally["map calls"] += spent
+        return lc.reason.removeprefix("no plausible period-1 gait: ").removeprefix(
+            "from the guess: ")
+    tangent: FloatArray | None = None
+    if slope != job.slopes_deg[-1]:
+        section = Section(walker, job.foot, search.rtol)
+        tangent, spent = slope_tangent(section, lc.state, lc.multipliers.matrix)
+        tally["map calls"] += spent
     return _Solved(BranchPoint(slope, lc.state, lc.multipliers.matrix, tangent), lc)
 
 
