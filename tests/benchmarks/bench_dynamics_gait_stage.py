@@ -17,6 +17,7 @@ example's fitted foot; ``foot_example.csv``: the earlier example's), each test r
   search's rtol (default) or at 1e-8 (``SlopeMapSettings.rtol``), given the study's period-2
   record and D(G∘G) as the gait stage gives them (a `PeriodTwoSource`); also the right-hand
   sides of its plain and DG steps;
+* each period-1 chain attempt's map calls, Newton's among them (iterations, residuals);
 * the study and the slope map as the gait stage runs them (the study in its own thread, the
   map's period-2 rows waiting for its record), CPU, calls and right-hand sides of both;
 * the whole gait analysis of the gait stage (`pipeline.stages.analyse_gait`: search, 100-step
@@ -168,6 +169,49 @@ def test_bench_slope_map_and_study(benchmark, cycles, name, monkeypatch):
     _record(benchmark, f"study + slope map on {name} ({wall:.2f} s wall; right-hand sides: "
             f"plain {rhs['plain']}, DG {rhs['dg']})", smap.map_calls, smap.jacobian_calls, cpu)
     assert study.found and any(p.found for p in smap.points)
+
+
+@pytest.mark.parametrize("name", FEET)
+def test_bench_period_one_rows(benchmark, cycles, name, monkeypatch):
+    """Each period-1 chain attempt's map calls: Newton's (iterations, residuals), the rest.
+
+    A smooth row is 9 calls: Newton 3 (the guess and 2 corrections), the recorded tangent DG
+    step, its n_structural (4) normals and the slope tangent's step (none at a direction's last
+    slope); a jump costs Newton's calls only. Serial map, the study's period-2 record given.
+    """
+    import dynamics.analysis.limit_cycle as limit_cycle
+    import dynamics.design.branch_follow as branch_follow
+
+    foot = _foot(name)
+    study = study_gait(BIPED, foot, cycle=cycles[name])
+    rows, newton = [], {}
+    polish, corrected = limit_cycle.polish, branch_follow._corrected
+
+    def counted_polish(*args, **kwargs):
+        res = polish(*args, **kwargs)
+        newton.update(calls=res.map_calls, it=res.iterations, history=res.history)
+        return res
+
+    def counted_row(job, trail, slope, tally):
+        before = (tally["map calls"], tally["jacobian calls"])
+        out = corrected(job, trail, slope, tally)
+        rows.append((slope, tally["map calls"] - before[0], tally["jacobian calls"] - before[1],
+                     dict(newton), "" if not isinstance(out, str) else out[:60]))
+        return out
+
+    monkeypatch.setattr(limit_cycle, "polish", counted_polish)
+    monkeypatch.setattr(branch_follow, "_corrected", counted_row)
+    smap, cpu = benchmark.pedantic(_cpu, args=(slope_map, BIPED, foot, cycles[name]),
+                                   kwargs={"map_fn": serial_map, "period_two": lambda: (
+                                       study.period_two, study.period_two_matrix)},
+                                   rounds=1, iterations=1)
+    for slope, calls, dg, nw, why in rows:
+        residuals = " ".join(f"{r:.1e}" for r in nw.get("history", ()))
+        print(f"{slope:9.5g} deg: {calls:3d} calls ({dg} DG), Newton {nw.get('calls', 0)} calls "
+              f"{nw.get('it', 0)} iterations [{residuals}] {why}")
+    _record(benchmark, f"period-1 chain rows on {name}", smap.map_calls, smap.jacobian_calls,
+            cpu)
+    assert any(p.found for p in smap.points)
 
 
 def test_bench_convergence_study(benchmark, cycles):
