@@ -20,23 +20,6 @@ end's replicates are not normal: a pivot chosen far off in one replicate of 30 u
 SD, and the real clip's heel gave ±66 mm read back from ``stances.csv`` against ±28 mm in memory
 (2e-16 rounding moving one choice); the robust SD gives 10–22 mm over four bootstrap seeds on either
 route, against 15–66 mm for the SD.
-
-A bootstrap over stances cannot see what all of a leg's stances share: its floor line and its
-perspective are the same in every stance (the legs' height offsets are 1.0–2.4 mm RMS,
-`PlausibilityParams.side_systematic_sd_m`). The stated SDs (``heel_sd_m``, ``toe_sd_m``,
-``profile_sd_max_m``) add it in quadrature (:func:`shared_side_sd_m`): each leg's shared error τ is
-measured by the left and right feet fitted apart, E|h_L − h_R|² = 2τ² + sd_L² + sd_R² (one leg:
-that prior; legs unknown: none; not a floor with two legs, whose noise-free round trips share
-nothing, ``tests/footdesign/test_fit_targets.py``). Fitted afresh
-(:func:`footdesign.fit.joint.run_joint`), not refitted from the joint fit: a refit keeps the joint
-fit's foot angles, and with them its foot (legs scaled 10 % apart,
-``tests/footdesign/test_fit_calibration.py``: refitted 0.1 mm apart, fitted afresh 8 mm, the 10 %);
-the stance bootstrap's refits share that pinning, so its SD is the foot's spread given the joint
-fit's foot angles, a lower bound. The joint foot, the stance-weighted mean of both legs, carries
-τ²((S_L/S)² + (S_R/S)²). The band ``h_sd_m`` stays the stance bootstrap's alone (the L/R check
-scales it per side and adds the prior itself). Errors both legs share (an uncorrected pixel aspect,
-the scale, a leg-angle bias from camera yaw) no part of the data measures; the fuzz calibration
-(``tests/benchmarks/bench_stress.py --fuzz``) shows them.
 """
 
 from __future__ import annotations
@@ -46,17 +29,9 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from footdesign.fit.joint import (
-    Designs,
-    JointState,
-    StanceData,
-    refit,
-    run_joint,
-    support_range,
-)
+from footdesign.fit.joint import Designs, JointState, StanceData, refit, support_range
 from footdesign.fit.params import FitParams
 from footdesign.fit.uncertainty import FitUncertainty
-from footdesign.plausibility import PlausibilityParams
 from footdesign.support_table import SupportTable
 
 FloatArray = NDArray[np.float64]
@@ -89,45 +64,7 @@ def robust_sd(samples: FloatArray) -> FloatArray:
     return np.asarray(0.5 * (hi - lo))
 
 
-def shared_side_sd_m(data: StanceData, full: JointState, params: FitParams, *,
-                     h_sd_m: FloatArray, grid_rad: FloatArray, prior_sd_m: float) -> float:
-    """SD of the joint foot's error that each leg's stances share (m; module notes).
-
-    Parameters
-    ----------
-    data, full, params
-        As :func:`stance_bootstrap`.
-    h_sd_m, grid_rad : (k,) arrays
-        The stance bootstrap's SD of h (m) at foot angles (rad).
-    prior_sd_m : float
-        The shared SD of one leg alone, nothing to compare it with (m); legs unknown
-        (``"?"``): none.
-
-    Returns
-    -------
-    float
-        √(τ² Σ_legs (S_leg / S)²), τ² = max(0, mean over both legs' common angles of
-        (|h_L − h_R|² − sd²·S·(1/S_L + 1/S_R)) / 2); τ = ``prior_sd_m`` for one leg, 0 for
-        legs unknown.
-    """
-    legs = sorted(set(data.legs))
-    sides = [[s for s in range(data.count) if data.legs[s] == leg] for leg in legs]
-    tau2 = prior_sd_m**2 if legs in (["L"], ["R"]) else 0.0  # one leg: the prior
-    if legs == ["L", "R"]:
-        fits = [run_joint(data.subset(side)[0], params) for side in sides]
-        lo = max(float(f.gamma_rad.min()) for f in fits)
-        hi = min(float(f.gamma_rad.max()) for f in fits)
-        if hi > lo and all(f.table is not None for f in fits):
-            g = np.linspace(lo, hi, BAND_POINTS)
-            d = fits[0].table.support(g)[0] - fits[1].table.support(g)[0]  # type: ignore[union-attr]
-            v = np.interp(g, grid_rad, h_sd_m) ** 2 * data.count * sum(1 / len(s) for s in sides)
-            tau2 = max(tau2, 0.5 * float(np.mean(d**2 - v)))
-    return math.sqrt(tau2 * sum((len(s) / data.count) ** 2 for s in sides))
-
-
-def stance_bootstrap(data: StanceData, full: JointState, params: FitParams, *,
-                     side_sd_m: float = PlausibilityParams().side_systematic_sd_m
-                     ) -> FitUncertainty:
+def stance_bootstrap(data: StanceData, full: JointState, params: FitParams) -> FitUncertainty:
     """Resample the stances ``bootstrap_replicates`` times and refit (see the module notes).
 
     Parameters
@@ -138,8 +75,6 @@ def stance_bootstrap(data: StanceData, full: JointState, params: FitParams, *,
         The full fit (converged or not).
     params : FitParams
         ``bootstrap_replicates``, ``bootstrap_iterations``, ``bootstrap_seed``.
-    side_sd_m : float
-        The prior of each leg's shared error (:func:`shared_side_sd_m`; m).
 
     Returns
     -------
@@ -163,10 +98,7 @@ def stance_bootstrap(data: StanceData, full: JointState, params: FitParams, *,
         assert state.table is not None
         ends.append(ends_of(state.table))
     h_sd = np.std(np.array(heights), axis=0, ddof=1)
-    shared2 = shared_side_sd_m(data, full, params, h_sd_m=h_sd, grid_rad=grid,
-                               prior_sd_m=side_sd_m) ** 2
-    end_sd = np.sqrt(np.sum(robust_sd(np.array(ends)) ** 2, axis=1) + shared2)
+    end_sd = np.sqrt(np.sum(robust_sd(np.array(ends)) ** 2, axis=1))
     return FitUncertainty(method=METHOD, replicates=params.bootstrap_replicates,
                           heel_sd_m=float(end_sd[0]), toe_sd_m=float(end_sd[1]),
-                          profile_sd_max_m=math.sqrt(float(h_sd.max()) ** 2 + shared2),
-                          gamma_rad=grid, h_sd_m=h_sd)
+                          profile_sd_max_m=float(h_sd.max()), gamma_rad=grid, h_sd_m=h_sd)

@@ -38,11 +38,9 @@ from typer.testing import CliRunner
 import keypoints as kp
 import keypoints.synthetic as ks
 from footdesign import FootFit
-from footdesign.fit.bootstrap import ends_of
 from keypoints.synthetic.cases import case
 from keypoints.synthetic.compare import compare, compare_foot, event_errors, height_rms_m
 from keypoints.synthetic.fuzz import fuzz_spec
-from keypoints.synthetic.rolling import roll
 from keypoints.synthetic.true_stances import complete_forward_stances
 from keypoints.synthetic.truth import StanceTruth
 from pipeline.cli import app
@@ -139,48 +137,7 @@ def run_spec(root: Path, name: str, seed: int, spec: ks.SequenceSpec) -> dict[st
         row["true_foot"] = (1e3 * true["foot_length_m"], 1e3 * true["ankle_height_m"])
         row["plausible"] = info["plausible"]
         row["warnings"] = [w.split(":")[0] for w in info["warnings"]]
-        row.update(calibration_scores(fit, sequence.truth))
     return row
-
-
-def calibration_scores(fit: FootFit, truth: ks.Truth) -> dict[str, float]:
-    """The foot's true errors over its stated SDs (`FitUncertainty`), for the calibration.
-
-    Profile: the largest |h − h_true| over the band's foot angles (m) over
-    ``profile_sd_max_m`` (``z_profile``), and the largest pointwise |h − h_true| / SD(γ)
-    (``z_band``); heel and toe: the distance of the fitted end (contact at ∓90°) to the true
-    one (the true profile's least and largest x) over ``heel_sd_m`` / ``toe_sd_m``.
-    """
-    unc = fit.uncertainty
-    if unc is None or unc.heel_sd_m is None or unc.toe_sd_m is None or not unc.h_sd_m.size:
-        return {}
-    grid = unc.gamma_rad
-    error = np.abs(fit.profile.table.support(grid)[0] - roll(truth.foot, grid).ankle_y_m)
-    true = truth.to_json(1.0)["foot"]
-    heel, toe = ends_of(fit.profile.table)
-    e_heel = float(np.linalg.norm(heel - np.array(true["heel_xy_m"])))
-    e_toe = float(np.linalg.norm(toe - np.array(true["toe_xy_m"])))
-    assert unc.profile_sd_max_m is not None
-    return {"z_profile": float(error.max()) / unc.profile_sd_max_m,
-            "z_band": float(np.max(error / np.maximum(unc.h_sd_m, 1e-12))),
-            "z_heel": e_heel / unc.heel_sd_m, "z_toe": e_toe / unc.toe_sd_m,
-            "sd_mm": (1e3 * unc.profile_sd_max_m, 1e3 * unc.heel_sd_m, 1e3 * unc.toe_sd_m),
-            "err_mm": (1e3 * float(error.max()), 1e3 * e_heel, 1e3 * e_toe)}
-
-
-#: The calibration's z scores (`calibration_scores`).
-Z_NAMES = ("z_profile", "z_band", "z_heel", "z_toe")
-
-
-def calibration_table(rows: list[dict[str, object]]) -> str:
-    """Per z: draws scored, median z, share within 2 SD and 3 SD (≈ 95 % / 99.7 % if honest)."""
-    lines = ["# calibration   n | median z | ≤ 2 SD | ≤ 3 SD | max z"]
-    for name in Z_NAMES:
-        z = np.array([float(r[name]) for r in rows if name in r])  # type: ignore[arg-type]
-        if z.size:
-            lines.append(f"# {name:<11} {z.size:3d} | {np.median(z):8.2f} | "
-                         f"{np.mean(z <= 2):5.0%} | {np.mean(z <= 3):5.0%} | {z.max():.1f}")
-    return "\n".join(lines)
 
 
 def fuzz_scores(traj: kp.StanceTrajectories, truth: ks.Truth) -> dict[str, float]:
@@ -229,9 +186,6 @@ def fuzz_row(row: dict[str, object], conditions: dict[str, object]) -> str:
     """A campaign line: class, the usual cells, profile / angle / path, the conditions."""
     extra = (f"prof {row.get('profile_mm', math.nan):.1f} mm | ang "
              f"{row.get('angle_deg', math.nan):.2f}° | path {row.get('path_mm', math.nan):.1f} mm")
-    if "z_heel" in row:
-        extra += " | z prof/band/heel/toe " + "/".join(f"{float(row[k]):.1f}"  # type: ignore[arg-type]
-                                                      for k in Z_NAMES)
     true = row.get("true_foot")
     truth = f"true {true[0]:.0f}/{true[1]:.0f}" if isinstance(true, tuple) else ""
     drawn = " ".join(f"{k}={v}" for k, v in conditions.items())
@@ -255,7 +209,6 @@ def run_fuzz(count: int, seed: int, out: Path | None) -> None:
     for row, conditions in sorted(rows, key=lambda rc: severity(rc[0])):
         print(fuzz_row(row, conditions))
     print("# classes:", {c: sum(classify(r) == c for r, _ in rows) for c in CLASSES})
-    print(calibration_table([r for r, _ in rows]))
 
 
 def truth_foot(name: str) -> str:
