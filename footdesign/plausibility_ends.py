@@ -90,7 +90,7 @@ def end_warnings(evidence: FitEvidence, max_sd_m: float,
     keypoints' noise, while their contact points differ by ρ Δγ: there the data may not place
     the foot's end. Two measures of it, each stated when above ``max_sd_m``: the stance
     bootstrap's SD of the end (its edges chosen again in each replicate,
-    :func:`footdesign.fit.joint.rechoose_edges`), and — what a bootstrap cannot see, as every
+    :func:`footdesign.fit.replicate.rechoose_edges`), and — what a bootstrap cannot see, as every
     stance shares it — the end's ambiguity: over a pivot of Δγ (``pivots[0]``, heel and toe,
     rad; :func:`pivot_spans_rad`), an arc of radius r departs from the pivot's ankle path by
     r Δγ²/2, so arcs up to r = 2·(2σ)/Δγ² stay within twice the path noise σ

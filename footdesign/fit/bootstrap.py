@@ -2,14 +2,14 @@
 
 Stances, not samples, are the independent units: a stance's samples share its events, its
 scale and its low-pass filter's error. Each replicate draws S stances with replacement and
-refits them twice from the full fit (:func:`footdesign.fit.joint.refit`, warm-started with its
+refits them twice from the full fit (:func:`footdesign.fit.replicate.refit`, warm-started with its
 λ and robust weights):
 
 * with the full fit's knots, for the support function h(γ) over the measured foot angles (the
   sole's distance below the ankle in each direction, the quantity the data constrain): the
   spread of the foot given its edges (Efron and Tibshirani 1993, ch. 6), Fig. 5's band and
   the L/R agreement check's SD;
-* with the heel and toe edges chosen again (:func:`footdesign.fit.joint.rechoose_edges`), for
+* with the heel and toe edges chosen again (:func:`footdesign.fit.replicate.rechoose_edges`), for
   the heel and toe points. Where the sole ends is the least certain part of the foot, and the
   choice is part of the estimate: with the edges held, the round trips' heel SD was 1.7–3.4 mm
   for errors of 4.4–8.9 mm; chosen again, 8–12 mm (``tests/footdesign/test_fit_targets.py``).
@@ -29,8 +29,9 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from footdesign.fit.joint import Designs, JointState, StanceData, refit, support_range
+from footdesign.fit.joint import JointState, StanceData, support_range
 from footdesign.fit.params import FitParams
+from footdesign.fit.replicate import Designs, refit
 from footdesign.fit.uncertainty import FitUncertainty
 from footdesign.support_table import SupportTable
 

@@ -18,8 +18,7 @@ pivots on its heel or toe (Sec. II.D): it ends where the data end.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -169,7 +168,7 @@ def _advance(state: JointState, data: StanceData, params: FitParams) -> FloatArr
                              state.weights)
         score_of = pivots.scorer(state.gamma_rad, (data.x_m, data.y_m), data.stance,
                                  weights=state.weights, ridge=ridge,
-                                 tangent=_tangents(state, data))
+                                 tangent=tangents(state, data))
         state.knots = pivots.choose_edges(span, score_of, params.knot_spacing_rad)
         state.choice, state.theta = None, None
     elif not state.frozen:
@@ -236,7 +235,7 @@ def _solve(state: JointState, problem: stacked.Problem, data: StanceData,
     lay, m = problem.layout, state.knots.index.size
     pen = stacked.roughness_rows(state.knots, lay, None, ORDER)
     if not state.frozen or state.choice is None:
-        state.choice = _choose(problem, pen, _tangents(state, data), data.stance.size)
+        state.choice = _choose(problem, pen, tangents(state, data), data.stance.size)
     ends = stacked.end_rows(state.knots, lay)
     state.theta = lsq.below_ankle(problem.a, problem.b, pen, state.choice.weight, ends, m=m,
                                   rho_max_m=params.max_radius_m)
@@ -255,7 +254,7 @@ def _choose(problem: stacked.Problem, pen: FloatArray, tangent: FloatArray,
                             target_m2=0.0)
 
 
-def _tangents(state: JointState, data: StanceData) -> FloatArray:
+def tangents(state: JointState, data: StanceData) -> FloatArray:
     """Return the unit tangents (n, 2) of the model path at the samples, (h, h′) / ‖·‖ (DESIGN §3).
 
     Before the first solve, the measured path's own (central differences per stance).
@@ -300,83 +299,6 @@ def _tolerance(data: StanceData, state: JointState, params: FitParams) -> float:
     """
     return max(params.angle_tolerance_rad,
                SETTLE_FRACTION * state.scale_m / float(np.min(data.y_m)))
-
-
-@dataclass(frozen=True, eq=False)
-class Designs:
-    """:func:`basis.design` of the full fit's samples per knot set, shared by the replicates.
-
-    A replicate's samples are rows of the full fit's, at its foot angles, when its edges are
-    chosen among the candidates of the full fit's supported range ``span_rad``: the same knot
-    sets in every replicate.
-    """
-
-    gamma_rad: FloatArray
-    span_rad: FloatArray
-    cache: dict[bytes, tuple[FloatArray, FloatArray]] = field(default_factory=dict)
-
-    def at(self, knots: basis.Knots, rows: IntArray) -> tuple[FloatArray, FloatArray]:
-        """Return the design rows ``rows`` for ``knots`` (computed once per knot set)."""
-        key = knots.ext_rad.tobytes()
-        if key not in self.cache:
-            self.cache[key] = basis.design(knots, self.gamma_rad)
-        ax, ay = self.cache[key]
-        return ax[rows], ay[rows]
-
-
-def refit(data: StanceData, full: JointState, pick: Sequence[int], params: FitParams, *,
-          designs: Designs | None = None) -> JointState:
-    """Refit the stances ``pick`` from the full fit: its angles, weights and λ frozen.
-
-    The knots are the full fit's, unless ``designs`` is given (a bootstrap replicate): then
-    the heel and toe edges are chosen again, as the full fit chose them
-    (:func:`rechoose_edges`).
-    """
-    sub, rows = data.subset(pick)
-    state = replace(full, gamma_rad=full.gamma_rad[rows], weights=full.weights[rows],
-                    frozen=True, iterations=0, converged=False)
-    if designs is not None and params.pivot_search:
-        rechoose_edges(state, sub, params, pick, span_rad=designs.span_rad,
-                       design_of=lambda knots: designs.at(knots, rows))
-    while state.iterations < params.bootstrap_iterations and not state.converged:
-        step(state, sub, params)
-    return state
-
-
-def rechoose_edges(state: JointState, data: StanceData, params: FitParams,
-                   pick: Sequence[int], *, span_rad: FloatArray | None = None,
-                   design_of: Callable[[basis.Knots], tuple[FloatArray, FloatArray]] | None = None
-                   ) -> None:
-    """Choose the heel and toe edges of a resample again, at the full fit's λ (in place).
-
-    Where the sole ends is the least certain part of the foot (:mod:`footdesign.fit.pivots`):
-    a bootstrap that keeps the full fit's edges reports the spread of the foot given them,
-    a fraction of the ends' error. The edges are scored by cross-validation over the original
-    stances (every copy of one stance left out together: a copy left in would help predict
-    its twin) at the full fit's λ, then λ by the same folds (:func:`crossval.choose`). At one
-    λ the score is one Cholesky solve per fold; scoring each candidate at its best λ, as the
-    full fit does, named every end off by more than 4 mm on the round trips (toe SD 7.0 /
-    4.8 / 16.0 mm for errors 6.1 / 4.3 / 7.1 mm) but took 2.2 times as long (2.7 s for five
-    stances), past issue 9's 2 s. The candidates span ``span_rad`` (default: the resample's own
-    supported range). Nothing changes with fewer than two distinct stances.
-    """
-    groups = [[k for k, s in enumerate(pick) if s == orig] for orig in sorted(set(pick))]
-    if len(groups) < 2 or state.choice is None:
-        return
-    span = span_rad if span_rad is not None else support_range(
-        state.gamma_rad, data.stance, data.count, params.support_stances, state.weights)
-    ridge, tangent = state.scale_m / params.height_offset_sd_m, _tangents(state, data)
-    score_of = pivots.scorer(state.gamma_rad, (data.x_m, data.y_m), data.stance,
-                             weights=state.weights, ridge=ridge, tangent=tangent, folds=groups,
-                             weight=state.choice.weight, design_of=design_of)
-    state.knots = pivots.choose_edges(span, score_of, params.knot_spacing_rad)
-    state.theta = None
-    problem = stacked.build(state.knots, state.gamma_rad, (data.x_m, data.y_m), data.stance,
-                            weights=state.weights, ridge=ridge,
-                            design=design_of(state.knots) if design_of is not None else None)
-    pen = stacked.roughness_rows(state.knots, problem.layout, None, ORDER)
-    state.choice = crossval.choose(problem, pen, np.ones(problem.layout.width, dtype=bool),
-                                   tangent, groups)
 
 
 def aligned_path(state: JointState, data: StanceData) -> MeasuredPath:

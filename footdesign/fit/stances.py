@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from footdesign.errors import FitWarning
-from footdesign.fit import joint
+from footdesign.fit import joint, replicate
 from footdesign.fit.bootstrap import FitUncertainty, stance_bootstrap
 from footdesign.fit.core import single_threaded_blas
 from footdesign.fit.params import FitParams
@@ -139,7 +139,7 @@ def _side_gap(data: joint.StanceData, state: joint.JointState, uncertainty: FitU
     if not sides["L"] or not sides["R"] or uncertainty.h_sd_m.size == 0:
         return math.nan
     side_params = replace(params, bootstrap_iterations=SIDE_ITERATIONS)
-    fits = {leg: joint.refit(data, state, pick, side_params) for leg, pick in sides.items()}
+    fits = {leg: replicate.refit(data, state, pick, side_params) for leg, pick in sides.items()}
     ranges = []
     for leg in sides:
         g = fits[leg].gamma_rad

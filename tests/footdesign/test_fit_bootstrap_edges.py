@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from footdesign.fit import basis, crossval, joint, stacked
+from footdesign.fit import replicate as rep
 from footdesign.fit.core import single_threaded_blas
 from footdesign.fit.params import FitParams
 from footdesign.fit.synthetic import rocker_foot, stance_set
@@ -47,7 +48,7 @@ def test_a_fold_of_copies_scores_as_the_stance_left_out(full):
         prob, pen = problem_of(d, st, params)
         free = np.ones(prob.layout.width, dtype=bool)
         return float(crossval.fold_error(prob, pen, free, fold, weights=lam,
-                                         tangent=joint._tangents(st, d))[0])
+                                         tangent=joint.tangents(st, d))[0])
 
     alone = error(data, state, [0])
     sub, rows = data.subset([0, 0, 1, 2, 3, 4])
@@ -58,7 +59,7 @@ def test_a_fold_of_copies_scores_as_the_stance_left_out(full):
 
 def test_the_design_cache_gives_the_fresh_design(full):
     data, state, _ = full
-    designs = joint.Designs(state.gamma_rad, np.array([-0.3, 0.5]))
+    designs = rep.Designs(state.gamma_rad, np.array([-0.3, 0.5]))
     rows = np.array([5, 0, 7, 7, 40])
     knots = basis.Knots.covering(np.array([-0.3, 0.5]), math.radians(1.0), 64)
     for _ in range(2):  # computed, then cached
@@ -76,14 +77,14 @@ def test_a_replicate_of_distinct_stances_chooses_the_full_fits_edges(full):
     data, state, params = full
     span = joint.support_range(state.gamma_rad, data.stance, data.count, params.support_stances,
                                state.weights)
-    designs = joint.Designs(state.gamma_rad, span)
-    replicate = joint.refit(data, state, list(range(data.count)), params, designs=designs)
+    designs = rep.Designs(state.gamma_rad, span)
+    replicate = rep.refit(data, state, list(range(data.count)), params, designs=designs)
     for end in (0, -1):
         assert abs(replicate.knots.gamma_rad[end] - state.knots.gamma_rad[end]) <= math.radians(2)
 
 
 def test_one_distinct_stance_keeps_the_full_fits_knots(full):
     data, state, params = full
-    designs = joint.Designs(state.gamma_rad, np.array([-0.3, 0.5]))
-    replicate = joint.refit(data, state, [2, 2, 2, 2, 2], params, designs=designs)
+    designs = rep.Designs(state.gamma_rad, np.array([-0.3, 0.5]))
+    replicate = rep.refit(data, state, [2, 2, 2, 2, 2], params, designs=designs)
     assert replicate.knots is state.knots and not designs.cache
