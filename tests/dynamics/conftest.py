@@ -1,9 +1,24 @@
-"""Shared checks of the slope-map tests: two maps' verdicts, and their rows' gaps."""
+"""Shared pieces of the slope-map tests: the example foot's limit cycle, two maps' verdicts,
+and their rows' gaps."""
+
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from dynamics import Section
+from dynamics import CompliantBiped, Section, find_limit_cycle
+from footdesign import FootProfile
+
+EXAMPLE_FOOT_CSV = Path(__file__).parent / "data" / "foot_example_human.csv"
+
+
+@pytest.fixture(scope="session")
+def cycle():
+    """The Table I biped's limit cycle at −3° on the bundled example's fitted foot (searched
+    once for every module that continues it to a nearby slope)."""
+    lc = find_limit_cycle(CompliantBiped(), FootProfile.from_csv(EXAMPLE_FOOT_CSV))
+    assert lc.found, lc.reason
+    return lc
 
 
 def _same_verdicts(ref, out):

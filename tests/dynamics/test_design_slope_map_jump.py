@@ -29,13 +29,6 @@ ROWS = SlopeMapSettings().period_one_search(SearchSettings(floquet_directions="t
 NEAR = dataclasses.replace(BIPED, slope_rad=math.radians(-3.25))
 
 
-@pytest.fixture(scope="module")
-def cycle():
-    lc = find_limit_cycle(BIPED, FOOT)
-    assert lc.found, lc.reason
-    return lc
-
-
 def _next(cycle, max_jump):
     return find_limit_cycle(NEAR, FOOT, cycle.state, settings=ROWS,
                             jacobian=cycle.multipliers.matrix, max_jump=max_jump)

@@ -40,13 +40,6 @@ ROWS = SlopeMapSettings().period_one_search(SearchSettings(floquet_directions="t
 GRID = {"slope_range_deg": (-4.0, -1.5), "points": 11}
 
 
-@pytest.fixture(scope="module")
-def cycle():
-    lc = find_limit_cycle(BIPED, FOOT)
-    assert lc.found, lc.reason
-    return lc
-
-
 def _next_slope(cycle, settings):
     near = dataclasses.replace(BIPED, slope_rad=math.radians(-3.25))
     return near, find_limit_cycle(near, FOOT, cycle.state, settings=settings,
