@@ -2,9 +2,10 @@
 
 `track_square_walker` is the pipeline's ``keypoints`` stage: `track_walker`, then the pixel
 aspect estimated from the walker's thigh and shank (`keypoints.aspect`); when it is
-significantly ≠ 1 (beyond ``aspect_tolerance`` by ``aspect_sigmas`` SE) the read keypoints'
-x is divided by it and the walker tracked again, with a warning and a ``tracks.json``
-``source_notes`` line naming the estimate. Otherwise the first track is returned as it is.
+significantly ≠ 1 (beyond ``aspect_tolerance`` by ``aspect_sigmas`` SE) a warning and a
+``tracks.json`` ``source_notes`` line name the estimate, and — with ``correct_aspect``, or for
+a given ``pixel_aspect`` — the read keypoints' x is divided by it and the walker tracked
+again. Otherwise the first track is returned as it is.
 """
 
 from __future__ import annotations
@@ -53,7 +54,7 @@ def load_tracks(folder: Path | str, read: ReadParams | None = None,
 
 
 def pixel_aspect_note(tracks: KeypointTracks, params: CleanParams) -> tuple[float, str] | None:
-    """Return (aspect, why) when the walker's x must be divided by an aspect, else None.
+    """Return (aspect, why) for a given aspect ≠ 1 or a significant estimate, else None.
 
     Parameters
     ----------
