@@ -49,6 +49,11 @@ class GaitParams:
         The slopes over which the gait is followed (`dynamics.design.slope_map`), deg.
     slope_map_points : int
         Grid slopes over that range (the study slope is added).
+    warm_start : bool
+        When the gait is computed again with the same parameters (``--force gait``, another
+        foot), Newton starts from the previous run's fixed point before the search from the
+        seeds (`dynamics.find_limit_cycle` ``warm_start``): a starting point only, checked like
+        any other; false: always the search from the seeds.
     """
 
     hip_mass_kg: float = bounded(80.0, gt=0.0)
@@ -69,6 +74,7 @@ class GaitParams:
     period_two: bool = True
     slope_map_deg: tuple[float, float] = (-6.0, -0.25)
     slope_map_points: int = bounded(24, ge=2)
+    warm_start: bool = True
 
     def __post_init__(self) -> None:
         """Check the ranges."""

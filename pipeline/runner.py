@@ -34,6 +34,9 @@ from pipeline.errors import PipelineError
 ProgressFn = Callable[[float, float], None]
 """Progress callback: (done, total) in any unit the stage chooses."""
 
+PREVIOUS = "previous"
+"""Key of ``compute``'s inputs holding the stage's `Stage.warm_start` hint (None if none)."""
+
 
 class Reporter(Protocol):
     """What the runner tells the user: details (``--verbose``) and progress bars."""
@@ -78,6 +81,10 @@ class Stage:
         Earlier stages whose artifacts ``compute`` consumes.
     sources : callable
         Returns hashes of the user's input files (e.g. the OpenPose folder) for the key.
+    warm_start : callable or None
+        ``warm_start(folder, params) -> hint or None``: what a recomputation may start from in
+        the stage's last output, whatever its key (an earlier run, another foot): given to
+        ``compute`` as ``inputs[PREVIOUS]``. A starting point only, never taken as the result.
     """
 
     name: str
@@ -87,6 +94,7 @@ class Stage:
     load: Callable[[Path], Any]
     needs: tuple[str, ...] = ()
     sources: Callable[[], dict[str, str]] = dict
+    warm_start: Callable[[Path, Any], Any] | None = None
 
 
 @dataclass(frozen=True)
@@ -211,6 +219,8 @@ class _Runner:
         """Compute a stage's artifact, save it with its manifest atomically, return its hash."""
         started = datetime.now(UTC).isoformat(timespec="seconds")
         artifacts = {name: self.result.artifact(name) for name in stage.needs}
+        if stage.warm_start is not None:
+            artifacts[PREVIOUS] = stage.warm_start(self.result.run_dir / stage.name, stage.params)
         t0 = time.perf_counter()
         with self.reporter.progress(stage.name) as progress:
             artifact = stage.compute(artifacts, stage.params, progress)

@@ -24,9 +24,10 @@ from footdesign import FootProfile
 from keypoints import FilterParams, ParameterError
 from pipeline.errors import ConfigError, PipelineError
 from pipeline.params import DesignParams, GaitParams
-from pipeline.runner import ProgressFn, Stage
+from pipeline.runner import PREVIOUS, ProgressFn, Stage
 from pipeline.sources import StageInputs, file_sources, input_sources
 from pipeline.stage_tables import bind_stage, table_types, table_where
+from pipeline.warm_start import previous_fixed_point
 
 if TYPE_CHECKING:  # the earlier stages' and the design's computations: imported where they run
     from dynamics.design import FootDesign, ReferencePath
@@ -229,25 +230,31 @@ def gait_stage(params: dict[str, Any], map_fn: MapFn = serial_map) -> Stage:
     def compute(inputs: Inputs, p: dict[str, Any], progress: ProgressFn) -> GaitAnalysis:
         study: GaitParams = p["study"]
         foot: FootFit = inputs["foot"]
-        return analyse_gait(foot.profile, study, p.get("search"), progress, map_fn)
+        warm = inputs.get(PREVIOUS) if study.warm_start else None
+        return analyse_gait(foot.profile, study, p.get("search"), progress, map_fn,
+                            warm_start=warm)
 
-    return _stage("gait", params, compute, GaitAnalysis.load, needs=("foot",))
+    return _stage("gait", params, compute, GaitAnalysis.load, needs=("foot",),
+                  warm_start=previous_fixed_point)
 
 
 def analyse_gait(foot: FootProfile, study: GaitParams, search: SearchSettings | None,
-                 progress: ProgressFn, map_fn: MapFn = serial_map) -> GaitAnalysis:
+                 progress: ProgressFn, map_fn: MapFn = serial_map, *,
+                 warm_start: np.ndarray | None = None) -> GaitAnalysis:
     """Study the gait of ``foot`` and map it over the slope (the ``gait/`` artifact).
 
     The study (`dynamics.study_gait`: the perturbed walks, the forces, the period-2 search)
     runs in a thread of its own beside the slope map, whose period-1 chains do not need it;
     the slope map's period-2 rows wait for its period-2 record (`dynamics.design.slope_map`,
     a `PeriodTwoSource`). The integrator releases the GIL, and each part is a pure function
-    of its inputs: the artifact is the one the parts give one after the other.
+    of its inputs: the artifact is the one the parts give one after the other. ``warm_start``
+    (a previous run's fixed point, `pipeline.warm_start`) is where the search's Newton starts
+    first.
     """
     walker = CompliantBiped(**study.biped_kwargs())
     phases = iter(range(1, GAIT_PHASES + 1))
     progress(0, GAIT_PHASES)
-    cycle = find_limit_cycle(walker, foot, settings=search)
+    cycle = find_limit_cycle(walker, foot, settings=search, warm_start=warm_start)
     with ThreadPoolExecutor(max_workers=1) as pool:
         running = pool.submit(
             study_gait, walker, foot, cycle=cycle, settings=search,

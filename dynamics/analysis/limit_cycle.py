@@ -70,9 +70,9 @@ class LimitCycle:
     seconds : float
         Wall time of the search.
     strategy : str
-        Which part of the search found the gait: ``"guess"``, ``"direct search"``, ``"slope
-        continuation from … deg"``, ``"foot-morph continuation from the reference circle (…)"``,
-        ``"parameter continuation"`` (empty when not found).
+        Which part of the search found the gait: ``"guess"``, ``"warm start"``, ``"direct
+        search"``, ``"slope continuation from … deg"``, ``"foot-morph continuation from the
+        reference circle (…)"``, ``"parameter continuation"`` (empty when not found).
     residual : float
         Newton's final scaled residual max |G(z) − z| / scale (NaN when not found).
     noise : float
@@ -139,6 +139,7 @@ def find_limit_cycle(
     settings: SearchSettings | None = None,
     jacobian: ArrayLike | None = None,
     max_jump: float | None = None,
+    warm_start: ArrayLike | None = None,
 ) -> LimitCycle:
     """Find the period-1 gait of ``walker`` on ``foot`` and its Floquet multipliers.
 
@@ -161,6 +162,11 @@ def find_limit_cycle(
         With a guess: a converged Newton farther than this from it (scaled, max over the free
         coordinates) is a jump to another branch, rejected before its step is checked and its
         DG computed (the slope map's rows: the DG step and its normals not spent on it).
+    warm_start : array_like, shape (12,), optional
+        Without a guess: a state of an earlier solution (a previous run's fixed point of the
+        same walker, on this foot or a similar one). Newton starts from it first (strategy
+        ``"warm start"``); the search runs only when that gives no plausible gait, and the
+        attempt stays counted in ``attempts``, ``iterations`` and ``map_calls``.
 
     Returns
     -------
@@ -183,10 +189,22 @@ def find_limit_cycle(
         if found is None:
             log.outcome(f"from the guess: Newton {outcome}")
     else:
-        found = _search(walker, foot, section, opts, log)
+        found = None if warm_start is None else _warm(section, warm_start, opts, log)
+        if found is None:
+            found = _search(walker, foot, section, opts, log)
     if found is None:
         return _not_found("no plausible period-1 gait: " + " | ".join(log.outcomes), log, t0)
     return _finalise(section, found, opts, log, t0)
+
+
+def _warm(section: Section, warm_start: ArrayLike, opts: SearchSettings, log: SearchLog
+          ) -> Candidate | None:
+    """Newton from an earlier solution's state, checked like the search's candidates."""
+    z0 = section.restrict(as_state(warm_start, what="warm start"))
+    found, outcome = candidate(section, polish(section, z0, opts), opts, log, "warm start")
+    if found is None:
+        log.outcome(f"from the warm start: Newton {outcome}")
+    return found
 
 
 def _jump(section: Section, res: FixedPointResult, z0: FloatArray, max_jump: float | None

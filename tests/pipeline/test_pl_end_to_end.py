@@ -427,3 +427,29 @@ def test_video_overlay_redraws_the_report_only(private_run, tmp_path):
     assert status["trajectory"] == status["foot"] == status["gait"] == "cached"
     assert "report: written" in result.stderr
     assert (data_dir / "example" / "fig4_stance.png").read_bytes() != before
+
+
+def test_force_gait_starts_from_the_previous_fixed_point(private_run, study, tmp_path):
+    """``--force gait`` with the same parameters: Newton from the last gait.json's fixed point
+    (3 map calls), the same gait bit for bit and the same slope map; ``warm_start = false``
+    searches from the seeds again."""
+    data_dir, config = private_run
+    gait_dir = data_dir / "example" / "gait"
+    before = json.loads((gait_dir / "gait.json").read_text())
+    assert before["search"]["strategy"].startswith("direct search")
+    smap = (gait_dir / "slope_map.csv").read_bytes()
+    result = invoke(data_dir, config, "--force", "gait")
+    assert result.exit_code == 0, result.output
+    warm = json.loads((gait_dir / "gait.json").read_text())
+    assert warm["search"]["strategy"] == "warm start"
+    assert warm["search"]["map_calls"] <= 5 < before["search"]["map_calls"]
+    assert warm["fixed_point"] == before["fixed_point"]
+    assert warm["floquet_multipliers"] == before["floquet_multipliers"]
+    assert (gait_dir / "slope_map.csv").read_bytes() == smap
+    cold = tmp_path / "cold.toml"
+    cold.write_text(config.read_text().replace("[gait]\n", "[gait]\nwarm_start = false\n"))
+    result = invoke(data_dir, cold, "--force", "gait")
+    assert result.exit_code == 0, result.output
+    again = json.loads((gait_dir / "gait.json").read_text())
+    assert again["search"]["strategy"].startswith("direct search")
+    assert again["fixed_point"] == before["fixed_point"]

@@ -1,0 +1,44 @@
+"""`find_limit_cycle(..., warm_start=)`: Newton from an earlier solution first, the search after.
+
+On the bundled example's fitted foot (the session's `cycle`, found by the search from the
+seeds): its own fixed point as the warm start is the same gait bit for bit — Newton's first
+evaluation is already within the tolerance — at 3 map calls (that evaluation, the recorded
+tangent DG step of the multipliers and the check) against the search's ≈ 50; a warm start from
+which Newton cannot reach a gait falls back to the search and still finds it, the attempt
+counted.
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from dynamics import CompliantBiped, Section, find_limit_cycle
+from dynamics.model.state import THETA
+from footdesign import FootProfile
+
+
+@pytest.fixture(scope="module")
+def example_foot():
+    return FootProfile.from_csv(Path(__file__).parent / "data" / "foot_example_human.csv")
+
+
+def test_warm_start_at_the_fixed_point_is_the_searched_gait(cycle, example_foot):
+    warm = find_limit_cycle(CompliantBiped(), example_foot, warm_start=cycle.state)
+    assert warm.found and warm.strategy == "warm start"
+    np.testing.assert_array_equal(warm.state, cycle.state)
+    np.testing.assert_array_equal(warm.multipliers.nontrivial, cycle.multipliers.nontrivial)
+    assert warm.map_calls <= 5 < cycle.map_calls
+    assert warm.attempts[0].startswith("warm start: Newton converged in 0 iterations")
+
+
+def test_a_useless_warm_start_falls_back_to_the_search(cycle, example_foot):
+    bad = cycle.state.copy()
+    bad[THETA] = 0.6  # the stance leg 34° ahead of the ankle: no step from there
+    out = find_limit_cycle(CompliantBiped(), example_foot, warm_start=bad)
+    assert out.found and out.strategy.startswith("direct search")
+    assert out.attempts[0].startswith("warm start: Newton")
+    assert out.map_calls > cycle.map_calls  # the failed attempt is counted
+    section = Section(CompliantBiped(), example_foot)
+    gap = np.abs(section.restrict(out.state) - section.restrict(cycle.state)) / section.scale
+    assert np.max(gap) <= 1e-6  # the same gait (Newton's tolerance: 1e-7 of the scales)
