@@ -15,6 +15,10 @@ is below ``rmse_floor_m`` (2 mm).
 The scale is what a wrong ``--leg-length-m`` gets wrong, and it moves length, height and
 radius together; a person running in place rolls through a few degrees and gives a foot a few
 centimetres long. Each failed check is one warning line naming the value and its range.
+
+Apart from the verdict, ``confidence`` (:mod:`footdesign.plausibility_confidence`) says how far
+the data pin the foot down against issue 9's accuracy targets: a plausible foot may still be
+``"uncertain"`` (its ends or profile not fixed to 4 mm / 2 mm), an implausible one is ``"poor"``.
 """
 
 from __future__ import annotations
@@ -26,7 +30,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from footdesign.plausibility_confidence import (
+    LEVELS,
+    Confidence,
+    ConfidenceInputs,
+    EndEvidence,
+    judge_confidence,
+)
 from footdesign.plausibility_ends import (
+    end_ambiguity_m,
     end_warnings,
     fixed_length_m,
     inner_range_rad,
@@ -69,7 +81,11 @@ class PlausibilityParams:
     end_sd_max_m : float
         A heel or toe end whose bootstrap SD exceeds this is stated as uncertain (m; 4 mm,
         issue 9's accuracy for the ends). A statement about the data, not the foot: it does
-        not make the foot implausible.
+        not make the foot implausible; the same bound sets ``confidence`` (the end's 1-SD
+        uncertainty of every measure, :mod:`footdesign.plausibility_confidence`).
+    profile_sd_max_m : float
+        A profile whose largest bootstrap SD of h(γ) exceeds this is ``"uncertain"`` (m; 2 mm,
+        issue 9's profile accuracy).
     """
 
     reference_leg_length_m: float = 0.98
@@ -84,6 +100,7 @@ class PlausibilityParams:
     rmse_noise_ratio: float = 2.0
     rmse_floor_m: float = 0.002
     end_sd_max_m: float = 0.004
+    profile_sd_max_m: float = 0.002
 
     def __post_init__(self) -> None:
         """Check that the ranges are positive and ordered."""
@@ -92,10 +109,12 @@ class PlausibilityParams:
                  (self.rollover_radius_min_l, self.rollover_radius_max_l)]
         if self.reference_leg_length_m <= 0.0 or any(not 0.0 <= a < b for a, b in pairs):
             raise ValueError("PlausibilityParams: need L > 0 and 0 ≤ min < max for each range")
-        if (min(self.side_agreement_z, self.rmse_noise_ratio, self.end_sd_max_m) <= 0.0
+        if (min(self.side_agreement_z, self.rmse_noise_ratio, self.end_sd_max_m,
+                self.profile_sd_max_m) <= 0.0
                 or min(self.rmse_floor_m, self.side_systematic_sd_m) < 0.0):
-            raise ValueError("PlausibilityParams: side_agreement_z, rmse_noise_ratio and "
-                             "end_sd_max_m must be > 0, rmse_floor_m and side_systematic_sd_m ≥ 0")
+            raise ValueError("PlausibilityParams: side_agreement_z, rmse_noise_ratio, "
+                             "end_sd_max_m and profile_sd_max_m must be > 0, rmse_floor_m and "
+                             "side_systematic_sd_m ≥ 0")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -113,6 +132,12 @@ class Plausibility:
     warnings : tuple of str
         One line per failed check, then one per end the data cannot place
         (:func:`end_warnings`).
+    confidence : str or None
+        ``"good"``, ``"uncertain"`` or ``"poor"``: how far the data pin the foot down
+        (:func:`footdesign.plausibility_confidence.judge_confidence`; None: a ``fit.json``
+        written before it).
+    confidence_reasons : tuple of str
+        Why the level is below ``"good"``, one line each.
     """
 
     foot_length_m: float
@@ -122,13 +147,21 @@ class Plausibility:
     toe_xy_m: tuple[float, float]
     plausible: bool
     warnings: tuple[str, ...] = field(default=())
+    confidence: str | None = None
+    confidence_reasons: tuple[str, ...] = field(default=())
+
+    def __post_init__(self) -> None:
+        """Check the confidence level."""
+        if self.confidence is not None and self.confidence not in LEVELS:
+            raise ValueError(f"Plausibility: confidence {self.confidence!r} not in {LEVELS}")
 
     def to_json(self) -> dict[str, Any]:
         """Return the plausibility keys of ``fit.json``."""
         return {"foot_length_m": self.foot_length_m, "ankle_height_m": self.ankle_height_m,
                 "heel_xy_m": list(self.heel_xy_m), "toe_xy_m": list(self.toe_xy_m),
                 "rollover_radius_m": self.rollover_radius_m, "plausible": self.plausible,
-                "warnings": list(self.warnings)}
+                "warnings": list(self.warnings), "confidence": self.confidence,
+                "confidence_reasons": list(self.confidence_reasons)}
 
     @classmethod
     def from_json(cls, info: dict[str, Any]) -> Plausibility | None:
@@ -138,7 +171,9 @@ class Plausibility:
         return cls(foot_length_m=info["foot_length_m"], ankle_height_m=info["ankle_height_m"],
                    rollover_radius_m=info["rollover_radius_m"],
                    heel_xy_m=tuple(info["heel_xy_m"]), toe_xy_m=tuple(info["toe_xy_m"]),
-                   plausible=bool(info["plausible"]), warnings=tuple(info["warnings"]))
+                   plausible=bool(info["plausible"]), warnings=tuple(info["warnings"]),
+                   confidence=info.get("confidence"),
+                   confidence_reasons=tuple(info.get("confidence_reasons") or ()))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -159,6 +194,13 @@ class FitEvidence:
         Each sample's stance (samples of a stance in time order): with it, the length check
         knows which angles only the stances' first and last samples reach
         (:func:`inner_range_rad`).
+    profile_sd_max_m : float
+        Largest bootstrap SD of h(γ) (m; NaN: no bootstrap).
+    legs : tuple of str
+        Each stance's leg (``"L"``/``"R"``/``"?"``; empty: not known), for ``confidence``.
+    data_notes : tuple of str
+        Statements about the input that bend the foot's geometry (the pipeline passes the
+        keypoints stage's non-square pixels), each a reason for ``"uncertain"``.
     """
 
     gamma_rad: FloatArray
@@ -168,6 +210,9 @@ class FitEvidence:
     heel_sd_m: float = math.nan
     toe_sd_m: float = math.nan
     stance: NDArray[np.intp] | None = None
+    profile_sd_max_m: float = math.nan
+    legs: tuple[str, ...] = ()
+    data_notes: tuple[str, ...] = ()
 
 
 def rollover_radius_m(profile: FootProfile, gamma_rad: FloatArray) -> float:
@@ -219,12 +264,43 @@ def assess(profile: FootProfile, evidence: FitEvidence,
         lines.append(f"fit RMS {evidence.rmse_m * 1e3:.1f} mm is {ratio:.1f} times the noise "
                      f"{evidence.free_noise_m * 1e3:.1f} mm (more than {p.rmse_noise_ratio:g}): "
                      "the stances do not roll one rigid foot")
+    level = confidence(profile, evidence, tuple(lines), pivots, p)
     return Plausibility(foot_length_m=length, ankle_height_m=height, rollover_radius_m=radius,
                         heel_xy_m=(float(xy[0, 0]), float(xy[0, 1])),
                         toe_xy_m=(float(xy[-1, 0]), float(xy[-1, 1])),
                         plausible=not lines,
                         warnings=(tuple(lines) + unfixed
-                                  + end_warnings(evidence, p.end_sd_max_m, pivots)))
+                                  + end_warnings(evidence, p.end_sd_max_m, pivots)),
+                        confidence=level.level, confidence_reasons=level.reasons)
+
+
+def confidence(profile: FootProfile, evidence: FitEvidence, failed: tuple[str, ...],
+               pivots: tuple[tuple[float, float], tuple[float, float]],
+               p: PlausibilityParams) -> Confidence:
+    """Return the ``confidence`` level (:mod:`footdesign.plausibility_confidence`).
+
+    The ends' evidence: the bootstrap SDs, the x extent beyond :func:`inner_range_rad` at each
+    end (0 without ``evidence.stance``), the pivot/arc ambiguity (:func:`end_ambiguity_m`).
+    The poor bounds are a quarter of the human ranges' widths (length, ankle height) × L.
+    """
+    xy = profile.xy_m
+    ext = (math.nan, math.nan)
+    if evidence.stance is not None and evidence.gamma_rad.size:
+        x_in, _ = profile.contact_point(np.array(inner_range_rad(evidence.gamma_rad,
+                                                                 evidence.stance)))
+        ext = (float(x_in[0] - xy[0, 0]), float(xy[-1, 0] - x_in[1]))
+    ends = tuple(EndEvidence(name=name, bootstrap_sd_m=sd, extrapolated_m=max(e, 0.0),
+                             ambiguity_m=end_ambiguity_m(evidence.free_noise_m, pivots, k)[1])
+                 for k, (name, sd, e) in enumerate((("heel", evidence.heel_sd_m, ext[0]),
+                                                    ("toe", evidence.toe_sd_m, ext[1]))))
+    inputs = ConfidenceInputs(failed_checks=failed, ends=(ends[0], ends[1]),
+                              profile_sd_max_m=evidence.profile_sd_max_m,
+                              legs=evidence.legs, data_notes=evidence.data_notes)
+    leg = p.reference_leg_length_m
+    return judge_confidence(
+        inputs, end_sd_max_m=p.end_sd_max_m, profile_sd_max_m=p.profile_sd_max_m,
+        poor_length_sd_m=0.25 * (p.foot_length_max_l - p.foot_length_min_l) * leg,
+        poor_profile_sd_m=0.25 * (p.ankle_height_max_l - p.ankle_height_min_l) * leg)
 
 
 def _length_lines(profile: FootProfile, evidence: FitEvidence, length_m: float,

@@ -101,11 +101,11 @@ def end_warnings(evidence: FitEvidence, max_sd_m: float,
     """
     lines = []
     noise = evidence.free_noise_m
-    spans, next_rho = pivots
-    for name, sd, span, rho in (("heel", evidence.heel_sd_m, spans[0], next_rho[0]),
-                                ("toe", evidence.toe_sd_m, spans[1], next_rho[1])):
-        arc = min(4.0 * noise / span**2, rho) if span > 0.0 else math.nan
-        reach = arc * span if math.isfinite(noise) else math.nan
+    spans = pivots[0]
+    for name, sd, span, (arc, reach) in (("heel", evidence.heel_sd_m, spans[0],
+                                          end_ambiguity_m(noise, pivots, 0)),
+                                         ("toe", evidence.toe_sd_m, spans[1],
+                                          end_ambiguity_m(noise, pivots, 1))):
         if math.isfinite(sd) and sd > max_sd_m:
             lines.append(f"{name} end uncertain: ±{sd * 1e3:.0f} mm (1 SD over the stance "
                          f"bootstrap, more than {max_sd_m * 1e3:g} mm): the keypoints cannot "
@@ -116,3 +116,17 @@ def end_warnings(evidence: FitEvidence, max_sd_m: float,
                          f"alike within the noise ({noise * 1e3:.1f} mm): the end may lie "
                          f"{reach * 1e3:.0f} mm further out")
     return tuple(lines)
+
+
+def end_ambiguity_m(noise_m: float,
+                    pivots: tuple[tuple[float, float], tuple[float, float]],
+                    end: int) -> tuple[float, float]:
+    """Return the pivot/arc ambiguity at one end (0: heel, 1: toe; :func:`end_warnings`).
+
+    Returns the largest arc radius that rolls the ankle like the pivot within twice the
+    path noise, r = min(2·(2σ)/Δγ², the next rolling ρ), and how much further out its end
+    lies, r Δγ (m; NaN without a pivot at that end or an unknown noise).
+    """
+    span, rho = pivots[0][end], pivots[1][end]
+    arc = min(4.0 * noise_m / span**2, rho) if span > 0.0 else math.nan
+    return arc, (arc * span if math.isfinite(noise_m) else math.nan)

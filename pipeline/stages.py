@@ -46,7 +46,7 @@ GAIT_PHASES = 4
 period-2 search, when it runs, with the bar already full); the slope map is the fourth."""
 # Each stage's version is part of its cache key: bump it when its output changes
 # (the history: docs/ARCHITECTURE.md, "Stage versions").
-VERSIONS = {"keypoints": "10", "trajectory": "15", "foot": "7", "foot-given": "2",
+VERSIONS = {"keypoints": "10", "trajectory": "15", "foot": "8", "foot-given": "2",
             "gait": "16", "design": "4"}
 
 
@@ -183,16 +183,26 @@ def foot_stage(params: dict[str, Any]) -> Stage:
     """Every stance → the convex foot they roll, its uncertainty and plausibility.
 
     `footdesign.fit_foot_stances` (paper Sec. III.C; issue 9: joint, robust, smoothed by
-    leave-one-stance-out cross-validation, a stance bootstrap, human references).
+    leave-one-stance-out cross-validation, a stance bootstrap, human references). The
+    keypoints stage's non-square-pixel note (`GEOMETRY_NOTE_PREFIXES`) is passed on as a data
+    note: it keeps ``confidence`` from ``"good"``.
     """
 
     def compute(inputs: Inputs, p: dict[str, Any], progress: ProgressFn) -> FootFit:
         from footdesign import fit_foot_stances
 
         trajectories: StanceTrajectories = inputs["trajectory"]
-        return fit_foot_stances(trajectories.stances, p["fit"], plausibility=p["plausibility"])
+        notes = tuple(n for n in inputs["keypoints"].info.source_notes
+                      if n.startswith(GEOMETRY_NOTE_PREFIXES))
+        return fit_foot_stances(trajectories.stances, p["fit"], plausibility=p["plausibility"],
+                                data_notes=notes)
 
-    return _stage("foot", params, compute, load_foot_fit, needs=("trajectory",))
+    return _stage("foot", params, compute, load_foot_fit, needs=("keypoints", "trajectory"))
+
+
+#: ``tracks.json`` ``source_notes`` that say the keypoints' geometry is bent (`keypoints.stage`:
+#: pixels estimated non-square and left as read); the foot stage's data notes.
+GEOMETRY_NOTE_PREFIXES = ("pixels look non-square",)
 
 
 def load_foot_fit(directory: Path) -> FootFit:

@@ -137,7 +137,13 @@ def _shape_rows(report: dict[str, Any]) -> list[Row]:
     elif unc:
         rows.append(("foot uncertainty", str(unc.get("method"))))
     verdict = "yes" if report["plausible"] else "no: " + "; ".join(report["warnings"])
-    return [*rows, ("foot plausible", verdict)]
+    rows.append(("foot plausible", verdict))
+    level = report.get("confidence")
+    if level is not None:
+        reasons = [r for r in report.get("confidence_reasons") or ()
+                   if not r.startswith("implausible: ")]  # said in the row above
+        rows.append(("foot confidence", level + (": " + "; ".join(reasons) if reasons else "")))
+    return rows
 
 
 def _multipliers(study: Any) -> str:

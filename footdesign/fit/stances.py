@@ -36,7 +36,7 @@ SIDE_ITERATIONS = 8
 
 def fit_foot_stances(stances: Sequence[Any], params: FitParams | None = None, *,
                      plausibility: PlausibilityParams | None = None,
-                     **overrides: Any) -> FootFit:
+                     data_notes: Sequence[str] = (), **overrides: Any) -> FootFit:
     """Fit one convex foot to every stance jointly, with its uncertainty and plausibility.
 
     Parameters
@@ -51,6 +51,9 @@ def fit_foot_stances(stances: Sequence[Any], params: FitParams | None = None, *,
         ``max_iterations``, ``smoothing_iterations``, ``angle_tolerance_rad``).
     plausibility : PlausibilityParams, optional
         The human references (default: scaled to L = 0.98 m).
+    data_notes : sequence of str
+        Statements about the input that bend the foot's geometry (non-square pixels): each
+        makes ``confidence`` at best ``"uncertain"`` (`footdesign.plausibility_confidence`).
     **overrides
         Fields of :class:`FitParams` replacing those of ``params``.
 
@@ -88,7 +91,9 @@ def fit_foot_stances(stances: Sequence[Any], params: FitParams | None = None, *,
     evidence = FitEvidence(gamma_rad=fit.gamma_rad, rmse_m=fit.report.rmse_m,
                            free_noise_m=fit.report.free_noise_m or math.nan, side_gap_z=gap,
                            heel_sd_m=_or_nan(uncertainty.heel_sd_m),
-                           toe_sd_m=_or_nan(uncertainty.toe_sd_m), stance=fit.stance)
+                           toe_sd_m=_or_nan(uncertainty.toe_sd_m), stance=fit.stance,
+                           profile_sd_max_m=_or_nan(uncertainty.profile_sd_max_m),
+                           legs=tuple(data.legs), data_notes=tuple(data_notes))
     verdict = assess(fit.profile, evidence, plausibility)
     for line in verdict.warnings:
         if " uncertain: " in line:  # said now: a plausible foot's summary shows no warnings

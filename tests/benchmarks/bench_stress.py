@@ -12,7 +12,8 @@ subject would give them) and compared with its truth. One row per case and seed:
 - ``h mm``: stance ankle height RMS against the truth;
 - ``foot mm``: the fitted foot's length / ankle height (truth in the header line);
 - ``heel/toe end mm``: how far the fitted foot's heel and toe x pass the true ones (+: longer);
-- ``plausible``: the verdict, then the exit code and the one-line error or the warnings' heads.
+- ``plausible``: the verdict and its ``confidence`` (good / uncertain / poor), then the exit
+  code and the one-line error or the warnings' heads.
 
 Issue 9's targets: every complete stance found and none invented, events within one frame,
 heights ≤ 2 mm at 1.5–2 px (≤ 4 mm at 3 px).
@@ -20,8 +21,10 @@ heights ≤ 2 mm at 1.5–2 px (≤ 4 mm at 3 px).
 ``--fuzz N --seed S``: N sequences drawn at random (`keypoints.synthetic.fuzz.fuzz_spec`,
 seeds S … S + N − 1; one seed reproduces one sequence), each row with its drawn conditions,
 the profile RMS (mm, `compare_foot`), the leg angle RMS (°) and the mean path RMS (mm), then
-the rows again worst first, classified (`classify`): a plausible foot far off, a traceback,
-an exit 2, stances missed or invented, heights over 4 mm, an implausible foot far off.
+the rows again worst first, classified (`classify`): a foot said good far off, a plausible
+one far off, a traceback,
+an exit 2, stances missed or invented, heights over 4 mm, an implausible foot far off; and
+the table of ``confidence`` against far off / within (`confidence_table`).
 """
 
 from __future__ import annotations
@@ -136,6 +139,7 @@ def run_spec(root: Path, name: str, seed: int, spec: ks.SequenceSpec) -> dict[st
                        1e3 * (info["toe_xy_m"][0] - true["toe_xy_m"][0]))
         row["true_foot"] = (1e3 * true["foot_length_m"], 1e3 * true["ankle_height_m"])
         row["plausible"] = info["plausible"]
+        row["confidence"] = info.get("confidence")
         row["warnings"] = [w.split(":")[0] for w in info["warnings"]]
     return row
 
@@ -149,8 +153,8 @@ def fuzz_scores(traj: kp.StanceTrajectories, truth: ks.Truth) -> dict[str, float
 
 
 #: Offender classes, worst first (`classify`).
-CLASSES = ("plausible far off", "traceback", "error", "stances", "heights > 4 mm", "foot off",
-           "ok")
+CLASSES = ("good far off", "plausible far off", "traceback", "error", "stances",
+           "heights > 4 mm", "foot off", "ok")
 
 
 def classify(row: dict[str, object]) -> str:
@@ -160,17 +164,32 @@ def classify(row: dict[str, object]) -> str:
     any true complete stance not matched, or any found one matching neither a complete nor
     an edge stance (`edge_stances`).
     """
-    foot, true = row.get("foot"), row.get("true_foot")
-    off = isinstance(foot, tuple) and isinstance(true, tuple) and (
-        abs(foot[0] / true[0] - 1) > 0.15 or float(row.get("profile_mm", 0.0)) > 5.0)  # type: ignore[arg-type]
+    off = far_off(row)
     legs = row["legs"]
     assert isinstance(legs, dict)
     missed_or_invented = any(t != m or f != m + e for t, f, m, *e_ in legs.values()
                              for e in [e_[0] if e_ else 0])
-    checks = (off and row.get("plausible") is True, str(row.get("error", "")).startswith(
+    checks = (off and row.get("confidence") == "good",
+              off and row.get("plausible") is True, str(row.get("error", "")).startswith(
         "TRACEBACK"), bool(row["exit"]), missed_or_invented,
         float(row.get("height_mm", 0.0)) > 4.0, off)  # type: ignore[arg-type]
     return next((c for c, hit in zip(CLASSES, checks, strict=False) if hit), "ok")
+
+
+def far_off(row: dict[str, object]) -> bool:
+    """Foot length more than 15 % from the truth or profile RMS over 5 mm (`classify`)."""
+    foot, true = row.get("foot"), row.get("true_foot")
+    return isinstance(foot, tuple) and isinstance(true, tuple) and (
+        abs(foot[0] / true[0] - 1) > 0.15 or float(row.get("profile_mm", 0.0)) > 5.0)  # type: ignore[arg-type]
+
+
+def confidence_table(rows: list[dict[str, object]]) -> dict[str, dict[str, int]]:
+    """Counts of ``fit.json`` ``confidence`` (None: no foot) by far off / within (`far_off`)."""
+    table: dict[str, dict[str, int]] = {}
+    for row in rows:
+        cell = table.setdefault(str(row.get("confidence")), {"far off": 0, "within": 0})
+        cell["far off" if far_off(row) else "within"] += 1
+    return table
 
 
 def severity(row: dict[str, object]) -> tuple[int, float]:
@@ -192,10 +211,15 @@ def fuzz_row(row: dict[str, object], conditions: dict[str, object]) -> str:
     return f"[{classify(row)}] {format_row(row)} | {extra} | {truth}\n    {drawn}"
 
 
-def run_fuzz(count: int, seed: int, out: Path | None) -> None:
-    """Run ``count`` drawn sequences (seeds ``seed`` …), print them worst first."""
+def run_fuzz(count: int, seed: int, out: Path | None, keep: Path | None = None) -> None:
+    """Run ``count`` drawn sequences (seeds ``seed`` …), print them worst first.
+
+    With ``keep``, the sequences and their run folders are written there and kept (to
+    judge a verdict on the stored artifacts later), else in a temporary folder.
+    """
     rows = []
-    with tempfile.TemporaryDirectory(prefix="bench-fuzz-") as tmp:
+    with tempfile.TemporaryDirectory(prefix="bench-fuzz-") as scratch:
+        tmp = str(keep) if keep is not None else scratch
         for k in range(seed, seed + count):
             draw = fuzz_spec(k)
             row = run_spec(Path(tmp), "fuzz", k, draw.spec)
@@ -209,6 +233,7 @@ def run_fuzz(count: int, seed: int, out: Path | None) -> None:
     for row, conditions in sorted(rows, key=lambda rc: severity(rc[0])):
         print(fuzz_row(row, conditions))
     print("# classes:", {c: sum(classify(r) == c for r, _ in rows) for c in CLASSES})
+    print("# confidence:", confidence_table([r for r, _ in rows]))
 
 
 def truth_foot(name: str) -> str:
@@ -230,7 +255,7 @@ def format_row(row: dict[str, object]) -> str:
     cells.append(f"{foot[0]:.0f}/{foot[1]:.0f}" if isinstance(foot, tuple) else "-")
     ends = row.get("ends")
     cells.append(f"{ends[0]:+.0f}/{ends[1]:+.0f}" if isinstance(ends, tuple) else "-")
-    cells.append(str(row.get("plausible", "-")))
+    cells.append(f"{row.get('plausible', '-')}/{row.get('confidence', '-')}")
     cells.append(f"exit {row['exit']}")
     cells.append(str(row.get("error", "; ".join(row.get("warnings", []) or []))))  # type: ignore[arg-type]
     return " | ".join(cells)
@@ -247,9 +272,11 @@ def main() -> None:
                         help="run this many randomly drawn sequences instead (fuzz_spec)")
     parser.add_argument("--seed", type=int, default=0, help="the first fuzz seed")
     parser.add_argument("--out", type=Path, default=None, help="append the fuzz rows as JSON")
+    parser.add_argument("--keep", type=Path, default=None,
+                        help="write the fuzz sequences and runs here and keep them")
     args = parser.parse_args()
     if args.fuzz:
-        run_fuzz(args.fuzz, args.seed, args.out)
+        run_fuzz(args.fuzz, args.seed, args.out, args.keep)
         return
     if args.round4 or args.round5:
         args.cases = list(ROUND_4 if args.round4 else ROUND_5)

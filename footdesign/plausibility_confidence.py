@@ -1,0 +1,189 @@
+"""How far the data pin the fitted foot down: ``fit.json`` ``confidence`` (issue 9, items 5–7).
+
+``plausible`` asks whether the foot is one a human could have (:mod:`footdesign.plausibility`);
+this asks whether the keypoints fix it to the accuracy issue 9 sets for the fit (item 5: heel
+and toe ends within 4 mm, the profile within 2 mm). Three levels, each with its reasons:
+
+- ``"good"``: every stated 1-SD uncertainty is within those targets, on enough stances;
+- ``"uncertain"``: the foot is plausible, but an end's or the profile's 1-SD uncertainty is
+  above its target, too few stances make the bootstrap's SDs themselves unsure, one side has a
+  single stance, or the input is suspect in a way that bends the foot's geometry (non-square
+  pixels); each reason names the quantity, its value and its bound;
+- ``"poor"``: the foot is implausible, or the data cannot place it even within the human range:
+  the 2-SD interval of its length (or of its height h(γ)) is wider than the human range of
+  foot lengths (ankle heights) itself, 0.153 L (0.071 L), so that the data cannot tell a short
+  foot from a long one.
+
+An end's 1-SD uncertainty adds in quadrature what each measure says about it: the stance
+bootstrap's SD; the part of the length beyond the foot angles every stance reaches between
+its first and last samples (:func:`footdesign.plausibility_ends.inner_range_rad`; one sample
+per stance places it, and a bootstrap over stances resamples those same samples, so it is
+counted whole); and half the pivot/arc ambiguity (its reach bounds arcs within twice the path
+noise, :func:`footdesign.plausibility_ends.end_ambiguity_m`: half is the 1-SD equivalent).
+None of the bounds comes from a test sequence: 4 mm and 2 mm are the issue's targets, the
+stance count is a χ² argument (:data:`MIN_STANCES`), the poor bounds the human references'.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+#: The levels of ``confidence``, best first.
+LEVELS = ("good", "uncertain", "poor")
+
+#: Fewest stances whose bootstrap SD is trusted: an SD estimated from S resamples' spread
+#: has S − 1 degrees of freedom, and P(χ²ₖ < k/4) — the estimate below half the true SD —
+#: is 14 % at k = 3 and 9 % at k = 4: from 5 stances it is within a factor 2 at 90 %.
+MIN_STANCES = 5
+
+
+@dataclass(frozen=True, kw_only=True)
+class Confidence:
+    """The level and why (``fit.json`` ``confidence``, ``confidence_reasons``).
+
+    Attributes
+    ----------
+    level : str
+        One of :data:`LEVELS`.
+    reasons : tuple of str
+        One line per reason for a level below ``"good"`` (quantity, value, bound).
+    """
+
+    level: str
+    reasons: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        """Check the level."""
+        if self.level not in LEVELS:
+            raise ValueError(f"Confidence: level {self.level!r} is not one of {LEVELS}")
+
+
+@dataclass(frozen=True, kw_only=True)
+class EndEvidence:
+    """What places one end of the foot (m; NaN: that measure is missing).
+
+    Attributes
+    ----------
+    name : str
+        ``"heel"`` or ``"toe"``.
+    bootstrap_sd_m : float
+        The stance bootstrap's SD of the end point.
+    extrapolated_m : float
+        x extent of the contact points beyond the foot angles every stance reaches inside
+        its first and last samples.
+    ambiguity_m : float
+        How much further out an arc that rolls the ankle like the end's pivot puts the end.
+    """
+
+    name: str
+    bootstrap_sd_m: float
+    extrapolated_m: float
+    ambiguity_m: float
+
+    def sd_m(self) -> float:
+        """Return the end's 1-SD uncertainty: √(sd² + extrapolated² + (ambiguity / 2)²) (m).
+
+        NaN when the bootstrap SD is missing (a missing extrapolation or ambiguity counts 0).
+        """
+        parts = (self.bootstrap_sd_m, _or_zero(self.extrapolated_m),
+                 0.5 * _or_zero(self.ambiguity_m))
+        return math.sqrt(sum(p * p for p in parts))
+
+    def describe(self) -> str:
+        """Return the parts of :meth:`sd_m` in mm."""
+        return (f"bootstrap {_mm(self.bootstrap_sd_m)}, extrapolated "
+                f"{_mm(_or_zero(self.extrapolated_m))}, pivot/arc "
+                f"{_mm(0.5 * _or_zero(self.ambiguity_m))}")
+
+
+@dataclass(frozen=True, kw_only=True)
+class ConfidenceInputs:
+    """What :func:`judge_confidence` weighs.
+
+    Attributes
+    ----------
+    failed_checks : tuple of str
+        The plausibility check's failed lines (empty: plausible).
+    ends : (EndEvidence, EndEvidence)
+        Heel and toe.
+    profile_sd_max_m : float
+        Largest bootstrap SD of h(γ) over the measured foot angles (m; NaN: no bootstrap).
+    legs : tuple of str
+        Each stance's leg (``"L"``/``"R"``; ``"?"`` unknown; empty: the stances unknown,
+        not counted).
+    data_notes : tuple of str
+        Statements about the input that bend the foot's geometry (non-square pixels).
+    """
+
+    failed_checks: tuple[str, ...]
+    ends: tuple[EndEvidence, EndEvidence]
+    profile_sd_max_m: float
+    legs: tuple[str, ...]
+    data_notes: tuple[str, ...] = ()
+
+
+def judge_confidence(inputs: ConfidenceInputs, *, end_sd_max_m: float,
+                     profile_sd_max_m: float, poor_length_sd_m: float,
+                     poor_profile_sd_m: float) -> Confidence:
+    """Return the level and its reasons (see the module notes; bounds in m, 1 SD)."""
+    poor = [f"implausible: {line}" for line in inputs.failed_checks]
+    poor += _poor_lines(inputs, poor_length_sd_m, poor_profile_sd_m)
+    if poor:
+        return Confidence(level="poor", reasons=tuple(poor))
+    lines = _stance_lines(inputs.legs)
+    if any(not math.isfinite(e.bootstrap_sd_m) for e in inputs.ends):
+        lines.append("no stance bootstrap (fewer than 2 stances): the foot's uncertainty is "
+                     "unknown")
+    lines += [f"{e.name} end ±{_mm(e.sd_m())} (1 SD: {e.describe()}) is more than "
+              f"{_mm(end_sd_max_m)}" for e in inputs.ends
+              if math.isfinite(e.sd_m()) and e.sd_m() > end_sd_max_m]
+    if math.isfinite(inputs.profile_sd_max_m) and inputs.profile_sd_max_m > profile_sd_max_m:
+        lines.append(f"profile ±{_mm(inputs.profile_sd_max_m)} (1 SD, largest over the "
+                     f"measured foot angles) is more than {_mm(profile_sd_max_m)}")
+    lines += [f"input: {note}" for note in inputs.data_notes]
+    return Confidence(level="uncertain" if lines else "good", reasons=tuple(lines))
+
+
+def _poor_lines(inputs: ConfidenceInputs, length_sd_m: float, profile_sd_m: float) -> list[str]:
+    """Return the lines saying the data cannot place the foot within the human range."""
+    heel, toe = (e.sd_m() for e in inputs.ends)
+    length = math.hypot(heel, toe)
+    lines = []
+    if math.isfinite(length) and length > length_sd_m:
+        lines.append(f"foot length ±{_mm(length)} (1 SD, heel ±{_mm(heel)} and toe "
+                     f"±{_mm(toe)}): its 2-SD interval is wider than the human range "
+                     f"({_mm(4.0 * length_sd_m)})")
+    if math.isfinite(inputs.profile_sd_max_m) and inputs.profile_sd_max_m > profile_sd_m:
+        lines.append(f"profile ±{_mm(inputs.profile_sd_max_m)} (1 SD): its 2-SD interval is "
+                     f"wider than the human range of ankle heights ({_mm(4.0 * profile_sd_m)})")
+    return lines
+
+
+def _stance_lines(legs: Sequence[str]) -> list[str]:
+    """Return the lines for too few stances, or a side with fewer than two."""
+    count = len(legs)
+    lines = []
+    if 0 < count < MIN_STANCES:
+        lines.append(f"{count} stances (fewer than {MIN_STANCES}): the bootstrap's SDs may be "
+                     "under half the true ones (χ², 90 %)")
+    if not {"L", "R"} & set(legs):
+        return lines  # sides unknown: nothing to compare
+    for leg, side in (("L", "left"), ("R", "right")):
+        n = legs.count(leg)
+        if n < 2:
+            lines.append(f"{n} {side} stance{'' if n == 1 else 's'} (fewer than 2): the "
+                         "left–right check rests on " + ("it alone" if n else "nothing"))
+    return lines
+
+
+def _or_zero(value: float) -> float:
+    """Return 0 for NaN (a measure that does not apply)."""
+    return value if math.isfinite(value) else 0.0
+
+
+def _mm(value_m: float) -> str:
+    """Format a length in mm, one decimal below 10 mm."""
+    mm = value_m * 1e3
+    return f"{mm:.1f} mm" if abs(mm) < 10.0 else f"{mm:.0f} mm"
