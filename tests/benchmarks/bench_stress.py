@@ -24,7 +24,8 @@ the profile RMS (mm, `compare_foot`), the leg angle RMS (°) and the mean path R
 the rows again worst first, classified (`classify`): a foot said good far off, a plausible
 one far off, a traceback,
 an exit 2, stances missed or invented, heights over 4 mm, an implausible foot far off; and
-the table of ``confidence`` against far off / within (`confidence_table`).
+the table of ``confidence`` against far off / within (`confidence_table`). ``--keep DIR``
+writes the sequences and their runs there and keeps them (to judge a verdict offline).
 """
 
 from __future__ import annotations
