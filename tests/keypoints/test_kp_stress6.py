@@ -225,3 +225,45 @@ def test_sticky_feet_with_shutter_and_correlated_jitter(tmp_path: Path) -> None:
     traj, sequence = _extract(fuzz_spec(7).spec, tmp_path)
     assert _matched(traj, sequence.truth) == {"L": (4, 4), "R": (3, 3)}
     assert height_rms_m(traj, sequence.truth) < 0.004
+
+
+def _foot_json(spec: ks.SequenceSpec, root: Path) -> dict[str, object]:
+    """Run a spec through ``run-pipeline --until foot`` (``--fps``, ``--leg-length-m`` given);
+    return its ``fit.json``."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from pipeline.cli import app
+
+    folder = root / "seq"
+    ks.write_openpose(ks.generate(spec), folder)
+    result = CliRunner().invoke(app, [str(folder), "--data-dir", str(root / "data"), "--until",
+                                      "foot", "-q", "--fps", str(spec.fps),
+                                      "--leg-length-m", str(spec.leg_length_m)])
+    assert result.exit_code == 0, result.output
+    info = json.loads((root / "data" / "seq" / "foot" / "fit.json").read_text())
+    assert isinstance(info, dict)
+    return info
+
+
+def test_fuzz_3_anamorphic_foot_is_not_called_good(tmp_path: Path) -> None:
+    """Fuzz draw 3 (4:3 pixels shown 16:9, left as read): plausible, profile 31.8 mm from the
+    truth. Its ``confidence`` names the pixels (and the ends' SDs), never "good"."""
+    info = _foot_json(fuzz_spec(3).spec, tmp_path)
+    assert info["plausible"] is True
+    assert info["confidence"] == "uncertain"
+    reasons = info["confidence_reasons"]
+    assert isinstance(reasons, list)
+    assert any(r.startswith("input: pixels look non-square") for r in reasons)
+
+
+def test_fuzz_7_runaway_toe_is_poor(tmp_path: Path) -> None:
+    """Fuzz draw 7 (sticky feet, a rolling shutter, correlated jitter): plausible, yet a toe
+    201 mm beyond what the stances' inner samples fix; ``confidence`` says "poor" with the
+    length's SD (its 2-SD interval wider than the human range of foot lengths, 150 mm)."""
+    info = _foot_json(fuzz_spec(7).spec, tmp_path)
+    assert info["plausible"] is True
+    assert info["confidence"] == "poor"
+    reasons = info["confidence_reasons"]
+    assert isinstance(reasons, list) and reasons[0].startswith("foot length ±")
