@@ -9,8 +9,8 @@ as 0.15–0.6 L (:func:`rollover_radius_m`); the left and right feet, fitted apa
 ``side_agreement_z`` SDs of each other (the bootstrap's, scaled to each side's stances, and
 ``side_systematic_sd_m`` each for what all of a side's stances share); and
 a fit RMS at most ``rmse_noise_ratio`` times what one free smooth path through every stance
-leaves (:func:`free_path_noise_m`: stances that no rolling foot explains fit worse), unless it
-is below ``rmse_floor_m`` (2 mm).
+leaves (:func:`footdesign.path_noise.free_path_noise_m`: stances that no rolling foot explains
+fit worse), unless it is below ``rmse_floor_m`` (2 mm).
 
 The scale is what a wrong ``--leg-length-m`` gets wrong, and it moves length, height and
 radius together; a person running in place rolls through a few degrees and gives a foot a few
@@ -45,6 +45,7 @@ from footdesign.plausibility_ends import (
     pivot_spans_rad,
 )
 from footdesign.profile import FootProfile
+from footdesign.rollover import rollover_radius_m
 
 FloatArray = NDArray[np.float64]
 
@@ -215,23 +216,6 @@ class FitEvidence:
     data_notes: tuple[str, ...] = ()
 
 
-def rollover_radius_m(profile: FootProfile, gamma_rad: FloatArray) -> float:
-    """Radius of the wheel that rolls the centre of pressure as the foot does (m).
-
-    The roll-over shape is the centre of pressure in the leg's frame (Hansen, Childress and
-    Knox 2004), here the contact point in CS-2. A wheel of radius R turning through Δγ moves
-    its contact by R Δγ along its rim, so R = (contact arc length over the stance's foot
-    angles) / (their range) = the mean radius of curvature ρ over the stance: heel and toe
-    pivots count as ρ = 0 (the centre of pressure stays put while the leg turns). 0 when the
-    stance has no range.
-    """
-    lo, hi = float(np.min(gamma_rad)), float(np.max(gamma_rad))
-    if hi - lo < 1e-9:
-        return 0.0
-    arc = profile.table.arc_length(np.array([lo, hi]))
-    return float((arc[1] - arc[0]) / (hi - lo))
-
-
 def _range_warning(name: str, value_m: float, lo_l: float, hi_l: float, leg_m: float) -> list[str]:
     """One line when ``value_m`` is outside [lo_l, hi_l] · L."""
     lo, hi = lo_l * leg_m, hi_l * leg_m
@@ -326,24 +310,3 @@ def _length_lines(profile: FootProfile, evidence: FitEvidence, length_m: float,
                 f"every stance reaches between its first and last samples ({lo:.0f}° to "
                 f"{hi:.0f}°) only those samples place the ends; the part the stances fix, "
                 f"{fixed * 1e3:.0f} mm, is within the human range",)
-
-
-def free_path_noise_m(gamma_rad: FloatArray, x_m: FloatArray, y_m: FloatArray,
-                      degree: int = 7) -> float:
-    """Noise SD per coordinate about one free smooth path through every stance (m; NaN: few).
-
-    The samples with their stances' offsets removed, x and y each a polynomial of ``degree`` in
-    the foot angle, shared by all stances but free of the rolling constraint dx/dγ = y (DESIGN
-    §3): σ² = SSE / (2n − 2(degree + 1)). What the rigid foot leaves beyond this is what no
-    rolling foot explains (foot-flat, feet slid or mixed), not keypoint noise.
-    """
-    n = gamma_rad.size
-    k = min(degree, n // 2 - 1)
-    if k < 1 or np.ptp(gamma_rad) <= 0.0:
-        return math.nan
-    u = (gamma_rad - gamma_rad.mean()) / float(np.ptp(gamma_rad))
-    sse = 0.0
-    for v in (x_m, y_m):
-        coef = np.polynomial.polynomial.polyfit(u, v, k)
-        sse += float(np.sum((v - np.polynomial.polynomial.polyval(u, coef)) ** 2))
-    return math.sqrt(sse / (2 * (n - k - 1)))

@@ -118,3 +118,20 @@ def rollover(profile: FootProfile, gamma_rad: ArrayLike) -> RolloverResult:
         phi_c_rad=np.arctan2(cy, cx), r_c_m=np.hypot(cx, cy), arc_length_m=arc,
         mode=mode, gamma_roll_start_rad=start, gamma_roll_end_rad=end,
     )
+
+
+def rollover_radius_m(profile: FootProfile, gamma_rad: FloatArray) -> float:
+    """Radius of the wheel that rolls the centre of pressure as the foot does (m).
+
+    The roll-over shape is the centre of pressure in the leg's frame (Hansen, Childress and
+    Knox 2004), here the contact point in CS-2. A wheel of radius R turning through Δγ moves
+    its contact by R Δγ along its rim, so R = (contact arc length over the stance's foot
+    angles) / (their range) = the mean radius of curvature ρ over the stance: heel and toe
+    pivots count as ρ = 0 (the centre of pressure stays put while the leg turns). 0 when the
+    stance has no range.
+    """
+    lo, hi = float(np.min(gamma_rad)), float(np.max(gamma_rad))
+    if hi - lo < 1e-9:
+        return 0.0
+    arc = profile.table.arc_length(np.array([lo, hi]))
+    return float((arc[1] - arc[0]) / (hi - lo))

@@ -179,15 +179,9 @@ def find_limit_cycle(
     log = SearchLog()
     section = log.section(walker, foot, opts.rtol)
     if guess is not None:
-        z0 = section.restrict(as_state(guess, what="guess"))
-        jac = None if jacobian is None else np.asarray(jacobian, dtype=float)
-        res = polish(section, z0, opts, jacobian=jac)
-        if (jumped := _jump(section, res, z0, max_jump)):
-            log.add(f"guess: Newton {res.reason}; {jumped}", res)
+        found, jumped = _from_guess(section, guess, (jacobian, max_jump), opts, log)
+        if jumped:
             return _not_found(f"no plausible period-1 gait: {jumped}", log, t0)
-        found, outcome = candidate(section, res, opts, log, "guess")
-        if found is None:
-            log.outcome(f"from the guess: Newton {outcome}")
     else:
         found = None if warm_start is None else _warm(section, warm_start, opts, log)
         if found is None:
@@ -195,6 +189,23 @@ def find_limit_cycle(
     if found is None:
         return _not_found("no plausible period-1 gait: " + " | ".join(log.outcomes), log, t0)
     return _finalise(section, found, opts, log, t0)
+
+
+def _from_guess(section: Section, guess: ArrayLike,
+                near: tuple[ArrayLike | None, float | None], opts: SearchSettings,
+                log: SearchLog) -> tuple[Candidate | None, str]:
+    """Newton from a guess (``near``: its DG or None, the jump bound): (gait, jump or "")."""
+    jacobian, max_jump = near
+    z0 = section.restrict(as_state(guess, what="guess"))
+    jac = None if jacobian is None else np.asarray(jacobian, dtype=float)
+    res = polish(section, z0, opts, jacobian=jac)
+    if (jumped := _jump(section, res, z0, max_jump)):
+        log.add(f"guess: Newton {res.reason}; {jumped}", res)
+        return None, jumped
+    found, outcome = candidate(section, res, opts, log, "guess")
+    if found is None:
+        log.outcome(f"from the guess: Newton {outcome}")
+    return found, ""
 
 
 def _warm(section: Section, warm_start: ArrayLike, opts: SearchSettings, log: SearchLog

@@ -22,12 +22,8 @@ from footdesign.fit.bootstrap import FitUncertainty, stance_bootstrap
 from footdesign.fit.core import single_threaded_blas
 from footdesign.fit.params import FitParams
 from footdesign.fit.result import FitReport, FootFit
-from footdesign.plausibility import (
-    FitEvidence,
-    PlausibilityParams,
-    assess,
-    free_path_noise_m,
-)
+from footdesign.path_noise import free_path_noise_m
+from footdesign.plausibility import FitEvidence, PlausibilityParams, assess
 from footdesign.profile import FootProfile
 
 #: Alternations of each side's refit (L, R) for the agreement check.
@@ -87,18 +83,25 @@ def fit_foot_stances(stances: Sequence[Any], params: FitParams | None = None, *,
                       "iterations (FitParams.max_iterations); the foot is the last iterate",
                       FitWarning, stacklevel=2)
     fit = _result(data, state, params, tuple(left_out), uncertainty)
-    assert fit.report is not None and fit.gamma_rad is not None
-    evidence = FitEvidence(gamma_rad=fit.gamma_rad, rmse_m=fit.report.rmse_m,
-                           free_noise_m=fit.report.free_noise_m or math.nan, side_gap_z=gap,
-                           heel_sd_m=_or_nan(uncertainty.heel_sd_m),
-                           toe_sd_m=_or_nan(uncertainty.toe_sd_m), stance=fit.stance,
-                           profile_sd_max_m=_or_nan(uncertainty.profile_sd_max_m),
-                           legs=tuple(data.legs), data_notes=tuple(data_notes))
-    verdict = assess(fit.profile, evidence, plausibility)
+    verdict = assess(fit.profile, _evidence(fit, uncertainty, (gap, tuple(data.legs)),
+                                            data_notes), plausibility)
     for line in verdict.warnings:
         if " uncertain: " in line:  # said now: a plausible foot's summary shows no warnings
             warnings.warn(f"foot fit: {line}", FitWarning, stacklevel=2)
     return replace(fit, plausibility=verdict)
+
+
+def _evidence(fit: FootFit, uncertainty: FitUncertainty, sides: tuple[float, tuple[str, ...]],
+              data_notes: Sequence[str]) -> FitEvidence:
+    """Return what the plausibility check reads of a fit (``sides``: L/R gap in SDs, legs)."""
+    assert fit.report is not None and fit.gamma_rad is not None
+    gap, legs = sides
+    return FitEvidence(gamma_rad=fit.gamma_rad, rmse_m=fit.report.rmse_m,
+                       free_noise_m=fit.report.free_noise_m or math.nan, side_gap_z=gap,
+                       heel_sd_m=_or_nan(uncertainty.heel_sd_m),
+                       toe_sd_m=_or_nan(uncertainty.toe_sd_m), stance=fit.stance,
+                       profile_sd_max_m=_or_nan(uncertainty.profile_sd_max_m),
+                       legs=legs, data_notes=tuple(data_notes))
 
 
 def _or_nan(value: float | None) -> float:

@@ -16,14 +16,14 @@ import pytest
 from footdesign import FootProfile, PlausibilityParams, fit_foot_stances
 from footdesign.fit.params import MeasuredPath
 from footdesign.fit.synthetic import rocker_foot, stance_set
+from footdesign.path_noise import free_path_noise_m
 from footdesign.plausibility import (
     FitEvidence,
     assess,
     fixed_length_m,
-    free_path_noise_m,
     inner_range_rad,
-    rollover_radius_m,
 )
+from footdesign.rollover import rollover_radius_m
 
 TRUTH = rocker_foot()
 STANCE = np.radians(np.linspace(-20.0, 30.0, 200))
