@@ -30,7 +30,7 @@ BATCH_MD = "batch.md"
 BATCH_PNG = "batch.png"
 COLUMNS = ("name", "stances", "foot_length_m", "ankle_height_m", "rollover_radius_m",
            "fit_rmse_m", "plausible", "gait_found", "stable", "max_abs_multiplier",
-           "step_length_m", "speed_m_s", "max_friction_ratio", "error")
+           "step_length_m", "speed_m_s", "max_friction_ratio", "error", "confidence")
 GAIT_KEYS = ("found", "stable", "max_abs_multiplier", "step_length_m", "speed_m_s",
              "max_friction_ratio")
 SHEET_COLUMNS = ("path", "name", "fps", "leg_length_m")
@@ -170,7 +170,8 @@ def trial_row(run_dir: Path, name: str, error: str = "") -> dict[str, Any]:
     fit = _json(run_dir / "foot" / "fit.json")
     if fit:
         row.update(_foot_geometry(run_dir / "foot" / "foot.csv"))
-        for key in ("foot_length_m", "ankle_height_m", "rollover_radius_m", "plausible"):
+        for key in ("foot_length_m", "ankle_height_m", "rollover_radius_m", "plausible",
+                    "confidence"):
             if fit.get(key) is not None:
                 row[key] = fit[key]
         row["fit_rmse_m"] = fit.get("rmse_m")

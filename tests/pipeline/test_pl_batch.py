@@ -159,7 +159,8 @@ def test_trial_row_reads_every_column_from_the_run_files(tmp_path: Path) -> None
     pd.DataFrame({"x_m": [-0.05, 0.0, 0.2], "y_m": [-0.02, -0.08, -0.01]}).to_csv(
         run_dir / "foot" / "foot.csv", index=False)
     (run_dir / "foot" / "fit.json").write_text(json.dumps(
-        {"rmse_m": 0.001, "rollover_radius_m": 0.3, "plausible": True}))
+        {"rmse_m": 0.001, "rollover_radius_m": 0.3, "plausible": True,
+         "confidence": "uncertain"}))
     gait = {"found": True, "stable": False, "max_abs_multiplier": 1.5, "step_length_m": 0.6,
             "speed_m_s": 0.7, "max_friction_ratio": 0.2}
     (run_dir / "gait" / "gait.json").write_text(json.dumps(gait))
@@ -168,7 +169,8 @@ def test_trial_row_reads_every_column_from_the_run_files(tmp_path: Path) -> None
                    "ankle_height_m": pytest.approx(0.08), "rollover_radius_m": 0.3,
                    "fit_rmse_m": 0.001, "plausible": True, "gait_found": True, "stable": False,
                    "max_abs_multiplier": 1.5, "step_length_m": 0.6, "speed_m_s": 0.7,
-                   "max_friction_ratio": 0.2, "error": ""}
+                   "max_friction_ratio": 0.2, "error": "",
+                   "confidence": "uncertain"}
     (run_dir / "foot" / "fit.json").write_text(json.dumps({"foot_length_m": 0.27}))
     assert trial_row(run_dir, "t")["foot_length_m"] == 0.27  # the fit's own value wins
 
