@@ -140,6 +140,7 @@ def find_limit_cycle(
     jacobian: ArrayLike | None = None,
     max_jump: float | None = None,
     warm_start: ArrayLike | None = None,
+    max_failed: int | None = None,
 ) -> LimitCycle:
     """Find the period-1 gait of ``walker`` on ``foot`` and its Floquet multipliers.
 
@@ -160,13 +161,13 @@ def find_limit_cycle(
         Newton from the guess starts from it, Broyden-updated, instead of computing one.
     max_jump : float, optional
         With a guess: a converged Newton farther than this from it (scaled, max over the free
-        coordinates) is a jump to another branch, rejected before its step is checked and its
-        DG computed (the slope map's rows: the DG step and its normals not spent on it).
+        coordinates) is a jump to another branch, rejected before its checks and DG.
     warm_start : array_like, shape (12,), optional
-        Without a guess: a state of an earlier solution (a previous run's fixed point of the
-        same walker, on this foot or a similar one). Newton starts from it first (strategy
-        ``"warm start"``); the search runs only when that gives no plausible gait, and the
-        attempt stays counted in ``attempts``, ``iterations`` and ``map_calls``.
+        Without a guess: an earlier solution's state (a previous run's fixed point, this foot
+        or a similar one), Newton's first start (strategy ``"warm start"``); the search runs
+        when that gives no plausible gait (the attempt counted in ``attempts``, ``map_calls``).
+    max_failed : int, optional
+        With a guess: Newton gives up after this many failed trial steps (the slope map's rows).
 
     Returns
     -------
@@ -179,7 +180,7 @@ def find_limit_cycle(
     log = SearchLog()
     section = log.section(walker, foot, opts.rtol)
     if guess is not None:
-        found, jumped = _from_guess(section, guess, (jacobian, max_jump), opts, log)
+        found, jumped = _from_guess(section, guess, (jacobian, max_jump, max_failed), opts, log)
         if jumped:
             return _not_found(f"no plausible period-1 gait: {jumped}", log, t0)
     else:
@@ -192,13 +193,16 @@ def find_limit_cycle(
 
 
 def _from_guess(section: Section, guess: ArrayLike,
-                near: tuple[ArrayLike | None, float | None], opts: SearchSettings,
+                near: tuple[ArrayLike | None, float | None, int | None], opts: SearchSettings,
                 log: SearchLog) -> tuple[Candidate | None, str]:
-    """Newton from a guess (``near``: its DG or None, the jump bound): (gait, jump or "")."""
-    jacobian, max_jump = near
+    """Return Newton's gait from a guess, or None and why it jumped ("" when it did not).
+
+    ``near``: a DG near the guess or None, the jump bound, the failed-trial-step budget.
+    """
+    jacobian, max_jump, max_failed = near
     z0 = section.restrict(as_state(guess, what="guess"))
     jac = None if jacobian is None else np.asarray(jacobian, dtype=float)
-    res = polish(section, z0, opts, jacobian=jac)
+    res = polish(section, z0, opts, jacobian=jac, max_failed=max_failed)
     if (jumped := _jump(section, res, z0, max_jump)):
         log.add(f"guess: Newton {res.reason}; {jumped}", res)
         return None, jumped

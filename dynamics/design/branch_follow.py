@@ -202,7 +202,8 @@ def _corrected(job: BranchJob, trail: Sequence[_Solved], slope: float, tally: Co
     search = rows_rule(job.settings.period_one_search(job.search), (points[-1].jacobian, jac),
                        job.settings.forward_above)
     lc = find_limit_cycle(walker, job.foot, guess, settings=search, jacobian=jac,
-                          max_jump=job.settings.max_jump)
+                          max_jump=job.settings.max_jump,
+                          max_failed=job.settings.max_failed_steps)
     tally.update({"map calls": lc.map_calls, "jacobian calls": lc.jacobian_calls})
     if not lc.found:
         return lc.reason.removeprefix("no plausible period-1 gait: ").removeprefix(

@@ -27,6 +27,13 @@ class SlopeMapSettings:
         Times a failed continuation step is retried at half the spacing before the branch ends.
     max_jump : float
         Largest scaled distance between prediction and correction accepted.
+    max_failed_steps : int or None
+        A period-1 row's Newton gives up after this many failed trial steps (flight, no
+        toe-off, wrong foot: its iterates are at the edge of where the map is defined, as at a
+        branch's end), like a direct-search start after ``SearchSettings.start_failures``; the
+        row is then halved or the branch ends. None: never (measured on the generator's
+        ``human_foot``: one attempt at −0.375° spent 183 map calls and 0.58 s, 61 failed trial
+        steps, before failing anyway).
     period_two : bool
         Look for the period-2 gait where the period-1 gait is flip-unstable.
     friction_coefficient, friction_normal_fraction : float
@@ -69,6 +76,7 @@ class SlopeMapSettings:
     points: int = 24
     max_halvings: int = 3
     max_jump: float = 0.5
+    max_failed_steps: int | None = 8
     period_two: bool = True
     friction_coefficient: float = 0.5
     friction_normal_fraction: float = 0.05
@@ -84,6 +92,8 @@ class SlopeMapSettings:
             raise ValueError("slope_range_deg must be two different finite slopes within ±90°")
         if self.points < 2 or self.max_halvings < 0 or self.max_jump <= 0:
             raise ValueError("need points >= 2, max_halvings >= 0, max_jump > 0")
+        if self.max_failed_steps is not None and self.max_failed_steps < 1:
+            raise ValueError("max_failed_steps must be None or >= 1")
         if self.floquet_directions not in DIRECTIONS:
             raise ValueError(f"floquet_directions must be one of {DIRECTIONS}")
         if self.floquet_differences not in DIFFERENCES:

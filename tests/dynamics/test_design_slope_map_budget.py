@@ -1,0 +1,50 @@
+"""`SlopeMapSettings.max_failed_steps`: a row's Newton at the edge of the map's domain gives up.
+
+On the generator's `human_foot` case as the gait stage holds it (its fitted curvature table,
+`data/foot_human_case_curvature.csv`), the up direction's branch ends between −0.5° and −0.25°;
+one halving's attempt at −0.375° ran 14 Newton iterations, 183 map calls and 61 failed trial
+steps (no toe-off) before failing anyway. With the direct search's budget (8 failed trial
+steps, `SearchSettings.start_failures`) it stops after 52 calls; every row, multiplier and event
+is the same.
+"""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from dynamics import CompliantBiped, find_limit_cycle
+from dynamics.design import SlopeMapSettings, slope_map
+from footdesign import FootProfile
+from footdesign.support_table import SupportTable
+
+DATA = Path(__file__).parent / "data"
+
+
+@pytest.fixture(scope="module")
+def human_case():
+    table = np.loadtxt(DATA / "foot_human_case_curvature.csv", delimiter=",", skiprows=1)
+    heel = json.loads((DATA / "foot_human_case.json").read_text())["heel_xy_m"]
+    foot = FootProfile.from_table(SupportTable.from_curvature(table[:, 0], table[:, 1], heel))
+    cycle = find_limit_cycle(CompliantBiped(), foot)
+    assert cycle.found, cycle.reason
+    return foot, cycle
+
+
+def test_the_budget_changes_no_row_and_saves_the_branch_ends_calls(human_case, same_verdicts):
+    foot, cycle = human_case
+    settings = {"slope_range_deg": (-1.0, -0.25), "points": 4, "period_two": False}
+    free = slope_map(CompliantBiped(), foot, cycle,
+                     settings=SlopeMapSettings(**settings, max_failed_steps=None))
+    kept = slope_map(CompliantBiped(), foot, cycle, settings=SlopeMapSettings(**settings))
+    same_verdicts(free, kept)
+    assert [(p.max_abs_multiplier, p.min_real_multiplier) for p in free.points] == \
+        [(p.max_abs_multiplier, p.min_real_multiplier) for p in kept.points]
+    assert any("branch ends between -0.5 and -0.25 deg" in e for e in kept.events)
+    assert kept.map_calls <= free.map_calls - 100  # the −0.375° attempt: 183 → 52 calls
+
+
+def test_the_budget_must_be_positive():
+    with pytest.raises(ValueError, match="max_failed_steps"):
+        SlopeMapSettings(max_failed_steps=0)
