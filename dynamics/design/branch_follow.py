@@ -38,6 +38,8 @@ from footdesign import FootProfile
 
 FOLD_MULTIPLIER = 0.9
 """A branch that ends with a real multiplier above this has reached a fold (λ → +1)."""
+SPURIOUS = "Newton rejected: spurious"
+"""How a row's attempt that converged to an implausible gait fails (`candidates.plausibility`)."""
 
 
 @dataclass(frozen=True)
@@ -168,7 +170,14 @@ def _continue_to(job: BranchJob, history: list[_Solved], target: float,
     """Reach ``target`` from the last solved slope, halving the spacing on failure.
 
     Returns the solved target, or why the last attempt failed. ``tally`` counts the map calls
-    (and those with DG) of every attempt, failed ones included.
+    (and those with DG) of every attempt, failed ones included. An attempt whose Newton
+    converged on the branch (within ``max_jump`` of the prediction) to a gait rejected as
+    spurious ends the halving (unless ``halve_past_spurious``): the branch there is no
+    plausible gait, and finer halvings only place the branch's end between the rows more
+    finely, never a row (measured on seven feet: slope_map.csv identical; on the generator's
+    `human_foot` seed 2 three more halvings, 303 map calls, each failing at −0.5° with the
+    same step period 2.53 s > 2.48 s; on ``foot_example.csv`` the event's last attempt
+    −0.2812° becomes −0.25°).
     """
     why = ""
     for halving in range(job.settings.max_halvings + 1):
@@ -179,6 +188,8 @@ def _continue_to(job: BranchJob, history: list[_Solved], target: float,
             solved = _corrected(job, trail, float(s), tally)
             if isinstance(solved, str):
                 why = f"at {s:.4g} deg: {solved}"
+                if solved.startswith(SPURIOUS) and not job.settings.halve_past_spurious:
+                    return why
                 break
             trail.append(solved)
         else:

@@ -27,6 +27,10 @@ class SlopeMapSettings:
         Times a failed continuation step is retried at half the spacing before the branch ends.
     max_jump : float
         Largest scaled distance between prediction and correction accepted.
+    halve_past_spurious : bool
+        Keep halving a failed continuation step past a slope where Newton converged on the
+        branch to an implausible gait (False: the branch ends there). True places the end's
+        "last attempt" more finely between the rows; the rows are the same.
     max_failed_steps : int or None
         A period-1 row's Newton gives up after this many failed trial steps (flight, no
         toe-off, wrong foot: its iterates are at the edge of where the map is defined, as at a
@@ -77,6 +81,7 @@ class SlopeMapSettings:
     max_halvings: int = 3
     max_jump: float = 0.5
     max_failed_steps: int | None = 8
+    halve_past_spurious: bool = False
     period_two: bool = True
     friction_coefficient: float = 0.5
     friction_normal_fraction: float = 0.05

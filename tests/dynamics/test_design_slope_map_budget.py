@@ -1,4 +1,6 @@
-"""`SlopeMapSettings.max_failed_steps`: a row's Newton at the edge of the map's domain gives up.
+"""The branch's end, sooner: `SlopeMapSettings.max_failed_steps` (a row's Newton at the edge of
+the map's domain gives up) and `halve_past_spurious` (an implausible gait on the branch ends
+the halving).
 
 On the generator's `human_foot` case as the gait stage holds it (its fitted curvature table,
 `data/foot_human_case_curvature.csv`), the up direction's branch ends between −0.5° and −0.25°;
@@ -48,3 +50,22 @@ def test_the_budget_changes_no_row_and_saves_the_branch_ends_calls(human_case, s
 def test_the_budget_must_be_positive():
     with pytest.raises(ValueError, match="max_failed_steps"):
         SlopeMapSettings(max_failed_steps=0)
+
+
+def test_an_implausible_gait_on_the_branch_ends_the_halving(human_case, same_verdicts):
+    """The up branch's end on the `human_foot` case: after −0.25° fails, the halvings reach
+    −0.4375°, where Newton converges on the branch to a gait whose step period exceeds the
+    plausible one. Halving on past it (−0.46875° found, −0.4375° spurious again) gives the
+    same rows and the same event; stopping there saves those attempts."""
+    foot, cycle = human_case
+    settings = {"slope_range_deg": (-1.0, -0.25), "points": 4, "period_two": False}
+    finer = slope_map(CompliantBiped(), foot, cycle,
+                      settings=SlopeMapSettings(**settings, halve_past_spurious=True))
+    kept = slope_map(CompliantBiped(), foot, cycle, settings=SlopeMapSettings(**settings))
+    same_verdicts(finer, kept)
+    assert [(p.max_abs_multiplier, p.min_real_multiplier) for p in finer.points] == \
+        [(p.max_abs_multiplier, p.min_real_multiplier) for p in kept.points]
+    end = [e for e in kept.events if e.startswith("branch ends")]
+    assert len(end) == 1 and "last attempt at -0.4375 deg: Newton rejected: spurious: step period" \
+        in end[0]
+    assert kept.map_calls < finer.map_calls
