@@ -124,13 +124,16 @@ def numbers_verdict(section: Section, res: StepResult, settings: SearchSettings)
 
 def polish(section: Section, z: FloatArray, settings: SearchSettings, *,
            tol: float | None = None, jacobian: FloatArray | None = None,
-           max_failed: int | None = None) -> FixedPointResult:
+           max_failed: int | None = None, max_distance: float | None = None
+           ) -> FixedPointResult:
     """Newton on the section's map from ``z`` (optionally a looser ``tol``, a starting DG).
 
     The section's failure counts are cleared first, so that afterwards they tell how Newton's
-    trial points failed. ``max_failed``: give up after that many failed trial steps.
+    trial points failed. ``max_failed``: give up after that many failed trial steps;
+    ``max_distance``: once an iterate is that far from ``z`` (scaled).
     """
-    opts = dataclasses.replace(settings.newton(), max_failed_calls=max_failed)
+    opts = dataclasses.replace(settings.newton(), max_failed_calls=max_failed,
+                               max_distance=max_distance)
     if tol is not None:
         opts = dataclasses.replace(opts, tol=tol)
     section.failures.clear()

@@ -161,7 +161,8 @@ def find_limit_cycle(
         Newton from the guess starts from it, Broyden-updated, instead of computing one.
     max_jump : float, optional
         With a guess: a converged Newton farther than this from it (scaled, max over the free
-        coordinates) is a jump to another branch, rejected before its checks and DG.
+        coordinates) is a jump to another branch, rejected before its checks and DG; Newton
+        is abandoned once an iterate is farther out than ``max_jump`` plus its trust radius.
     warm_start : array_like, shape (12,), optional
         Without a guess: an earlier solution's state (a previous run's fixed point, this foot
         or a similar one), Newton's first start (strategy ``"warm start"``); the search runs
@@ -202,7 +203,8 @@ def _from_guess(section: Section, guess: ArrayLike,
     jacobian, max_jump, max_failed = near
     z0 = section.restrict(as_state(guess, what="guess"))
     jac = None if jacobian is None else np.asarray(jacobian, dtype=float)
-    res = polish(section, z0, opts, jacobian=jac, max_failed=max_failed)
+    far = None if max_jump is None else max_jump + opts.newton().max_step
+    res = polish(section, z0, opts, jacobian=jac, max_failed=max_failed, max_distance=far)
     if (jumped := _jump(section, res, z0, max_jump)):
         log.add(f"guess: Newton {res.reason}; {jumped}", res)
         return None, jumped

@@ -110,6 +110,10 @@ class NewtonSettings:
         Give up once this many map evaluations have failed (trial points in a flight or fall
         region: the iterate is at the edge of where the map is defined, and a search has
         better starts to try); None never gives up for that.
+    max_distance : float or None
+        Give up once an iterate is farther than this from the guess (scaled infinity norm):
+        a continuation's Newton that has left its prediction's neighbourhood is converging to
+        another branch; None never gives up for that.
     """
 
     tol: float = 1e-8
@@ -120,6 +124,7 @@ class NewtonSettings:
     noise_factor: float = 4.0
     noise_probe_below: float = 1e-3
     max_failed_calls: int | None = None
+    max_distance: float | None = None
 
     def __post_init__(self) -> None:
         if self.tol <= 0 or self.fd_step <= 0 or self.max_step <= 0 or self.max_iterations < 1:
@@ -193,8 +198,7 @@ def solve_fixed_point(
         updated rather than recomputed until a step has to be damped.
     jacobian_fn : callable, optional
         z -> (P(z), DP(z)) or ``None``: every Newton evaluation then uses it and carries its
-        exact DP (``map_fn`` only probes the noise floor). The result's ``jacobian`` is DP at
-        ``x``.
+        exact DP (``map_fn`` only probes the noise floor); the result's ``jacobian``: DP at x.
     refresh_fn : callable, optional
         z -> (P(z), DP(z)) or ``None`` where a Jacobian is (re)computed, instead of n + 1
         forward differences; ``map_fn`` and Broyden updates between (result: the updated DP).
@@ -222,10 +226,18 @@ def solve_fixed_point(
             _probe_noise(counted, st, sc, opts)
         if counted.spent and not st.done:
             reason = f"gave up after {counted.failed} failed trial steps"
+        reason = reason or _too_far(st, st.x - x0, sc, opts)
         if reason:
             return _result(st, st.done, it, counted, st.verdict(opts.tol) if st.done else reason)
     return _result(st, st.done, opts.max_iterations, counted,
                    st.verdict(opts.tol) if st.done else "maximum iterations reached")
+
+
+def _too_far(st: _State, moved: FloatArray, sc: FloatArray, opts: NewtonSettings) -> str:
+    """Why an unconverged Newton that has moved ``moved`` from its guess stops ("" if not)."""
+    if st.done or opts.max_distance is None or _norm(moved, sc) <= opts.max_distance:
+        return ""
+    return f"left the guess's neighbourhood ({_norm(moved, sc):.2g} scaled)"
 
 
 def _counted(map_fn: MapFunction, jacobian_fn: JacobianFunction | None,

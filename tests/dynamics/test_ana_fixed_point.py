@@ -183,3 +183,20 @@ def test_newton_on_a_noisy_map_converges_to_its_noise_floor():
     assert 2.5e-7 < res.noise <= 2e-6 and res.residual <= 4.0 * res.noise
     # |(I - A)^-1| is ~2 here: the fixed point is as accurate as the noise allows
     assert np.max(np.abs(res.x - _Z)) < 20.0 * res.noise
+
+
+def test_newton_gives_up_when_it_leaves_the_guess_neighbourhood():
+    """The linear map's fixed point is 1.5 (scaled, unit scales) from a guess at the origin:
+    Newton reaches it in three trust-capped steps of 0.5. With max_distance 0.9 it stops after
+    the second (1.0 out), one map call sooner; a bound it never crosses changes nothing."""
+    x0 = np.zeros(4)
+    free = solve_fixed_point(linear, x0, scale=np.ones(4), settings=NewtonSettings(tol=1e-10))
+    assert free.converged and np.allclose(free.x, _Z, atol=1e-9) and free.iterations == 3
+    out = solve_fixed_point(linear, x0, scale=np.ones(4),
+                            settings=NewtonSettings(tol=1e-10, max_distance=0.9))
+    assert not out.converged and out.reason.startswith("left the guess's neighbourhood")
+    assert np.max(np.abs(out.x - x0)) == pytest.approx(1.0) and out.iterations == 2
+    assert out.map_calls < free.map_calls
+    near = solve_fixed_point(linear, x0, scale=np.ones(4),
+                             settings=NewtonSettings(tol=1e-10, max_distance=1.6))
+    np.testing.assert_array_equal(near.x, free.x)
