@@ -114,6 +114,10 @@ class NewtonSettings:
         Give up once an iterate is farther than this from the guess (scaled infinity norm):
         a continuation's Newton that has left its prediction's neighbourhood is converging to
         another branch; None never gives up for that.
+    stall_iterations : int or None
+        Give up once the residual has fallen by less than half over this many iterations: a
+        Newton that only creeps has no root near it (a continuation past its branch's end);
+        None never gives up for that.
     """
 
     tol: float = 1e-8
@@ -125,12 +129,15 @@ class NewtonSettings:
     noise_probe_below: float = 1e-3
     max_failed_calls: int | None = None
     max_distance: float | None = None
+    stall_iterations: int | None = None
 
     def __post_init__(self) -> None:
         if self.tol <= 0 or self.fd_step <= 0 or self.max_step <= 0 or self.max_iterations < 1:
             raise ValueError("NewtonSettings need positive tol, fd_step, max_step, iterations")
         if self.noise_factor < 0:
             raise ValueError("NewtonSettings.noise_factor must be >= 0")
+        if self.stall_iterations is not None and self.stall_iterations < 1:
+            raise ValueError("NewtonSettings.stall_iterations must be None or >= 1")
 
 
 @dataclass
@@ -226,18 +233,26 @@ def solve_fixed_point(
             _probe_noise(counted, st, sc, opts)
         if counted.spent and not st.done:
             reason = f"gave up after {counted.failed} failed trial steps"
-        reason = reason or _too_far(st, st.x - x0, sc, opts)
+        reason = reason or _stop_early(st, st.x - x0, sc, opts)
         if reason:
             return _result(st, st.done, it, counted, st.verdict(opts.tol) if st.done else reason)
     return _result(st, st.done, opts.max_iterations, counted,
                    st.verdict(opts.tol) if st.done else "maximum iterations reached")
 
 
-def _too_far(st: _State, moved: FloatArray, sc: FloatArray, opts: NewtonSettings) -> str:
-    """Why an unconverged Newton that has moved ``moved`` from its guess stops ("" if not)."""
-    if st.done or opts.max_distance is None or _norm(moved, sc) <= opts.max_distance:
+def _stop_early(st: _State, moved: FloatArray, sc: FloatArray, opts: NewtonSettings) -> str:
+    """Why an unconverged Newton stops now ("" if not): too far from its guess, or stalled.
+
+    ``moved``: the iterate minus the guess.
+    """
+    if st.done:
         return ""
-    return f"left the guess's neighbourhood ({_norm(moved, sc):.2g} scaled)"
+    if opts.max_distance is not None and _norm(moved, sc) > opts.max_distance:
+        return f"left the guess's neighbourhood ({_norm(moved, sc):.2g} scaled)"
+    k = opts.stall_iterations
+    if k is not None and len(st.history) > k and st.history[-1] > 0.5 * st.history[-1 - k]:
+        return f"stalled (the residual fell by less than half over {k} iterations)"
+    return ""
 
 
 def _counted(map_fn: MapFunction, jacobian_fn: JacobianFunction | None,

@@ -60,6 +60,11 @@ class SearchSettings:
         A direct-search Newton start gives up after this many failed trial steps (its iterate
         is at the edge of where the map is defined: flight, wrong foot) and the next walk is
         tried; None: never.
+    stall_iterations : int or None
+        Newton gives up once its residual has fallen by less than half over this many
+        iterations (:attr:`dynamics.analysis.newton.NewtonSettings.stall_iterations`; the slope
+        map's rows use 4, :attr:`dynamics.design.SlopeMapSettings.stall_iterations`); None:
+        never.
     max_period : float
         Plausible step period, in units of π√(L/g) (a backstop: spurious gaits are caught by
         the swing leg's reversals; genuine gaits on shallow slopes take 1.5–1.7 of these).
@@ -110,6 +115,7 @@ class SearchSettings:
     newton_starts: int = 4
     ranked_walks: int = 6
     start_failures: int | None = 8
+    stall_iterations: int | None = None
     max_period: float = 2.5
     morph: bool = True
     slope: bool = True
@@ -135,6 +141,8 @@ class SearchSettings:
             raise DynamicsError(f"ranked_walks = {self.ranked_walks}: must be >= 1")
         if self.start_failures is not None and self.start_failures < 1:
             raise DynamicsError(f"start_failures = {self.start_failures}: must be >= 1")
+        if self.stall_iterations is not None and self.stall_iterations < 1:
+            raise DynamicsError(f"stall_iterations = {self.stall_iterations}: must be >= 1")
 
     @property
     def exact(self) -> bool:
@@ -170,7 +178,8 @@ class SearchSettings:
         return NewtonSettings(tol=self.tol if self.tol is not None else 100.0 * self.rtol,
                               fd_step=self.fd_step or math.sqrt(self.rtol),
                               max_iterations=self.max_iterations,
-                              noise_factor=self.noise_factor)
+                              noise_factor=self.noise_factor,
+                              stall_iterations=self.stall_iterations)
 
 
 @dataclass

@@ -212,6 +212,8 @@ def _corrected(job: BranchJob, trail: Sequence[_Solved], slope: float, tally: Co
     guess, jac = predict_state(points, slope), predict_jacobian(points, slope)
     search = rows_rule(job.settings.period_one_search(job.search), (points[-1].jacobian, jac),
                        job.settings.forward_above)
+    if job.settings.stall_iterations is not None:
+        search = dataclasses.replace(search, stall_iterations=job.settings.stall_iterations)
     lc = find_limit_cycle(walker, job.foot, guess, settings=search, jacobian=jac,
                           max_jump=job.settings.max_jump,
                           max_failed=job.settings.max_failed_steps)

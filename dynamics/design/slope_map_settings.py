@@ -27,6 +27,12 @@ class SlopeMapSettings:
         Times a failed continuation step is retried at half the spacing before the branch ends.
     max_jump : float
         Largest scaled distance between prediction and correction accepted.
+    stall_iterations : int or None
+        A continued period-1 row's Newton gives up once its residual has fallen by less than
+        half over this many iterations (``SearchSettings.stall_iterations``): the rows found
+        on five fitted feet fell by 12× or more over every 4 iterations, the attempts past a
+        branch's end that ran 25 iterations and 330–350 map calls (the real clip
+        ``sports2d_demo4`` at −1.125°) by 2–4 %. None: the search's setting.
     halve_past_spurious : bool
         Keep halving a failed continuation step past a slope where Newton converged on the
         branch to an implausible gait (False: the branch ends there). True places the end's
@@ -82,6 +88,7 @@ class SlopeMapSettings:
     max_jump: float = 0.5
     max_failed_steps: int | None = 8
     halve_past_spurious: bool = False
+    stall_iterations: int | None = 4
     period_two: bool = True
     friction_coefficient: float = 0.5
     friction_normal_fraction: float = 0.05
@@ -97,8 +104,9 @@ class SlopeMapSettings:
             raise ValueError("slope_range_deg must be two different finite slopes within ±90°")
         if self.points < 2 or self.max_halvings < 0 or self.max_jump <= 0:
             raise ValueError("need points >= 2, max_halvings >= 0, max_jump > 0")
-        if self.max_failed_steps is not None and self.max_failed_steps < 1:
-            raise ValueError("max_failed_steps must be None or >= 1")
+        for name in ("max_failed_steps", "stall_iterations"):
+            if getattr(self, name) is not None and getattr(self, name) < 1:
+                raise ValueError(f"{name} must be None or >= 1")
         if self.floquet_directions not in DIRECTIONS:
             raise ValueError(f"floquet_directions must be one of {DIRECTIONS}")
         if self.floquet_differences not in DIFFERENCES:

@@ -200,3 +200,24 @@ def test_newton_gives_up_when_it_leaves_the_guess_neighbourhood():
     near = solve_fixed_point(linear, x0, scale=np.ones(4),
                              settings=NewtonSettings(tol=1e-10, max_distance=1.6))
     np.testing.assert_array_equal(near.x, free.x)
+
+
+def test_newton_gives_up_when_the_residual_creeps():
+    """A root 20 (scaled) away, trust radius 0.5: the residual falls by 2.5 % an iteration.
+    With stall_iterations 4 Newton stops after 4 (10 → 9 is not half), without it it runs to
+    max_iterations; a Newton that converges fast (the linear map) is untouched."""
+    def far(z):
+        return z + 0.5 * (20.0 - z)
+
+    x0 = np.zeros(1)
+    slow = solve_fixed_point(far, x0, scale=np.ones(1), settings=NewtonSettings(max_iterations=12))
+    assert not slow.converged and slow.iterations == 12
+    stalled = solve_fixed_point(far, x0, scale=np.ones(1),
+                                settings=NewtonSettings(max_iterations=12, stall_iterations=4))
+    assert stalled.reason.startswith("stalled") and stalled.iterations == 4
+    np.testing.assert_allclose(stalled.history, [10.0, 9.75, 9.5, 9.25, 9.0])
+    quick = solve_fixed_point(linear, np.zeros(4), scale=np.ones(4),
+                              settings=NewtonSettings(tol=1e-10, stall_iterations=2))
+    free = solve_fixed_point(linear, np.zeros(4), scale=np.ones(4),
+                             settings=NewtonSettings(tol=1e-10))
+    np.testing.assert_array_equal(quick.x, free.x)
