@@ -44,7 +44,8 @@ if TYPE_CHECKING:
     from dynamics.analysis.friction import FrictionReport, friction_report
     from dynamics.analysis.limit_cycle import LimitCycle, continue_limit_cycle, find_limit_cycle
     from dynamics.analysis.morph import morph_foot
-    from dynamics.analysis.newton import FixedPointResult, NewtonSettings, solve_fixed_point
+    from dynamics.analysis.newton import FixedPointResult, solve_fixed_point
+    from dynamics.analysis.newton_settings import NewtonSettings
     from dynamics.analysis.period_two import PeriodTwo, PeriodTwoSettings, find_period_two
     from dynamics.analysis.search import SearchSettings
     from dynamics.analysis.section import Section
@@ -71,7 +72,8 @@ _EXPORTS = {
     "dynamics.analysis.friction": ("FrictionReport", "friction_report"),
     "dynamics.analysis.limit_cycle": ("LimitCycle", "continue_limit_cycle", "find_limit_cycle"),
     "dynamics.analysis.morph": ("morph_foot",),
-    "dynamics.analysis.newton": ("FixedPointResult", "NewtonSettings", "solve_fixed_point"),
+    "dynamics.analysis.newton": ("FixedPointResult", "solve_fixed_point"),
+    "dynamics.analysis.newton_settings": ("NewtonSettings",),
     "dynamics.analysis.period_two": ("PeriodTwo", "PeriodTwoSettings", "find_period_two"),
     "dynamics.analysis.search": ("SearchSettings",),
     "dynamics.analysis.section": ("Section",),

@@ -36,6 +36,7 @@ from dynamics.analysis.finite_differences import (
     refreshed_jacobian,
 )
 from dynamics.analysis.map_noise import noise_floor
+from dynamics.analysis.newton_settings import NewtonSettings
 
 
 @dataclass(frozen=True)
@@ -79,65 +80,6 @@ class FixedPointResult:
             raise ValueError(f"x must be 1-D, got shape {self.x.shape}")
         if self.jacobian is not None and self.jacobian.shape != (self.x.size,) * 2:
             raise ValueError(f"jacobian must be ({self.x.size}, {self.x.size})")
-
-
-@dataclass(frozen=True, kw_only=True)
-class NewtonSettings:
-    """Settings of :func:`solve_fixed_point` (all keyword-only).
-
-    Attributes
-    ----------
-    tol : float
-        Convergence threshold on the scaled residual ``max |P(x) - x| / scale``.
-    max_iterations : int
-        Newton iterations allowed.
-    fd_step : float
-        Relative finite-difference step (:func:`default_fd_step`).
-    max_step : float
-        Trust radius: largest Newton step in scaled infinity norm.
-    broyden : bool
-        Update the Jacobian by Broyden's rank-one formula after each accepted step and
-        recompute it by finite differences only after a damped (not full) step or when the
-        updated Jacobian's direction fails.
-    noise_factor : float
-        Accept a residual within this multiple of the map's measured noise floor (module
-        docstring); 0 never measures it.
-    noise_probe_below : float
-        Measure the noise floor only once the residual is below this (a stall above it is not
-        noise-limited); the raised tolerance never exceeds a tenth of it (a jump of the map,
-        whose second differences are large, is not mistaken for noise).
-    max_failed_calls : int or None
-        Give up once this many map evaluations have failed (trial points in a flight or fall
-        region: the iterate is at the edge of where the map is defined, and a search has
-        better starts to try); None never gives up for that.
-    max_distance : float or None
-        Give up once an iterate is farther than this from the guess (scaled infinity norm):
-        a continuation's Newton that has left its prediction's neighbourhood is converging to
-        another branch; None never gives up for that.
-    stall_iterations : int or None
-        Give up once the residual has fallen by less than half over this many iterations: a
-        Newton that only creeps has no root near it (a continuation past its branch's end);
-        None never gives up for that.
-    """
-
-    tol: float = 1e-8
-    max_iterations: int = 40
-    fd_step: float = 1e-4
-    max_step: float = 0.5
-    broyden: bool = True
-    noise_factor: float = 4.0
-    noise_probe_below: float = 1e-3
-    max_failed_calls: int | None = None
-    max_distance: float | None = None
-    stall_iterations: int | None = None
-
-    def __post_init__(self) -> None:
-        if self.tol <= 0 or self.fd_step <= 0 or self.max_step <= 0 or self.max_iterations < 1:
-            raise ValueError("NewtonSettings need positive tol, fd_step, max_step, iterations")
-        if self.noise_factor < 0:
-            raise ValueError("NewtonSettings.noise_factor must be >= 0")
-        if self.stall_iterations is not None and self.stall_iterations < 1:
-            raise ValueError("NewtonSettings.stall_iterations must be None or >= 1")
 
 
 @dataclass

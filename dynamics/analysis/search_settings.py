@@ -8,7 +8,8 @@ from collections import Counter
 from dataclasses import dataclass
 
 from dynamics.analysis.finite_differences import default_fd_step
-from dynamics.analysis.newton import FixedPointResult, NewtonSettings
+from dynamics.analysis.newton import FixedPointResult
+from dynamics.analysis.newton_settings import NewtonSettings
 from dynamics.analysis.section import Section
 from dynamics.errors import DynamicsError
 from dynamics.model.models import Walker

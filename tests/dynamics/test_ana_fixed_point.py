@@ -7,7 +7,8 @@ from dynamics.analysis.continuation import StepControl, continue_branch
 from dynamics.analysis.finite_differences import default_fd_step, fd_jacobian
 from dynamics.analysis.floquet import floquet_multipliers
 from dynamics.analysis.map_noise import noise_floor
-from dynamics.analysis.newton import NewtonSettings, solve_fixed_point
+from dynamics.analysis.newton import solve_fixed_point
+from dynamics.analysis.newton_settings import NewtonSettings
 
 # A linear map with eigenvalues 0.5 ± 0.3i, -0.9 and a structural 0, fixed point z_star.
 _T = np.array([[1.0, 0.2, 0.0, 0.1], [0.0, 1.0, 0.3, 0.0],

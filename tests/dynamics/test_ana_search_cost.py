@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 
 from dynamics import CompliantBiped, SearchSettings, find_limit_cycle
-from dynamics.analysis.newton import NewtonSettings, solve_fixed_point
+from dynamics.analysis.newton import solve_fixed_point
+from dynamics.analysis.newton_settings import NewtonSettings
 from footdesign import FootProfile
 
 DATA = Path(__file__).parent / "data"

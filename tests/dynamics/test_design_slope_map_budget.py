@@ -34,15 +34,21 @@ def human_case():
     return foot, cycle
 
 
-def test_the_budget_changes_no_row_and_saves_the_branch_ends_calls(human_case, same_verdicts):
+def _with_and_without(human_case, same_verdicts, **off):
+    """The up branch's end (−1° … −0.25°, no period-2 rows) with the default settings and with
+    ``off``: the same verdicts and multipliers asserted; returns (default, with ``off``)."""
     foot, cycle = human_case
     settings = {"slope_range_deg": (-1.0, -0.25), "points": 4, "period_two": False}
-    free = slope_map(CompliantBiped(), foot, cycle,
-                     settings=SlopeMapSettings(**settings, max_failed_steps=None))
+    other = slope_map(CompliantBiped(), foot, cycle, settings=SlopeMapSettings(**settings, **off))
     kept = slope_map(CompliantBiped(), foot, cycle, settings=SlopeMapSettings(**settings))
-    same_verdicts(free, kept)
-    assert [(p.max_abs_multiplier, p.min_real_multiplier) for p in free.points] == \
+    same_verdicts(other, kept)
+    assert [(p.max_abs_multiplier, p.min_real_multiplier) for p in other.points] == \
         [(p.max_abs_multiplier, p.min_real_multiplier) for p in kept.points]
+    return kept, other
+
+
+def test_the_budget_changes_no_row_and_saves_the_branch_ends_calls(human_case, same_verdicts):
+    kept, free = _with_and_without(human_case, same_verdicts, max_failed_steps=None)
     assert any("branch ends between -0.5 and -0.25 deg" in e for e in kept.events)
     assert kept.map_calls < free.map_calls  # 430 → 341 (the −0.375° attempt gives up sooner)
 
@@ -57,15 +63,9 @@ def test_an_implausible_gait_on_the_branch_ends_the_halving(human_case, same_ver
     −0.4375°, where Newton converges on the branch to a gait whose step period exceeds the
     plausible one. Halving on past it (−0.46875° found, −0.4375° spurious again) gives the
     same rows and the same event; stopping there saves those attempts."""
-    foot, cycle = human_case
-    settings = {"slope_range_deg": (-1.0, -0.25), "points": 4, "period_two": False}
-    finer = slope_map(CompliantBiped(), foot, cycle,
-                      settings=SlopeMapSettings(**settings, halve_past_spurious=True))
-    kept = slope_map(CompliantBiped(), foot, cycle, settings=SlopeMapSettings(**settings))
-    same_verdicts(finer, kept)
-    assert [(p.max_abs_multiplier, p.min_real_multiplier) for p in finer.points] == \
-        [(p.max_abs_multiplier, p.min_real_multiplier) for p in kept.points]
+    kept, finer = _with_and_without(human_case, same_verdicts, halve_past_spurious=True)
     end = [e for e in kept.events if e.startswith("branch ends")]
     assert len(end) == 1 and "last attempt at -0.4375 deg: Newton rejected: spurious: step period" \
         in end[0]
+    assert end == [e for e in finer.events if e.startswith("branch ends")]
     assert kept.map_calls < finer.map_calls
