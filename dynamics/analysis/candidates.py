@@ -27,6 +27,9 @@ from dynamics.simulation.step import StepResult
 MAX_SWING_REVERSALS = 2
 """A swing leg may start backward (still rolling at toe-off), swing forward, and retract before
 it strikes: two reversals of ψ̇. More means it oscillated within the step (a spurious gait)."""
+SPURIOUS = "spurious"
+"""How a plausibility verdict rejecting a converged gait begins (the slope map ends a branch's
+halving on it: `dynamics.design.branch_follow`)."""
 
 
 @dataclass(frozen=True)
@@ -73,6 +76,7 @@ class Candidate:
                 f"{self.step_length_m:.3f} m in {self.step_period_s:.3f} s")
 
 
+
 def plausibility(section: Section, z: FloatArray, settings: SearchSettings
                  ) -> tuple[str, StepResult]:
     """Check the fixed point ``z``'s step (module docstring).
@@ -105,7 +109,7 @@ def step_verdict(section: Section, res: StepResult, settings: SearchSettings,
     rate = res.history.qdot[res.history.phase == "ssp", PSI]
     reversals = int(np.count_nonzero(np.diff(np.sign(rate[np.abs(rate) > 1e-9])) != 0))
     if reversals > MAX_SWING_REVERSALS:
-        return f"spurious: the swing leg reverses {reversals} times before heel strike"
+        return f"{SPURIOUS}: the swing leg reverses {reversals} times before heel strike"
     return ""
 
 
@@ -116,9 +120,9 @@ def numbers_verdict(section: Section, res: StepResult, settings: SearchSettings)
     w = section.walker
     period_max = settings.max_period * math.pi * math.sqrt(w.leg_length_m / w.gravity_m_s2)
     if res.step_period_s > period_max:
-        return f"spurious: step period {res.step_period_s:.3g} s > {period_max:.3g} s"
+        return f"{SPURIOUS}: step period {res.step_period_s:.3g} s > {period_max:.3g} s"
     if not 0.05 * w.leg_length_m <= res.step_length_m <= 1.5 * w.leg_length_m:
-        return f"spurious: step length {res.step_length_m:.3g} m"
+        return f"{SPURIOUS}: step length {res.step_length_m:.3g} m"
     return ""
 
 

@@ -19,6 +19,7 @@ from queue import Queue
 
 import numpy as np
 
+from dynamics.analysis.candidates import SPURIOUS
 from dynamics.analysis.limit_cycle import LimitCycle, find_limit_cycle
 from dynamics.analysis.newton import FloatArray
 from dynamics.analysis.search_settings import SearchSettings
@@ -38,8 +39,8 @@ from footdesign import FootProfile
 
 FOLD_MULTIPLIER = 0.9
 """A branch that ends with a real multiplier above this has reached a fold (λ → +1)."""
-SPURIOUS = "Newton rejected: spurious"
-"""How a row's attempt that converged to an implausible gait fails (`candidates.plausibility`)."""
+SPURIOUS_ROW = f"Newton rejected: {SPURIOUS}"
+"""How a row's attempt that converged to an implausible gait fails (`candidates.candidate`)."""
 
 
 @dataclass(frozen=True)
@@ -188,7 +189,7 @@ def _continue_to(job: BranchJob, history: list[_Solved], target: float,
             solved = _corrected(job, trail, float(s), tally)
             if isinstance(solved, str):
                 why = f"at {s:.4g} deg: {solved}"
-                if solved.startswith(SPURIOUS) and not job.settings.halve_past_spurious:
+                if solved.startswith(SPURIOUS_ROW) and not job.settings.halve_past_spurious:
                     return why
                 break
             trail.append(solved)
