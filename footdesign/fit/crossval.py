@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.linalg import cho_factor, cho_solve, solve_triangular
+from scipy.linalg import LinAlgError, cho_factor, cho_solve, solve_triangular
 
 from footdesign.fit import smoothing
 from footdesign.fit.stacked import Problem
@@ -127,7 +127,9 @@ def _fixed_score(problem: Problem, pen: FloatArray, folds: list[list[int]], weig
 
     Each fold's normal equations are the full problem's less its held rows', with the ridge of
     :func:`smoothing.factor` (on the data part: a stance left out may leave a direction that
-    only the ridge fixes, as in :func:`fold_error`).
+    only the ridge fixes, as in :func:`fold_error`). Where that downdate has lost its
+    definiteness to rounding, the fold is solved from its kept rows
+    (:func:`smoothing.solve_fixed`, by SVD if need be).
     """
     a, b = problem.a, problem.b
     gram, rough, rhs = a.T @ a, weight * (pen.T @ pen), a.T @ b
@@ -137,7 +139,12 @@ def _fixed_score(problem: Problem, pen: FloatArray, folds: list[list[int]], weig
         a_h, b_h = a[held], b[held]
         m = gram - a_h.T @ a_h
         m[np.diag_indices_from(m)] += smoothing.RIDGE * np.trace(m) / m.shape[0]
-        theta = cho_solve(cho_factor(m + rough), rhs - a_h.T @ b_h)
+        try:
+            theta = cho_solve(cho_factor(m + rough), rhs - a_h.T @ b_h)
+        except LinAlgError:  # the downdate lost definiteness: solve the kept rows themselves
+            kept = np.ones(b.shape[0], dtype=bool)
+            kept[held] = False
+            theta = smoothing.solve_fixed(a[kept], b[kept], pen, weight)
         resid = b_h - a_h @ theta
         total += float(np.sum(_normal(resid[:, None], held, tangent) ** 2))
     return total

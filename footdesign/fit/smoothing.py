@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.linalg import cho_factor, cho_solve, eigh, solve_triangular
+from scipy.linalg import LinAlgError, cho_factor, cho_solve, eigh, lstsq, solve_triangular
 
 FloatArray = NDArray[np.float64]
 
@@ -147,5 +147,23 @@ def choose(a: FloatArray, b: FloatArray, pen: FloatArray, *, rule: str, samples:
 def solve_fixed(a: FloatArray, b: FloatArray, pen: FloatArray, weight: float) -> FloatArray:
     """Unconstrained minimiser of ‖aθ − b‖² + λ‖pen θ‖² (normal equations, Cholesky)."""
     m = a.T @ a + weight * (pen.T @ pen)
-    m[np.diag_indices_from(m)] += RIDGE * np.trace(m) / m.shape[0]
-    return np.asarray(cho_solve(cho_factor(m), a.T @ b), dtype=float)
+    ridge = RIDGE * np.trace(m) / m.shape[0]
+    m[np.diag_indices_from(m)] += ridge
+    try:
+        return np.asarray(cho_solve(cho_factor(m), a.T @ b), dtype=float)
+    except LinAlgError:
+        return solve_stacked(a, b, pen, weight, ridge)
+
+
+def solve_stacked(a: FloatArray, b: FloatArray, pen: FloatArray, weight: float,
+                  ridge: float) -> FloatArray:
+    """:func:`solve_fixed`'s minimiser (with its ridge) from the stacked rows, by SVD.
+
+    The normal equations square the condition number; where rounding has cost them their
+    definiteness (a bootstrap replicate fitted to one distinct stance: the other stances'
+    offsets and the foot's unpenalised directions are then fixed by the ridge alone), the
+    least-squares problem [A; √λ L; √ridge I] θ ≈ [b; 0; 0] itself is still well posed.
+    """
+    rows = np.vstack([a, np.sqrt(weight) * pen, np.sqrt(ridge) * np.eye(a.shape[1])])
+    rhs = np.concatenate([b, np.zeros(rows.shape[0] - b.shape[0])])
+    return np.asarray(lstsq(rows, rhs, check_finite=False)[0], dtype=float)
