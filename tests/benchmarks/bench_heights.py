@@ -13,7 +13,8 @@ whole leg's floor) and the stances' scatter about them (``scatter``).
 
 ``--fusion key=value,...`` runs the grid with other `FusionParams` defaults (e.g.
 ``--fusion keypoint_noise_weights=True``; `extract_trajectories` takes no fusion parameters, so
-the defaults are patched for the run: a benchmark-only device).
+the defaults are patched for the run, in `rigid_foot` and in `stance_build`, which imports
+the class by name: a benchmark-only device).
 
 Not a pytest test (nothing asserts); ``test_bench_heights_smoke`` runs one cell under
 ``pytest tests/benchmarks/bench_heights.py`` so that the script cannot rot.
@@ -37,7 +38,7 @@ import keypoints as kp
 from keypoints.synthetic import case, generate, write_openpose
 from keypoints.synthetic.compare import compare
 from keypoints.synthetic.truth import Truth
-from keypoints.trajectory import rigid_foot
+from keypoints.trajectory import rigid_foot, stance_build
 
 CASES = ("noise_1.5", "noise_2", "noise_3", "everything", "everything_60fps", "sticky_feet",
          "knee_flexion", "approaching")
@@ -45,7 +46,11 @@ CASES = ("noise_1.5", "noise_2", "noise_3", "everything", "everything_60fps", "s
 
 @dataclass(frozen=True)
 class Cell:
-    """One case × seed: the height RMS and its decomposition (m), stance counts."""
+    """One case × seed: the height RMS and its decomposition (m), stance counts, path, angle.
+
+    ``path_m`` is the mean path's RMS against the true path, ``angle_rad`` the leg angle's RMS
+    over every stance sample (`keypoints.synthetic.compare.compare`).
+    """
 
     rms_m: float
     offset_m: float
@@ -55,6 +60,8 @@ class Cell:
     found: int
     true: int
     matched: int
+    path_m: float = float("nan")
+    angle_rad: float = float("nan")
 
 
 def _tracks(name: str, seed: int, cache: Path) -> tuple[kp.KeypointTracks, Truth]:
@@ -95,7 +102,8 @@ def cell(name: str, seed: int, cache: Path) -> Cell:
     traj = kp.extract_trajectories(tracks)
     c = compare(traj, truth, tolerance_s=0.1)
     rms, off, within, leg, scatter = decompose(traj, truth)
-    return Cell(rms, off, within, leg, scatter, c.n_found, c.n_true, c.n_matched)
+    return Cell(rms, off, within, leg, scatter, c.n_found, c.n_true, c.n_matched,
+                c.path_rms_m, c.angle_rms_rad)
 
 
 def _fusion_defaults(text: str) -> dict[str, Any]:
@@ -128,8 +136,13 @@ def main(argv: list[str] | None = None) -> None:
     args = ap.parse_args(argv)
     overrides = _fusion_defaults(args.fusion)
     original = rigid_foot.FusionParams
-    with mock.patch.object(rigid_foot, "FusionParams",
-                           lambda **kw: original(**{**overrides, **kw})):
+
+    def patched(**kw: Any) -> rigid_foot.FusionParams:
+        return original(**{**overrides, **kw})
+
+    # both bindings: `stance_build` imported the class by name
+    with mock.patch.object(rigid_foot, "FusionParams", patched), \
+            mock.patch.object(stance_build, "FusionParams", patched):
         _grid(args)
 
 
@@ -137,7 +150,8 @@ def _grid(args: argparse.Namespace) -> None:
     """Print the table for the parsed arguments."""
     cache = Path(args.cache)
     cache.mkdir(parents=True, exist_ok=True)
-    print("case              seed   rms  offset within   leg scatter  found/true/matched  (mm)")
+    print("case              seed   rms  offset within   leg scatter  found/true/matched  (mm)"
+          "  path (mm)  angle (deg)")
     summary = []
     for name in args.cases.split(","):
         cells = []
@@ -147,13 +161,16 @@ def _grid(args: argparse.Namespace) -> None:
             cells.append(c)
             print(f"{name:17s} {seed:4d} {1e3 * c.rms_m:5.2f} {1e3 * c.offset_m:6.2f} "
                   f"{1e3 * c.within_m:6.2f} {1e3 * c.leg_m:5.2f} {1e3 * c.scatter_m:6.2f}"
-                  f"   {c.found:2d}/{c.true:2d}/{c.matched:2d}   {time.perf_counter() - t0:5.1f} s",
-                  flush=True)
+                  f"   {c.found:2d}/{c.true:2d}/{c.matched:2d}   {time.perf_counter() - t0:5.1f} s"
+                  f"  {1e3 * c.path_m:5.2f}  {np.degrees(c.angle_rad):5.2f}", flush=True)
         r = np.array([c.rms_m for c in cells]) * 1e3
         o = np.array([c.offset_m for c in cells]) * 1e3
         w = np.array([c.within_m for c in cells]) * 1e3
+        p = np.array([c.path_m for c in cells]) * 1e3
+        a = np.degrees([c.angle_rad for c in cells])
         summary.append(f"{name:17s} mean {r.mean():5.2f} max {r.max():5.2f}   offset mean "
-                       f"{o.mean():5.2f}  within mean {w.mean():5.2f}")
+                       f"{o.mean():5.2f}  within mean {w.mean():5.2f}   path mean {p.mean():5.2f}"
+                       f" max {p.max():5.2f}   angle mean {a.mean():5.2f} max {a.max():5.2f} deg")
     print("\n".join(["", *summary]))
 
 
