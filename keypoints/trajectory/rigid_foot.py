@@ -77,10 +77,11 @@ class FusionParams(_FromDict):
     keypoint_noise_weights : bool
         Weight each keypoint in the rolling fit by its own noise, (σ / σₖ)² from the leg's free
         fits (`keypoints.trajectory.rigid_leg.keypoint_precision`). Off by default: on the
-        generator's cases it lowers the stance height RMS by 2–8 % on average (35 of 48 cells
-        of `tests/benchmarks/bench_heights.py` better, 4 worse by 0.13–0.49 mm) and the mean
-        path error on every case, but it changes the bundled example's foot and loses the
-        "toe end uncertain" statement on `noise_2` (toe 18 mm off, its bootstrap SD < 4 mm).
+        generator's cases it lowers the stance height RMS on 7 of 8 case means of
+        `tests/benchmarks/bench_heights.py` (noise_2 2.55 → 2.34 mm; 35 of 48 cells better, 4
+        worse by 0.20–0.52 mm), but over 60 drawn sequences (`bench_stress.py --fuzz`) the
+        fitted foot's mean profile error grows (6.7 → 7.2 and 9.0 → 10.6 mm) and three far-off
+        feet turn plausible (docs/ARCHITECTURE.md, *Stance heights over seeds*).
     """
 
     passes: int = 3
