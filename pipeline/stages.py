@@ -27,7 +27,7 @@ from pipeline.params import DesignParams, GaitParams
 from pipeline.runner import PREVIOUS, ProgressFn, Stage
 from pipeline.sources import StageInputs, file_sources, input_sources
 from pipeline.stage_tables import bind_stage, table_types, table_where
-from pipeline.warm_start import previous_fixed_point
+from pipeline.warm_start import PreviousGait, previous_gait
 
 if TYPE_CHECKING:  # the earlier stages' and the design's computations: imported where they run
     from dynamics.design import FootDesign, ReferencePath
@@ -245,12 +245,12 @@ def gait_stage(params: dict[str, Any], map_fn: MapFn = serial_map) -> Stage:
                             warm_start=warm)
 
     return _stage("gait", params, compute, GaitAnalysis.load, needs=("foot",),
-                  warm_start=previous_fixed_point)
+                  warm_start=previous_gait)
 
 
 def analyse_gait(foot: FootProfile, study: GaitParams, search: SearchSettings | None,
                  progress: ProgressFn, map_fn: MapFn = serial_map, *,
-                 warm_start: np.ndarray | None = None) -> GaitAnalysis:
+                 warm_start: PreviousGait | None = None) -> GaitAnalysis:
     """Study the gait of ``foot`` and map it over the slope (the ``gait/`` artifact).
 
     The study (`dynamics.study_gait`: the perturbed walks, the forces, the period-2 search)
@@ -258,17 +258,19 @@ def analyse_gait(foot: FootProfile, study: GaitParams, search: SearchSettings | 
     the slope map's period-2 rows wait for its period-2 record (`dynamics.design.slope_map`,
     a `PeriodTwoSource`). The integrator releases the GIL, and each part is a pure function
     of its inputs: the artifact is the one the parts give one after the other. ``warm_start``
-    (a previous run's fixed point, `pipeline.warm_start`) is where the search's Newton starts
-    first.
+    (a previous run's orbits, `pipeline.warm_start`) is where the search's Newton starts first,
+    and the study's period-2 Newton (the slope map's period-2 rows wait for its orbit).
     """
     walker = CompliantBiped(**study.biped_kwargs())
     phases = iter(range(1, GAIT_PHASES + 1))
     progress(0, GAIT_PHASES)
-    cycle = find_limit_cycle(walker, foot, settings=search, warm_start=warm_start)
+    cycle = find_limit_cycle(walker, foot, settings=search,
+                             warm_start=None if warm_start is None else warm_start.fixed_point)
     with ThreadPoolExecutor(max_workers=1) as pool:
         running = pool.submit(
             study_gait, walker, foot, cycle=cycle, settings=search,
             progress=lambda _message: progress(next(phases, GAIT_PHASES), GAIT_PHASES),
+            period_two_start=None if warm_start is None else warm_start.period_two,
             **study.study_kwargs(),
         )  # fmt: skip
 

@@ -2,16 +2,19 @@
 
 The gait stage's search is the first half-second of ``--force gait`` (issue 11): from the
 seeds it takes ≈ 50 map calls, from the previous run's fixed point 3 (Newton converges at once
-on the same foot; on a similar one in a few iterations). A hint is only ever a starting point:
-`dynamics.find_limit_cycle` checks the gait it leads to like any other and falls back to the
-search from the seeds. It is read only when the previous output was made with the same
-parameters (walker, slope, search settings, study): another walker's gait could lead Newton
-to another branch than the search would take.
+on the same foot; on a similar one in a few iterations). Its period-2 search likewise (the
+slope map's period-2 rows wait for it): ≈ 60 map calls from the flip eigenvector, 6 from the
+previous run's orbit. A hint is only ever a starting point: `dynamics.find_limit_cycle` and
+`dynamics.analysis.period_two.find_period_two` check the gait it leads to like any other and
+fall back to the search from the seeds (the flip eigenvector). It is read only when the
+previous output was made with the same parameters (walker, slope, search settings, study):
+another walker's gait could lead Newton to another branch than the search would take.
 """
 
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -20,6 +23,48 @@ from numpy.typing import NDArray
 
 from dynamics.model.state import STATE_NAMES
 from pipeline.cache import canonical_json, read_manifest
+
+
+@dataclass(frozen=True)
+class PreviousGait:
+    """Where a recomputed gait may start: the previous run's orbits (DESIGN §7 state order).
+
+    Attributes
+    ----------
+    fixed_point : ndarray, shape (12,)
+        The period-1 fixed point (``gait.json`` ``fixed_point``).
+    period_two : ndarray, shape (12,), or None
+        The period-2 orbit's first state (``gait.json`` ``period_two.states[0]``); None when
+        no period-2 orbit was found (or none was looked for).
+    """
+
+    fixed_point: NDArray[np.float64]
+    period_two: NDArray[np.float64] | None = None
+
+    def __post_init__(self) -> None:
+        for state in (self.fixed_point, self.period_two):
+            if state is not None and (np.shape(state) != (12,) or not np.all(np.isfinite(state))):
+                raise ValueError("PreviousGait: states must be 12 finite numbers")
+
+
+def previous_gait(folder: Path, params: Any) -> PreviousGait | None:
+    """Return the orbits of the gait last written to ``folder``, if they may seed this one.
+
+    The gait stage's `Stage.warm_start` (``folder`` and ``params`` as for
+    `previous_fixed_point`). None when the previous ``gait.json`` cannot seed this run
+    (`previous_fixed_point` is None); its ``period_two`` None when the record holds no usable
+    orbit (the period-2 search then starts from the flip eigenvector as usual).
+    """
+    fixed = previous_fixed_point(folder, params)
+    if fixed is None:
+        return None
+    try:
+        record = json.loads((folder / "gait.json").read_text(encoding="utf-8"))["period_two"]
+        first = np.asarray(record["states"], dtype=float)[0] if record["found"] is True else None
+    except (OSError, ValueError, KeyError, TypeError, IndexError):
+        first = None
+    usable = first is not None and first.shape == (12,) and bool(np.all(np.isfinite(first)))
+    return PreviousGait(fixed, first if usable else None)
 
 
 def previous_fixed_point(folder: Path, params: Any) -> NDArray[np.float64] | None:

@@ -17,6 +17,7 @@ central difference, with the same structural zeros as DG.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -76,6 +77,9 @@ class PeriodTwo:
         Of the two steps (NaN when not found).
     attempts : int
         Newton starts tried.
+    warm_start : bool
+        Whether the orbit came from the earlier orbit given as ``warm_start`` (the record's
+        ``"warm_start"`` key, only when true).
     steps : tuple of StepResult
         The two recorded steps z₁ → z₂ and z₂ → z₁ of the plausibility check (each with stance
         foot 0; in memory only: a slope-map row's friction ratio comes from them); empty when
@@ -90,6 +94,7 @@ class PeriodTwo:
     step_periods_s: tuple[float, float] = (math.nan, math.nan)
     attempts: int = 0
     steps: tuple[StepResult, ...] = field(default=(), compare=False, repr=False)
+    warm_start: bool = False
 
     def __post_init__(self) -> None:
         if self.states.shape != (2, 12):
@@ -106,6 +111,8 @@ class PeriodTwo:
         """Return the JSON-ready record kept in ``gait.json`` under ``period_two``."""
         out: dict[str, Any] = {"found": self.found, "stable": self.stable,
                                "attempts": self.attempts}
+        if self.warm_start:
+            out["warm_start"] = True
         if not self.found:
             return out | {"reason": self.reason}
         return out | {
@@ -153,7 +160,8 @@ def _flip_vector(section: Section, jac: FloatArray) -> FloatArray | None:
 def find_period_two(section: Section, fixed_state: FloatArray, *,
                     settings: SearchSettings | None = None,
                     period_two: PeriodTwoSettings | None = None,
-                    jacobian: FloatArray | None = None) -> PeriodTwo:
+                    jacobian: FloatArray | None = None,
+                    warm_start: FloatArray | None = None) -> PeriodTwo:
     """Look for a period-2 gait near a flip-unstable period-1 fixed point (module docstring).
 
     Parameters
@@ -169,6 +177,13 @@ def find_period_two(section: Section, fixed_state: FloatArray, *,
     jacobian : ndarray, shape (n, n), optional
         DG at the fixed point when the caller has it (`LimitCycle.multipliers.matrix`): the
         flip direction then costs no map call (else n + 1 forward differences, or one DG step).
+    warm_start : ndarray, shape (12,), optional
+        An earlier orbit's first state (the pipeline: the previous run's ``gait.json``
+        ``period_two`` record, `pipeline.warm_start`): Newton on G∘G starts there first, its
+        orbit checked like any other (distinct steps, plausibility, multipliers); the starts
+        along the flip eigenvector follow only when it fails (``PeriodTwo.warm_start`` says
+        which). From the orbit itself Newton's first evaluation is within tolerance: the same
+        orbit, bit for bit, for 6 map calls instead of tens.
 
     Returns
     -------
@@ -182,6 +197,11 @@ def find_period_two(section: Section, fixed_state: FloatArray, *,
     if flip is None:
         return PeriodTwo(False, "the period-1 gait has no real multiplier below -1")
     tried: list[str] = []
+    if warm_start is not None:
+        found = period_two_newton(section, section.restrict(warm_start), opts, p2, tried)
+        if found is not None:
+            return dataclasses.replace(found, warm_start=True)
+        tried[-1] = f"warm start: {tried[-1]}"
     for start in (z0 + s * a * flip * section.scale for a in p2.amplitudes for s in (1.0, -1.0)):
         found = period_two_newton(section, start, opts, p2, tried)
         if found is not None:

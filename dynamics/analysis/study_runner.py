@@ -79,6 +79,7 @@ def study_gait(
     settings: SearchSettings | None = None,
     progress: Callable[[str], None] | None = None,
     linear_tol: float | None = LINEAR_TOL,
+    period_two_start: FloatArray | None = None,
 ) -> GaitStudy:
     """Study the passive gait of ``walker`` on ``foot`` (Sec. IV.B–C, Figs. 6–7).
 
@@ -99,6 +100,9 @@ def study_gait(
         Called with a one-line message after each stage.
     linear_tol : float or None
         Steps this close (scaled) to the fixed point come from its DG (`linear_tail`); None: none.
+    period_two_start : ndarray, shape (12,), optional
+        An earlier period-2 orbit's first state, where the period-2 search's Newton starts
+        first (`find_period_two(..., warm_start=)`; the gait stage: the previous run's).
 
     Returns
     -------
@@ -112,7 +116,8 @@ def study_gait(
         return _not_found(lc, friction_coefficient)
     section, mu = Section(walker, foot, opts.rtol), (friction_coefficient, friction_normal_fraction)
     with ThreadPoolExecutor(max_workers=1) as pool:
-        orbit = pool.submit(_period_two, Section(walker, foot, opts.rtol), lc, opts, period_two)
+        orbit = pool.submit(_period_two, Section(walker, foot, opts.rtol), lc, opts,
+                            period_two, period_two_start)
         walks = _perturbed_walks(section, lc, n_steps, (n_starts, perturbation, seed), linear_tol)
         converged = sum(_converged(section, lc.state, w) for w in walks)
         say(f"perturbed starts: {converged} of {n_starts} converged over {n_steps} steps")
@@ -153,7 +158,8 @@ def _friction(section: Section, state: FloatArray, n_steps: int, mu_fraction: tu
     return rep, _force_table(t_s, force_n, rep.ratio), impulse_ratio
 
 
-def _period_two(section: Section, lc: LimitCycle, opts: SearchSettings, wanted: bool
+def _period_two(section: Section, lc: LimitCycle, opts: SearchSettings, wanted: bool,
+                warm_start: FloatArray | None = None
                 ) -> tuple[dict[str, object], FloatArray | None, str]:
     """Return the period-2 search's record, its D(G∘G) at the orbit's first state, and news.
 
@@ -161,10 +167,12 @@ def _period_two(section: Section, lc: LimitCycle, opts: SearchSettings, wanted: 
     no orbit was found. ``section`` is the search's own (it runs in a thread beside the
     walks: the gait stage's slope map waits for its record, and a section's memo and tally
     are not shared across threads); the record is the one of a search after the walks.
+    ``warm_start``: an earlier orbit's first state, tried first.
     """
     if not wanted or not lc.multipliers.has_flip:
         return {}, None, ""
-    found = find_period_two(section, lc.state, settings=opts, jacobian=lc.multipliers.matrix)
+    found = find_period_two(section, lc.state, settings=opts, jacobian=lc.multipliers.matrix,
+                            warm_start=warm_start)
     news = (f"period-2 gait: {'found' if found.found else 'not found'}"
             + (f", max |multiplier| {found.multipliers.max_abs:.3g}" if found.found else ""))
     return found.record(), found.multipliers.matrix if found.found else None, news
