@@ -23,7 +23,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
@@ -173,18 +173,44 @@ def slope_map(
         return SlopeMap(study, rows, (f"no gait at the study slope {study:.3g} deg to follow",))
     down = tuple(s for s in reversed(grid) if s < study)
     up = tuple(s for s in grid if s > study)
-    start = evaluate_row(walker, foot, cycle, opts, srch, trail=(), search_p2=period_two is None)
-    source, trail, deferred = _period_two_start(study, start, period_two, opts.period_two)
-    origin, spent = _origin(walker, foot, cycle, (opts, srch), study)
-    rows_search = dataclasses.replace(srch, floquet_directions=opts.floquet_directions,
-                                      floquet_differences=opts.floquet_differences)
-    jobs = [BranchJob(walker, foot, cycle, origin, d, opts, rows_search, trail, deferred)
-            for d in (down, up)]
-    parts = [r for r in map_fn(follow_branch, jobs) if isinstance(r, BranchResult)]
-    if source is not None and opts.period_two and (record := source()[0]):
-        mu = (opts.friction_coefficient, opts.friction_normal_fraction)
-        start.append(period_two_from_record(walker, foot, record, srch, mu))
-    return _assembled(study, start, parts, cycle, spent)
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        start = _study_rows(pool, (walker, foot, cycle), (opts, srch), period_two)
+        source, trail, deferred = _period_two_start(study, start, period_two, opts.period_two)
+        origin, spent = _origin(walker, foot, cycle, (opts, srch), study)
+        rows_search = dataclasses.replace(srch, floquet_directions=opts.floquet_directions,
+                                          floquet_differences=opts.floquet_differences)
+        jobs = [BranchJob(walker, foot, cycle, origin, d, opts, rows_search, trail, deferred)
+                for d in (down, up)]
+        parts = [r for r in map_fn(follow_branch, jobs) if isinstance(r, BranchResult)]
+        here = start.result() if isinstance(start, Future) else start
+    return _assembled(study, here, parts, cycle, spent)
+
+
+def _study_rows(pool: ThreadPoolExecutor, gait: tuple[Walker, FootProfile, LimitCycle],
+                settings: tuple[SlopeMapSettings, SearchSettings],
+                period_two: dict[str, Any] | PeriodTwoSource | None
+                ) -> list[GaitPoint] | Future[list[GaitPoint]]:
+    """Return the study slope's rows, or their future when the study gives the period-2 row.
+
+    Without ``period_two`` the map searches the period-2 orbit there itself, and the rows'
+    trail starts from it: the rows now. With it, neither branch needs the study slope's rows
+    (their friction steps, the period-2 row from the study's record: `period_two_from_record`,
+    waiting for the record), so they are computed in ``pool`` beside the branches, off the
+    critical path; the same rows either way.
+    """
+    (walker, foot, cycle), (opts, srch) = gait, settings
+    if period_two is None:
+        return evaluate_row(walker, foot, cycle, opts, srch, trail=(), search_p2=True)
+    source = _given(period_two) if isinstance(period_two, dict) else period_two
+
+    def rows() -> list[GaitPoint]:
+        out = evaluate_row(walker, foot, cycle, opts, srch, trail=(), search_p2=False)
+        if opts.period_two and (record := source()[0]):
+            mu = (opts.friction_coefficient, opts.friction_normal_fraction)
+            out.append(period_two_from_record(walker, foot, record, srch, mu))
+        return out
+
+    return pool.submit(rows)
 
 
 def _origin(walker: Walker, foot: FootProfile, cycle: LimitCycle,
@@ -206,16 +232,18 @@ at its first state (``GaitStudy.period_two_matrix``, None when unknown); it may 
 study running in another thread has it."""
 
 
-def _period_two_start(study_deg: float, start: Sequence[GaitPoint],
+def _period_two_start(study_deg: float, start: Sequence[GaitPoint] | Future[list[GaitPoint]],
                       period_two: dict[str, Any] | PeriodTwoSource | None, wanted: bool
                       ) -> tuple[PeriodTwoSource | None, Trail, _DeferredTrail | None]:
     """Where the period-2 branch starts: the study's record (its source), or the map's own row.
 
     Returns the record's source (None: the map searched the study slope's row itself, in
-    ``start``), the trail known now, and the trail to read from the source in the rows'
-    threads (None unless ``period_two`` is a `PeriodTwoSource` and period-2 rows are wanted).
+    ``start``, then a list), the trail known now, and the trail to read from the source in the
+    rows' threads (None unless ``period_two`` is a `PeriodTwoSource` and period-2 rows are
+    wanted).
     """
     if period_two is None:
+        assert not isinstance(start, Future)
         return None, tuple((study_deg, r.state, r.floquet_matrix) for r in start
                            if r.branch == "period-2" and r.found), None
     if isinstance(period_two, dict):

@@ -20,6 +20,8 @@ example's fitted foot; ``foot_example.csv``: the earlier example's), each test r
 * each period-1 chain attempt's map calls, Newton's among them (iterations, residuals);
 * the study and the slope map as the gait stage runs them (the study in its own thread, the
   map's period-2 rows waiting for its record), CPU, calls and right-hand sides of both;
+* the study's period-2 search from the flip eigenvector and from the previous run's orbit (the
+  gait stage's warm start);
 * the whole gait analysis of the gait stage (`pipeline.stages.analyse_gait`: search, 100-step
   study from 4 starts, friction, period-2, slope map), with the ``map_fn`` the stage passes;
 * ``run-pipeline --force gait`` on the bundled example, wall time of the whole command (import,
@@ -220,6 +222,28 @@ def test_bench_convergence_study(benchmark, cycles):
                                     kwargs={"cycle": cycles[name]}, rounds=1, iterations=1)
     _record(benchmark, f"study (100 steps x 4 starts, friction, period-2) on {name}", 0, 0, cpu)
     assert study.found
+
+
+@pytest.mark.parametrize("warm", [False, True], ids=["flip-starts", "warm-start"])
+def test_bench_period_two_search(benchmark, cycles, warm):
+    """The study's period-2 search (what the slope map's period-2 rows wait for): from the flip
+    eigenvector, or from the orbit a previous run found (`find_period_two(..., warm_start=)`,
+    `pipeline.warm_start.previous_gait`): map calls (with DG) and CPU."""
+    from dynamics.analysis.period_two import find_period_two
+    from dynamics.analysis.section import Section
+
+    name = FEET[0]
+    cycle, opts = cycles[name], SearchSettings()
+    cold = find_period_two(Section(BIPED, _foot(name), opts.rtol), cycle.state, settings=opts,
+                           jacobian=cycle.multipliers.matrix)
+    section = Section(BIPED, _foot(name), opts.rtol)
+    hint = cold.states[0] if warm else None
+    p2, cpu = benchmark.pedantic(_cpu, args=(find_period_two, section, cycle.state),
+                                 kwargs={"settings": opts, "jacobian": cycle.multipliers.matrix,
+                                         "warm_start": hint}, rounds=1, iterations=1)
+    _record(benchmark, f"period-2 search on {name} ({'warm start' if warm else 'flip starts'})",
+            section.tally["map calls"], section.tally["jacobian calls"], cpu)
+    assert p2.found and p2.warm_start == warm
 
 
 def test_bench_gait_analysis(benchmark, cycles):
