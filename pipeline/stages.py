@@ -48,7 +48,7 @@ period-2 search, when it runs, with the bar already full); the slope map is the 
 # Each stage's version is part of its cache key: bump it when its output changes
 # (the history: docs/ARCHITECTURE.md, "Stage versions").
 VERSIONS = {"keypoints": "10", "trajectory": "15", "foot": "8", "foot-given": "2",
-            "gait": "17", "design": "4"}
+            "gait": "18", "design": "4"}
 
 
 def build_stages(
@@ -259,7 +259,8 @@ def analyse_gait(foot: FootProfile, study: GaitParams, search: SearchSettings | 
     a `PeriodTwoSource`). The integrator releases the GIL, and each part is a pure function
     of its inputs: the artifact is the one the parts give one after the other. ``warm_start``
     (a previous run's orbits, `pipeline.warm_start`) is where the search's Newton starts first,
-    and the study's period-2 Newton (the slope map's period-2 rows wait for its orbit).
+    the study's period-2 Newton (the slope map's period-2 rows wait for its orbit) and each
+    period-1 row of the slope map found there (`slope_map(..., warm_rows=)`).
     """
     walker = CompliantBiped(**study.biped_kwargs())
     phases = iter(range(1, GAIT_PHASES + 1))
@@ -279,7 +280,8 @@ def analyse_gait(foot: FootProfile, study: GaitParams, search: SearchSettings | 
             return done.period_two, done.period_two_matrix
 
         smap = slope_map(walker, foot, cycle, settings=slope_map_settings(study), search=search,
-                         map_fn=map_fn, period_two=period_two if study.period_two else None)
+                         map_fn=map_fn, period_two=period_two if study.period_two else None,
+                         warm_rows=() if warm_start is None else warm_start.slope_map_rows)
         result = running.result()
     progress(GAIT_PHASES, GAIT_PHASES)
     return GaitAnalysis.of(result, smap)

@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from dynamics.design.gait_analysis import read_warm_rows
 from dynamics.model.state import STATE_NAMES
 from pipeline.cache import canonical_json, read_manifest
 
@@ -36,10 +37,15 @@ class PreviousGait:
     period_two : ndarray, shape (12,), or None
         The period-2 orbit's first state (``gait.json`` ``period_two.states[0]``); None when
         no period-2 orbit was found (or none was looked for).
+    slope_map_rows : tuple of (float, str, ndarray (12,), str)
+        The slope map's found continued rows (``slope_map_states.csv``:
+        `dynamics.design.gait_analysis.read_warm_rows`); empty when the file is missing or
+        unreadable (the map then predicts every row as usual).
     """
 
     fixed_point: NDArray[np.float64]
     period_two: NDArray[np.float64] | None = None
+    slope_map_rows: tuple[tuple[float, str, NDArray[np.float64], str], ...] = ()
 
     def __post_init__(self) -> None:
         for state in (self.fixed_point, self.period_two):
@@ -64,7 +70,11 @@ def previous_gait(folder: Path, params: Any) -> PreviousGait | None:
     except (OSError, ValueError, KeyError, TypeError, IndexError):
         first = None
     usable = first is not None and first.shape == (12,) and bool(np.all(np.isfinite(first)))
-    return PreviousGait(fixed, first if usable else None)
+    try:
+        rows = tuple(read_warm_rows(folder))
+    except (OSError, ValueError):
+        rows = ()
+    return PreviousGait(fixed, first if usable else None, rows)
 
 
 def previous_fixed_point(folder: Path, params: Any) -> NDArray[np.float64] | None:

@@ -49,6 +49,7 @@ class _Solved:
 
     point: BranchPoint
     cycle: LimitCycle
+    rule: str = ""
 
 
 @dataclass(frozen=True)
@@ -66,6 +67,10 @@ class BranchJob:
     deferred_trail: Callable[[], Trail] | None = None
     """Returns the period-2 trail instead of ``period_two_trail`` when given: called by the
     rows' thread before its first row, so the period-1 chain need not wait for it."""
+    warm_rows: tuple[tuple[float, str, FloatArray, str], ...] = ()
+    """An earlier map's rows (slope, branch, state (12,), DG rule): a grid slope found there is
+    first solved from its state (`_warm_row`; period-2: `PeriodTwoRows`), the prediction's
+    route only when that fails."""
 
 
 @dataclass(frozen=True)
@@ -90,7 +95,7 @@ def follow_branch(job: BranchJob) -> BranchResult:
     the other only through the solved slopes, so the result does not depend on the timing.
     """
     t0 = time.perf_counter()
-    solved: Queue[tuple[float, LimitCycle] | None] = Queue()
+    solved: Queue[tuple[float, LimitCycle, str] | None] = Queue()
     with ThreadPoolExecutor(max_workers=1) as pool:
         rows = pool.submit(_rows_along, job, solved)
         try:
@@ -106,7 +111,7 @@ def follow_branch(job: BranchJob) -> BranchResult:
                          jac)
 
 
-def _period_one_chain(job: BranchJob, out: Queue[tuple[float, LimitCycle] | None]
+def _period_one_chain(job: BranchJob, out: Queue[tuple[float, LimitCycle, str] | None]
                       ) -> tuple[list[GaitPoint], list[str], Counter[str]]:
     """Continue the period-1 fixed point slope by slope, putting each (slope, cycle) in ``out``.
 
@@ -121,11 +126,11 @@ def _period_one_chain(job: BranchJob, out: Queue[tuple[float, LimitCycle] | None
             missing = [GaitPoint.missing(s, "period-1") for s in job.slopes_deg[i:]]
             return missing, [_branch_end(history[-1], slope, solved)], tally
         history.append(solved)
-        out.put((slope, solved.cycle))
+        out.put((slope, solved.cycle, solved.rule))
     return [], [], tally
 
 
-def _rows_along(job: BranchJob, solved: Queue[tuple[float, LimitCycle] | None]
+def _rows_along(job: BranchJob, solved: Queue[tuple[float, LimitCycle, str] | None]
                 ) -> tuple[list[GaitPoint], list[str], Counter[str]]:
     """Return the rows of each solved slope from ``solved`` in order (until None), and events.
 
@@ -139,11 +144,12 @@ def _rows_along(job: BranchJob, solved: Queue[tuple[float, LimitCycle] | None]
     with ThreadPoolExecutor(max_workers=1) as pool:
         trail = job.period_two_trail if job.deferred_trail is None else job.deferred_trail()
         rows = PeriodTwoRows(job.walker, job.foot, job.settings, job.search, pool, trail,
-                             job.start.multipliers.has_flip)
+                             job.start.multipliers.has_flip, warm_rows=job.warm_rows)
         while (item := solved.get()) is not None:
-            slope, lc = item
-            points.append(evaluate_cycle(_at_slope(job.walker, slope), job.foot, lc,
-                                         search=period_one, mu_fraction=mu))
+            slope, lc, rule = item
+            points.append(dataclasses.replace(evaluate_cycle(
+                _at_slope(job.walker, slope), job.foot, lc, search=period_one, mu_fraction=mu),
+                rule=rule))
             rows.add(slope, lc)
         rows.settle()
     return points + rows.points, rows.events, rows.dropped
@@ -205,20 +211,24 @@ def _corrected(job: BranchJob, trail: Sequence[_Solved], slope: float, tally: Co
     Newton starts from the tangent prediction with the extrapolated DG
     (:mod:`dynamics.design.branch_predictor`); a correction farther than ``max_jump`` from the
     prediction is a jump to another branch, rejected before the row's DG step
-    (``find_limit_cycle(..., max_jump=)``). The direction's last slope gets no tangent (no
-    slope is predicted from it). On failure: why. The calls go to ``tally``.
+    (``find_limit_cycle(..., max_jump=)``). A slope of ``job.warm_rows`` is first solved from
+    its earlier state (`_warm_row`). The direction's last slope gets no tangent (no slope is
+    predicted from it). On failure: why. The calls go to ``tally``.
     """
     walker = _at_slope(job.walker, slope)
-    points = [t.point for t in trail]
-    guess, jac = predict_state(points, slope), predict_jacobian(points, slope)
-    search = rows_rule(job.settings.period_one_search(job.search), (points[-1].jacobian, jac),
-                       job.settings.forward_above)
-    if job.settings.stall_iterations is not None:
-        search = dataclasses.replace(search, stall_iterations=job.settings.stall_iterations)
-    lc = find_limit_cycle(walker, job.foot, guess, settings=search, jacobian=jac,
-                          max_jump=job.settings.max_jump,
-                          max_failed=job.settings.max_failed_steps)
-    tally.update({"map calls": lc.map_calls, "jacobian calls": lc.jacobian_calls})
+    warm = _warm_row(job, walker, slope, tally)
+    if warm is not None:
+        lc, search = warm
+    else:
+        points = [t.point for t in trail]
+        guess, jac = predict_state(points, slope), predict_jacobian(points, slope)
+        search = _row_search(job, rows_rule(job.settings.period_one_search(job.search),
+                                            (points[-1].jacobian, jac),
+                                            job.settings.forward_above))
+        lc = find_limit_cycle(walker, job.foot, guess, settings=search, jacobian=jac,
+                              max_jump=job.settings.max_jump,
+                              max_failed=job.settings.max_failed_steps)
+        tally.update({"map calls": lc.map_calls, "jacobian calls": lc.jacobian_calls})
     if not lc.found:
         return lc.reason.removeprefix("no plausible period-1 gait: ").removeprefix(
             "from the guess: ")
@@ -227,7 +237,40 @@ def _corrected(job: BranchJob, trail: Sequence[_Solved], slope: float, tally: Co
         section = Section(walker, job.foot, search.rtol)
         tangent, spent = slope_tangent(section, lc.state, lc.multipliers.matrix)
         tally["map calls"] += spent
-    return _Solved(BranchPoint(slope, lc.state, lc.multipliers.matrix, tangent), lc)
+    return _Solved(BranchPoint(slope, lc.state, lc.multipliers.matrix, tangent), lc,
+                   search.floquet_differences)
+
+
+def _row_search(job: BranchJob, search: SearchSettings) -> SearchSettings:
+    """Return the row's settings with the map's stall rule (when it sets one)."""
+    if job.settings.stall_iterations is None:
+        return search
+    return dataclasses.replace(search, stall_iterations=job.settings.stall_iterations)
+
+
+def _warm_row(job: BranchJob, walker: Walker, slope: float, tally: Counter[str]
+              ) -> tuple[LimitCycle, SearchSettings] | None:
+    """Solve ``slope`` from an earlier map's row there (``job.warm_rows``), if it is still one.
+
+    Newton starts at the row's state with the row's DG rule and may take no step: the earlier
+    row's last Newton evaluation was at that state, so on the same foot its residual is again
+    within tolerance and the row (its plausibility step, DG and multipliers: the same
+    computations at the same state) is the earlier one bit for bit, with one plain step for
+    Newton instead of the prediction's three, and the halvings that reached it skipped.
+    Returns None (its calls still counted) when the slope has no earlier row or Newton would
+    have to move (another foot): the prediction's route then runs as without a warm start.
+    """
+    row = next((r for r in job.warm_rows if r[1] == "period-1"
+                and math.isclose(r[0], slope, abs_tol=1e-9)), None)
+    if row is None:
+        return None
+    search = dataclasses.replace(job.settings.period_one_search(job.search),
+                                 floquet_differences=row[3], max_iterations=1)
+    lc = find_limit_cycle(walker, job.foot, row[2], settings=search,
+                          max_jump=job.settings.max_jump,
+                          max_failed=job.settings.max_failed_steps)
+    tally.update({"map calls": lc.map_calls, "jacobian calls": lc.jacobian_calls})
+    return (lc, search) if lc.found and lc.iterations == 0 else None
 
 
 def _at_slope(walker: Walker, slope_deg: float) -> Walker:

@@ -9,6 +9,10 @@ plus the `SlopeMap` (DESIGN §7):
 ``slope_map.csv``
     ``slope_deg, branch, found, max_abs_multiplier, stable, step_length_m, step_period_s,
     speed_m_s, max_friction_ratio`` and ``min_real_multiplier`` (the flip indicator).
+``slope_map_states.csv``
+    ``slope_deg, branch, rule`` and the 12 state columns (DESIGN §7 order, 17 digits; period-2:
+    the orbit's first state) of each found continued row (`SlopeMap.warm_rows`): where a
+    recomputed map starts those rows (`read_warm_rows`, `pipeline.warm_start`).
 """
 
 from __future__ import annotations
@@ -19,11 +23,17 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
+from dynamics.analysis.newton import FloatArray
 from dynamics.analysis.study_artifact import GaitStudy, json_ready
 from dynamics.design.slope_map import SlopeMap
 from dynamics.design.walk_point import GaitPoint
+from dynamics.model.state import STATE_NAMES
 from footdesign.csv_table import read_table, write_rows
 
+STATES_FILE = "slope_map_states.csv"
+STATES_COLUMNS = ("slope_deg", "branch", "rule", *STATE_NAMES)
 SLOPE_MAP_COLUMNS = ("slope_deg", "branch", "found", "max_abs_multiplier", "stable",
                      "step_length_m", "step_period_s", "speed_m_s", "max_friction_ratio",
                      "min_real_multiplier")
@@ -78,6 +88,11 @@ class GaitAnalysis(GaitStudy):
             for p in self.slope_map.points]
         write_rows(Path(directory) / "slope_map.csv", rows, SLOPE_MAP_COLUMNS,
                    float_format="%.10g")
+        warm = [] if self.slope_map is None else self.slope_map.warm_rows()
+        write_rows(Path(directory) / STATES_FILE,
+                   [{"slope_deg": s, "branch": branch, "rule": rule,
+                     **dict(zip(STATE_NAMES, state.tolist(), strict=True))}
+                    for s, branch, state, rule in warm], STATES_COLUMNS, float_format="%.17g")
 
     @classmethod
     def load(cls, directory: Path) -> GaitAnalysis:
@@ -116,3 +131,20 @@ def _float(text: str) -> float:
 def _bool(text: str) -> bool:
     """Read a CSV boolean (``True`` / ``False``)."""
     return text.strip() == "True"
+
+
+def read_warm_rows(directory: Path) -> list[tuple[float, str, FloatArray, str]]:
+    """Return the rows :meth:`GaitAnalysis.save` wrote to ``slope_map_states.csv``.
+
+    As ``slope_map(..., warm_rows=)`` takes them: (slope, branch, state (12,), rule) of each
+    found continued row. Raises OSError or ValueError (a missing or malformed file).
+    """
+    table = read_table(Path(directory) / STATES_FILE, STATES_COLUMNS)
+    out = []
+    for i, slope in enumerate(table["slope_deg"]):
+        state = np.array([float(table[name][i]) for name in STATE_NAMES])
+        if table["branch"][i] not in ("period-1", "period-2") or not np.all(np.isfinite(state)) \
+                or table["rule"][i] not in ("central", "forward"):
+            raise ValueError(f"{STATES_FILE}: row {i + 1} is not a found continued row")
+        out.append((float(slope), str(table["branch"][i]), state, str(table["rule"][i])))
+    return out

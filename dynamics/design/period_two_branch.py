@@ -154,6 +154,29 @@ def continued_orbit(section: Section, search: SearchSettings, trail: Trail,
     return Attempt(orbit, rows_rule(search, (last, jac), forward_above))
 
 
+def warm_orbit(section: Section, search: SearchSettings, state: FloatArray, rule: str
+               ) -> Attempt | None:
+    """Return the first attempt from an earlier map's orbit here, if Newton takes no step.
+
+    ``state``: that row's first state (12,), ``rule``: the DG difference rule its checks used.
+    The earlier row's last Newton evaluation was G∘G at that state, so on the same foot its
+    residual is again within tolerance: the orbit (z₁, z₂ = G(z₁)) is the earlier one bit for
+    bit, and with the same rule so are its checks, for one G∘G (2 map calls) instead of
+    Newton from the prediction. None (the calls in ``section.tally``) when Newton would have to
+    move, or finds the period-1 gait.
+    """
+    twice = _Twice(section)
+    res = solve_fixed_point(twice, section.restrict(state), scale=section.scale,
+                            settings=dataclasses.replace(search, max_iterations=1).newton())
+    orbit = _two_steps(section, twice, res.x, None) if res.converged and not res.iterations \
+        else None
+    if orbit is None:
+        return None
+    checks = search if rule == search.floquet_differences else dataclasses.replace(
+        search, floquet_differences=rule)
+    return Attempt(orbit, checks)
+
+
 def continued_row(section: Section, search: SearchSettings, trail: Trail,
                   controls: tuple[int, float | None, float | None],
                   mu_fraction: tuple[float, float], *, first: Attempt | None = None
@@ -243,13 +266,17 @@ def _orbit(section: Section, search: SearchSettings, guess: FloatArray,
     twice = _Twice(section)
     res = solve_fixed_point(twice, section.restrict(guess), scale=section.scale,
                             settings=search.newton(), jacobian=jacobian)
-    if not res.converged:
-        return None
-    z2 = twice.first_step(res.x)
+    return _two_steps(section, twice, res.x, res.jacobian) if res.converged else None
+
+
+def _two_steps(section: Section, twice: _Twice, z1: FloatArray, jacobian: FloatArray | None
+               ) -> Orbit | None:
+    """Return the orbit at Newton's converged ``z1`` (None: its two steps are one, or fail)."""
+    z2 = twice.first_step(z1)
     apart = PeriodTwoSettings().min_separation
-    if z2 is None or np.max(np.abs(z2 - res.x) / section.scale) < apart:
+    if z2 is None or np.max(np.abs(z2 - z1) / section.scale) < apart:
         return None
-    return res.x, z2, section.lift(res.x), res.jacobian
+    return z1, z2, section.lift(z1), jacobian
 
 
 def _checked(section: Section, search: SearchSettings, z1: FloatArray, z2: FloatArray

@@ -42,6 +42,7 @@ from dynamics.design.period_two_branch import (
     continued_orbit,
     continued_row,
     period_two_row,
+    warm_orbit,
 )
 from dynamics.design.slope_map_settings import SlopeMapSettings
 from dynamics.design.walk_point import GaitPoint
@@ -65,6 +66,7 @@ class _Pending:
     state: FloatArray
     row: Future[GaitPoint]
     newton: bool
+    rule: str = ""
 
 
 @dataclass
@@ -99,14 +101,23 @@ class PeriodTwoRows:
     events: list[str] = field(default_factory=list)
     dropped: Counter[str] = field(default_factory=Counter)
     pending: _Pending | None = None
+    warm_rows: tuple[tuple[float, str, FloatArray, str], ...] = ()
 
     def add(self, slope_deg: float, lc: LimitCycle) -> None:
-        """Take the slope's period-1 cycle: start its period-2 row, if it needs one."""
+        """Take the slope's period-1 cycle: start its period-2 row, if it needs one.
+
+        A continued row of ``warm_rows`` (an earlier map's) first takes its Newton from the
+        earlier orbit (`warm_orbit`), beside the last row's checks whatever the trail's length:
+        it needs no D(G∘G) of the rows before it.
+        """
         wanted = self.settings.period_two and lc.multipliers.has_flip
-        if not (wanted and self.pending is not None and self.pending.newton
-                and len(self.trail) >= LAG_AFTER):
+        warm = self._warm(slope_deg) if wanted and (self.trail or self.pending) else None
+        if warm is None and not (wanted and self.pending is not None and self.pending.newton
+                                 and len(self.trail) >= LAG_AFTER):
             self.settle()
-        if wanted and (self.trail or self.pending is not None):
+        if warm is not None:
+            self._continue_warm(slope_deg, *warm)
+        elif wanted and (self.trail or self.pending is not None):
             self._continue(slope_deg)
         elif wanted and not self.flipped:
             self._record(slope_deg, period_two_row(
@@ -125,8 +136,36 @@ class PeriodTwoRows:
             return True
         pending, self.pending = self.pending, None
         row = pending.row.result()
-        self._record(pending.slope_deg, row)
-        return row.found and np.array_equal(row.state, pending.state)
+        newton = row.found and np.array_equal(row.state, pending.state)
+        self._record(pending.slope_deg, dataclasses.replace(row, rule=pending.rule)
+                     if newton else row)
+        return newton
+
+    def _warm(self, slope_deg: float) -> tuple[Section, Attempt] | None:
+        """Return the slope's first attempt from ``warm_rows`` (None: no row, or Newton moves)."""
+        row = next((r for r in self.warm_rows if r[1] == "period-2"
+                    and math.isclose(r[0], slope_deg, abs_tol=1e-9)), None)
+        if row is None:
+            return None
+        section = Section(self._at(slope_deg), self.foot, self.search.rtol)
+        attempt = warm_orbit(section, self.search, row[2], row[3])
+        if attempt is None:
+            self.dropped.update(section.tally)
+            return None
+        return section, attempt
+
+    def _continue_warm(self, slope_deg: float, section: Section, attempt: Attempt) -> None:
+        """Check the warm attempt once the last row's checks are in (`_continue` otherwise).
+
+        When those checks rejected the last orbit, the rows go on as without a warm start: the
+        warm Newton is dropped (counted) and the slope's Newton made from the trail, if any.
+        """
+        if self.pending is not None and not self.settle():
+            self.dropped.update(section.tally)
+            if self.trail:
+                self._continue(slope_deg)
+            return
+        self._check(slope_deg, section, attempt)
 
     def _continue(self, slope_deg: float) -> None:
         """Newton at the slope from the trail (beside the running checks), then its checks."""
@@ -150,7 +189,8 @@ class PeriodTwoRows:
                                self._mu(), first=attempt)
         state = (np.full(12, np.nan) if attempt.orbit is None
                  else np.asarray(attempt.orbit[2], dtype=float))
-        self.pending = _Pending(slope_deg, state, row, attempt.orbit is not None)
+        self.pending = _Pending(slope_deg, state, row, attempt.orbit is not None,
+                                attempt.search.floquet_differences)
 
     def _record(self, slope_deg: float, row: GaitPoint) -> None:
         """Add a finished period-2 row; extend the trail, or end it with a "lost" event."""

@@ -118,6 +118,16 @@ class SlopeMap:
                 ranges.append([s, s])
         return ranges
 
+    def warm_rows(self) -> list[tuple[float, str, FloatArray, str]]:
+        """Return the found continued rows as ``slope_map(..., warm_rows=)`` takes them.
+
+        (slope, branch, state (12,), DG rule) of each row with a known rule: the rows solved
+        from the prediction by one Newton (the study slope's rows, a period-2 row searched
+        from scratch or reached through intermediate slopes are not among them).
+        """
+        return [(p.slope_deg, p.branch, p.state, p.rule) for p in self.points
+                if p.found and p.rule]
+
     def at(self, slope_deg: float, branch: str = "period-1") -> GaitPoint | None:
         """Return the row at one grid slope and branch (None when absent)."""
         for p in self.points:
@@ -135,6 +145,7 @@ def slope_map(
     search: SearchSettings | None = None,
     map_fn: MapFn = thread_map,
     period_two: dict[str, Any] | PeriodTwoSource | None = None,
+    warm_rows: Sequence[tuple[float, str, FloatArray, str]] = (),
 ) -> SlopeMap:
     """Follow the period-1 gait ``cycle`` of ``walker`` on ``foot`` over the slope grid.
 
@@ -160,6 +171,12 @@ def slope_map(
         period-2 rows need it (the gait stage passes its study still running in another
         thread: the period-1 chains start at once; ``map_fn`` must then run threads, or in
         this process).
+    warm_rows : sequence of (float, str, ndarray (12,), str), optional
+        An earlier map's found continued rows (slope, branch, state, DG rule:
+        `SlopeMap.warm_rows`; the gait stage: the previous run's ``slope_map_states.csv``):
+        each row among them is first solved from its state, Newton taking no step
+        (`branch_follow`, `period_two_rows`); the same rows bit for bit on the same foot, the
+        prediction's route wherever that fails.
 
     Returns
     -------
@@ -179,8 +196,8 @@ def slope_map(
         origin, spent = _origin(walker, foot, cycle, (opts, srch), study)
         rows_search = dataclasses.replace(srch, floquet_directions=opts.floquet_directions,
                                           floquet_differences=opts.floquet_differences)
-        jobs = [BranchJob(walker, foot, cycle, origin, d, opts, rows_search, trail, deferred)
-                for d in (down, up)]
+        jobs = [BranchJob(walker, foot, cycle, origin, d, opts, rows_search, trail, deferred,
+                          tuple(warm_rows)) for d in (down, up)]
         parts = [r for r in map_fn(follow_branch, jobs) if isinstance(r, BranchResult)]
         here = start.result() if isinstance(start, Future) else start
     return _assembled(study, here, parts, cycle, spent)

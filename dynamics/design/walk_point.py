@@ -58,6 +58,10 @@ class GaitPoint:
         ``slope_map.csv`` column: the next slope's Newton starts from it).
     jacobian_calls : int
         Of ``map_calls``, the steps that also integrated the variational equations (DG).
+    rule : str
+        A continued period-1 row's DG difference rule (``"central"`` or ``"forward"``,
+        `dynamics.design.slope_map_settings.rows_rule`; empty elsewhere): kept with its state
+        (``slope_map_states.csv``) so that a warm start computes the row the same way.
     """
 
     slope_deg: float
@@ -74,6 +78,7 @@ class GaitPoint:
     state: FloatArray = field(default_factory=lambda: np.full(12, np.nan))
     floquet_matrix: FloatArray | None = field(default=None, compare=False, repr=False)
     jacobian_calls: int = 0
+    rule: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
         if self.branch not in BRANCHES:

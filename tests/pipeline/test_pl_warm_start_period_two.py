@@ -53,3 +53,20 @@ def test_no_hint_at_all_for_other_parameters(tmp_path):
 def test_a_hint_holds_finite_states():
     with pytest.raises(ValueError, match="12 finite"):
         PreviousGait(np.zeros(12), np.full(12, np.nan))
+
+
+def test_the_slope_map_rows_come_with_it(tmp_path):
+    from dynamics.design.gait_analysis import STATES_COLUMNS, STATES_FILE
+
+    write_gait(tmp_path, PARAMS, {})
+    state = [0.1 * i + 1e-17 * i for i in range(12)]
+    lines = [",".join(STATES_COLUMNS), ",".join(["-2.5", "period-1", "forward",
+                                                 *(repr(x) for x in state)])]
+    (tmp_path / STATES_FILE).write_text("\n".join(lines) + "\n")
+    hint = previous_gait(tmp_path, PARAMS)
+    assert hint is not None and len(hint.slope_map_rows) == 1
+    slope, branch, got, rule = hint.slope_map_rows[0]
+    assert (slope, branch, rule) == (-2.5, "period-1", "forward")
+    np.testing.assert_array_equal(got, state)
+    (tmp_path / STATES_FILE).write_text("\n".join([lines[0], lines[1].replace("forward", "?")]))
+    assert previous_gait(tmp_path, PARAMS).slope_map_rows == ()  # a malformed file: no rows
