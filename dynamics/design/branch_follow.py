@@ -259,6 +259,8 @@ def _warm_row(job: BranchJob, walker: Walker, slope: float, tally: Counter[str]
     Newton instead of the prediction's three, and the halvings that reached it skipped.
     Returns None (its calls still counted) when the slope has no earlier row or Newton would
     have to move (another foot): the prediction's route then runs as without a warm start.
+    ``max_jump`` 0 rejects a Newton that moved before its DG step (`find_limit_cycle`): a stale
+    row costs its Newton's few plain calls, never a DG.
     """
     row = next((r for r in job.warm_rows if r[1] == "period-1"
                 and math.isclose(r[0], slope, abs_tol=1e-9)), None)
@@ -266,8 +268,7 @@ def _warm_row(job: BranchJob, walker: Walker, slope: float, tally: Counter[str]
         return None
     search = dataclasses.replace(job.settings.period_one_search(job.search),
                                  floquet_differences=row[3], max_iterations=1)
-    lc = find_limit_cycle(walker, job.foot, row[2], settings=search,
-                          max_jump=job.settings.max_jump,
+    lc = find_limit_cycle(walker, job.foot, row[2], settings=search, max_jump=0.0,
                           max_failed=job.settings.max_failed_steps)
     tally.update({"map calls": lc.map_calls, "jacobian calls": lc.jacobian_calls})
     return (lc, search) if lc.found and lc.iterations == 0 else None

@@ -22,6 +22,7 @@ example's fitted foot; ``foot_example.csv``: the earlier example's), each test r
   map's period-2 rows waiting for its record), CPU, calls and right-hand sides of both;
 * the study's period-2 search from the flip eigenvector and from the previous run's orbit (the
   gait stage's warm start);
+* the slope map from its own rows (the gait stage's warm start of each row) against cold;
 * the whole gait analysis of the gait stage (`pipeline.stages.analyse_gait`: search, 100-step
   study from 4 starts, friction, period-2, slope map), with the ``map_fn`` the stage passes;
 * ``run-pipeline --force gait`` on the bundled example, wall time of the whole command (import,
@@ -244,6 +245,24 @@ def test_bench_period_two_search(benchmark, cycles, warm):
     _record(benchmark, f"period-2 search on {name} ({'warm start' if warm else 'flip starts'})",
             section.tally["map calls"], section.tally["jacobian calls"], cpu)
     assert p2.found and p2.warm_start == warm
+
+
+def test_bench_slope_map_from_its_rows(benchmark, cycles):
+    """The slope map from an earlier map's rows (`slope_map(..., warm_rows=)`, what a recomputed
+    gait stage does with the previous run's ``slope_map_states.csv``): map calls (with DG) and
+    CPU against the cold map's, the same rows (threads, the study's period-2 record given)."""
+    name = FEET[0]
+    foot = _foot(name)
+    study = study_gait(BIPED, foot, cycle=cycles[name])
+    source = lambda: (study.period_two, study.period_two_matrix)  # noqa: E731
+    cold, cold_cpu = _cpu(slope_map, BIPED, foot, cycles[name], period_two=source)
+    warm, cpu = benchmark.pedantic(_cpu, args=(slope_map, BIPED, foot, cycles[name]),
+                                   kwargs={"period_two": source,
+                                           "warm_rows": cold.warm_rows()},
+                                   rounds=1, iterations=1)
+    _record(benchmark, f"slope map on {name} from its own rows (cold: {cold.map_calls} calls, "
+            f"{cold_cpu:.2f} CPU s)", warm.map_calls, warm.jacobian_calls, cpu)
+    assert [repr(p.row()) for p in warm.points] == [repr(p.row()) for p in cold.points]
 
 
 def test_bench_gait_analysis(benchmark, cycles):

@@ -71,6 +71,7 @@ def test_stale_rows_fall_back_to_the_prediction(cold):
     warm = slope_map(GOSWAMI, POINT, cycle, settings=SETTINGS, warm_rows=stale)
     _same_rows(warm, smap)
     assert warm.map_calls > smap.map_calls  # the stale starts' Newton calls are counted
+    assert warm.jacobian_calls == smap.jacobian_calls  # but no DG step is spent on them
 
 
 def _study():
