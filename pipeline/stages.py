@@ -281,7 +281,8 @@ def analyse_gait(foot: FootProfile, study: GaitParams, search: SearchSettings | 
 
         smap = slope_map(walker, foot, cycle, settings=slope_map_settings(study), search=search,
                          map_fn=map_fn, period_two=period_two if study.period_two else None,
-                         warm_rows=() if warm_start is None else warm_start.slope_map_rows)
+                         warm_rows=() if warm_start is None else warm_start.slope_map_rows,
+                         warm_foot="" if warm_start is None else warm_start.slope_map_foot)
         result = running.result()
     progress(GAIT_PHASES, GAIT_PHASES)
     return GaitAnalysis.of(result, smap)

@@ -41,11 +41,15 @@ class PreviousGait:
         The slope map's found continued rows (``slope_map_states.csv``:
         `dynamics.design.gait_analysis.read_warm_rows`); empty when the file is missing or
         unreadable (the map then predicts every row as usual).
+    slope_map_foot : str
+        The `dynamics.design.slope_map.foot_sha256` of the foot those rows were found on: the
+        map takes them only for that foot.
     """
 
     fixed_point: NDArray[np.float64]
     period_two: NDArray[np.float64] | None = None
     slope_map_rows: tuple[tuple[float, str, NDArray[np.float64], str], ...] = ()
+    slope_map_foot: str = ""
 
     def __post_init__(self) -> None:
         for state in (self.fixed_point, self.period_two):
@@ -71,10 +75,10 @@ def previous_gait(folder: Path, params: Any) -> PreviousGait | None:
         first = None
     usable = first is not None and first.shape == (12,) and bool(np.all(np.isfinite(first)))
     try:
-        rows = tuple(read_warm_rows(folder))
+        rows, foot = read_warm_rows(folder)
     except (OSError, ValueError):
-        rows = ()
-    return PreviousGait(fixed, first if usable else None, rows)
+        rows, foot = [], ""
+    return PreviousGait(fixed, first if usable else None, tuple(rows), foot)
 
 
 def previous_fixed_point(folder: Path, params: Any) -> NDArray[np.float64] | None:

@@ -216,12 +216,13 @@ def _corrected(job: BranchJob, trail: Sequence[_Solved], slope: float, tally: Co
     predicted from it). On failure: why. The calls go to ``tally``.
     """
     walker = _at_slope(job.walker, slope)
-    warm = _warm_row(job, walker, slope, tally)
+    points = [t.point for t in trail]
+    jac = predict_jacobian(points, slope)
+    warm = _warm_row(job, walker, (slope, jac), tally)
     if warm is not None:
         lc, search = warm
     else:
-        points = [t.point for t in trail]
-        guess, jac = predict_state(points, slope), predict_jacobian(points, slope)
+        guess = predict_state(points, slope)
         search = _row_search(job, rows_rule(job.settings.period_one_search(job.search),
                                             (points[-1].jacobian, jac),
                                             job.settings.forward_above))
@@ -248,8 +249,8 @@ def _row_search(job: BranchJob, search: SearchSettings) -> SearchSettings:
     return dataclasses.replace(search, stall_iterations=job.settings.stall_iterations)
 
 
-def _warm_row(job: BranchJob, walker: Walker, slope: float, tally: Counter[str]
-              ) -> tuple[LimitCycle, SearchSettings] | None:
+def _warm_row(job: BranchJob, walker: Walker, at: tuple[float, FloatArray | None],
+              tally: Counter[str]) -> tuple[LimitCycle, SearchSettings] | None:
     """Solve ``slope`` from an earlier map's row there (``job.warm_rows``), if it is still one.
 
     Newton starts at the row's state with the row's DG rule and may take no step: the earlier
@@ -259,17 +260,19 @@ def _warm_row(job: BranchJob, walker: Walker, slope: float, tally: Counter[str]
     Newton instead of the prediction's three, and the halvings that reached it skipped.
     Returns None (its calls still counted) when the slope has no earlier row or Newton would
     have to move (another foot): the prediction's route then runs as without a warm start.
-    ``max_jump`` 0 rejects a Newton that moved before its DG step (`find_limit_cycle`): a stale
-    row costs its Newton's few plain calls, never a DG.
+    ``max_jump`` 0 rejects a Newton that moved before its DG step (`find_limit_cycle`), and its
+    one step starts from the trail's extrapolated DG (``at``: the slope and that DG), not from
+    forward differences: a stale row costs a few plain calls, never a DG.
     """
+    slope, jac = at
     row = next((r for r in job.warm_rows if r[1] == "period-1"
                 and math.isclose(r[0], slope, abs_tol=1e-9)), None)
     if row is None:
         return None
     search = dataclasses.replace(job.settings.period_one_search(job.search),
                                  floquet_differences=row[3], max_iterations=1)
-    lc = find_limit_cycle(walker, job.foot, row[2], settings=search, max_jump=0.0,
-                          max_failed=job.settings.max_failed_steps)
+    lc = find_limit_cycle(walker, job.foot, row[2], settings=search, jacobian=jac,
+                          max_jump=0.0, max_failed=job.settings.max_failed_steps)
     tally.update({"map calls": lc.map_calls, "jacobian calls": lc.jacobian_calls})
     return (lc, search) if lc.found and lc.iterations == 0 else None
 

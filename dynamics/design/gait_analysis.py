@@ -10,8 +10,9 @@ plus the `SlopeMap` (DESIGN §7):
     ``slope_deg, branch, found, max_abs_multiplier, stable, step_length_m, step_period_s,
     speed_m_s, max_friction_ratio`` and ``min_real_multiplier`` (the flip indicator).
 ``slope_map_states.csv``
-    ``slope_deg, branch, rule`` and the 12 state columns (DESIGN §7 order, 17 digits; period-2:
-    the orbit's first state) of each found continued row (`SlopeMap.warm_rows`): where a
+    ``slope_deg, branch, rule, foot_sha256`` (`SlopeMap.foot_sha256`) and the 12 state
+    columns (DESIGN §7 order, 17 digits; period-2: the orbit's first state) of each found
+    continued row (`SlopeMap.warm_rows`): where a
     recomputed map starts those rows (`read_warm_rows`, `pipeline.warm_start`).
 """
 
@@ -33,7 +34,7 @@ from dynamics.model.state import STATE_NAMES
 from footdesign.csv_table import read_table, write_rows
 
 STATES_FILE = "slope_map_states.csv"
-STATES_COLUMNS = ("slope_deg", "branch", "rule", *STATE_NAMES)
+STATES_COLUMNS = ("slope_deg", "branch", "rule", "foot_sha256", *STATE_NAMES)
 SLOPE_MAP_COLUMNS = ("slope_deg", "branch", "found", "max_abs_multiplier", "stable",
                      "step_length_m", "step_period_s", "speed_m_s", "max_friction_ratio",
                      "min_real_multiplier")
@@ -91,6 +92,7 @@ class GaitAnalysis(GaitStudy):
         warm = [] if self.slope_map is None else self.slope_map.warm_rows()
         write_rows(Path(directory) / STATES_FILE,
                    [{"slope_deg": s, "branch": branch, "rule": rule,
+                     "foot_sha256": self.slope_map.foot_sha256 if self.slope_map else "",
                      **dict(zip(STATE_NAMES, state.tolist(), strict=True))}
                     for s, branch, state, rule in warm], STATES_COLUMNS, float_format="%.17g")
 
@@ -133,13 +135,17 @@ def _bool(text: str) -> bool:
     return text.strip() == "True"
 
 
-def read_warm_rows(directory: Path) -> list[tuple[float, str, FloatArray, str]]:
-    """Return the rows :meth:`GaitAnalysis.save` wrote to ``slope_map_states.csv``.
+def read_warm_rows(directory: Path) -> tuple[list[tuple[float, str, FloatArray, str]], str]:
+    """Return the rows :meth:`GaitAnalysis.save` wrote to ``slope_map_states.csv``, and their foot.
 
-    As ``slope_map(..., warm_rows=)`` takes them: (slope, branch, state (12,), rule) of each
-    found continued row. Raises OSError or ValueError (a missing or malformed file).
+    As ``slope_map(..., warm_rows=, warm_foot=)`` takes them: (slope, branch, state (12,),
+    rule) of each found continued row, and the `foot_sha256` they were found on ("" without
+    rows). Raises OSError or ValueError (a missing or malformed file, rows of several feet).
     """
     table = read_table(Path(directory) / STATES_FILE, STATES_COLUMNS)
+    feet = set(table["foot_sha256"])
+    if len(feet) > 1:
+        raise ValueError(f"{STATES_FILE}: rows of {len(feet)} feet")
     out = []
     for i, slope in enumerate(table["slope_deg"]):
         state = np.array([float(table[name][i]) for name in STATE_NAMES])
@@ -147,4 +153,4 @@ def read_warm_rows(directory: Path) -> list[tuple[float, str, FloatArray, str]]:
                 or table["rule"][i] not in ("central", "forward"):
             raise ValueError(f"{STATES_FILE}: row {i + 1} is not a found continued row")
         out.append((float(slope), str(table["branch"][i]), state, str(table["rule"][i])))
-    return out
+    return out, next(iter(feet), "")

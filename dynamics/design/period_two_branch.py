@@ -154,8 +154,8 @@ def continued_orbit(section: Section, search: SearchSettings, trail: Trail,
     return Attempt(orbit, rows_rule(search, (last, jac), forward_above))
 
 
-def warm_orbit(section: Section, search: SearchSettings, state: FloatArray, rule: str
-               ) -> Attempt | None:
+def warm_orbit(section: Section, search: SearchSettings, state: FloatArray, rule: str,
+               jacobian: FloatArray | None = None) -> Attempt | None:
     """Return the first attempt from an earlier map's orbit here, if Newton takes no step.
 
     ``state``: that row's first state (12,), ``rule``: the DG difference rule its checks used.
@@ -163,11 +163,13 @@ def warm_orbit(section: Section, search: SearchSettings, state: FloatArray, rule
     residual is again within tolerance: the orbit (z₁, z₂ = G(z₁)) is the earlier one bit for
     bit, and with the same rule so are its checks, for one G∘G (2 map calls) instead of
     Newton from the prediction. None (the calls in ``section.tally``) when Newton would have to
-    move, or finds the period-1 gait.
+    move, or finds the period-1 gait; ``jacobian`` (the trail's latest D(G∘G)) is where its one
+    step starts, instead of forward differences of G∘G.
     """
     twice = _Twice(section)
     res = solve_fixed_point(twice, section.restrict(state), scale=section.scale,
-                            settings=dataclasses.replace(search, max_iterations=1).newton())
+                            settings=dataclasses.replace(search, max_iterations=1).newton(),
+                            jacobian=jacobian)
     orbit = _two_steps(section, twice, res.x, None) if res.converged and not res.iterations \
         else None
     if orbit is None:

@@ -148,7 +148,8 @@ class PeriodTwoRows:
         if row is None:
             return None
         section = Section(self._at(slope_deg), self.foot, self.search.rtol)
-        attempt = warm_orbit(section, self.search, row[2], row[3])
+        latest = next((m for _, _, m in reversed(self.trail) if m is not None), None)
+        attempt = warm_orbit(section, self.search, row[2], row[3], latest)
         if attempt is None:
             self.dropped.update(section.tally)
             return None

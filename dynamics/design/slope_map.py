@@ -21,6 +21,7 @@ from the correction is a jump to another branch and counts as a failure.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import math
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -86,6 +87,9 @@ class SlopeMap:
         Gait-map steps spent.
     jacobian_calls : int
         Of ``map_calls``, the steps that also integrated the variational equations (DG).
+    foot_sha256 : str
+        `foot_sha256` of the foot mapped ("" when unknown: a map read back from files): the
+        rows' states (`warm_rows`) may seed a map of that foot only.
     seconds : float
         Wall time of the study slope's search plus each job's (a sum: the jobs may overlap).
     """
@@ -96,6 +100,7 @@ class SlopeMap:
     map_calls: int = 0
     seconds: float = 0.0
     jacobian_calls: int = 0
+    foot_sha256: str = ""
 
     def __post_init__(self) -> None:
         if not math.isfinite(self.study_slope_deg):
@@ -146,6 +151,7 @@ def slope_map(
     map_fn: MapFn = thread_map,
     period_two: dict[str, Any] | PeriodTwoSource | None = None,
     warm_rows: Sequence[tuple[float, str, FloatArray, str]] = (),
+    warm_foot: str = "",
 ) -> SlopeMap:
     """Follow the period-1 gait ``cycle`` of ``walker`` on ``foot`` over the slope grid.
 
@@ -177,6 +183,10 @@ def slope_map(
         each row among them is first solved from its state, Newton taking no step
         (`branch_follow`, `period_two_rows`); the same rows bit for bit on the same foot, the
         prediction's route wherever that fails.
+    warm_foot : str, optional
+        `foot_sha256` of the foot the ``warm_rows`` were found on: they are used only when it
+        is ``foot``'s (on another foot every warm Newton would move and be discarded: ≈ 9 map
+        calls a row for nothing, measured on the compass gait's stale states).
 
     Returns
     -------
@@ -184,6 +194,8 @@ def slope_map(
     """
     opts, srch = settings or SlopeMapSettings(), search or SearchSettings()
     study = round(math.degrees(walker.slope_rad), 9)
+    digest = foot_sha256(foot)
+    warm_rows = warm_rows if warm_foot == digest else ()
     grid = [float(s) for s in opts.grid_deg(study)]
     if not cycle.found:
         rows = tuple(GaitPoint.missing(s, "period-1") for s in grid)
@@ -200,7 +212,17 @@ def slope_map(
                           tuple(warm_rows)) for d in (down, up)]
         parts = [r for r in map_fn(follow_branch, jobs) if isinstance(r, BranchResult)]
         here = start.result() if isinstance(start, Future) else start
-    return _assembled(study, here, parts, cycle, spent)
+    return dataclasses.replace(_assembled(study, here, parts, cycle, spent), foot_sha256=digest)
+
+
+def foot_sha256(foot: FootProfile) -> str:
+    """Return a digest of what the gait map reads of ``foot`` (its points and support table)."""
+    table = foot.table
+    digest = hashlib.sha256(repr((foot.kind, foot.smoothing_rad)).encode())
+    for values in (foot.xy_m, table.gamma_rad, table.rho_m, table.h_m, table.dh_m,
+                   table.arc_length_m, table.ankle_x_m):
+        digest.update(np.ascontiguousarray(values, dtype=float).tobytes())
+    return digest.hexdigest()
 
 
 def _study_rows(pool: ThreadPoolExecutor, gait: tuple[Walker, FootProfile, LimitCycle],

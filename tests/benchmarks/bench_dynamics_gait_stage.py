@@ -258,7 +258,8 @@ def test_bench_slope_map_from_its_rows(benchmark, cycles):
     cold, cold_cpu = _cpu(slope_map, BIPED, foot, cycles[name], period_two=source)
     warm, cpu = benchmark.pedantic(_cpu, args=(slope_map, BIPED, foot, cycles[name]),
                                    kwargs={"period_two": source,
-                                           "warm_rows": cold.warm_rows()},
+                                           "warm_rows": cold.warm_rows(),
+                                           "warm_foot": cold.foot_sha256},
                                    rounds=1, iterations=1)
     _record(benchmark, f"slope map on {name} from its own rows (cold: {cold.map_calls} calls, "
             f"{cold_cpu:.2f} CPU s)", warm.map_calls, warm.jacobian_calls, cpu)

@@ -17,7 +17,8 @@ import pytest
 
 from dynamics.design import GaitAnalysis, SlopeMapSettings, slope_map
 from dynamics.design.gait_analysis import read_warm_rows
-from dynamics.design.slope_map import SlopeMap
+from dynamics.design.slope_map import SlopeMap, foot_sha256
+from footdesign import FootProfile
 from tests.dynamics.test_design_slope_map import GOSWAMI, POINT, _goswami_cycle
 
 SETTINGS = SlopeMapSettings(slope_range_deg=(-5.5, -2.0), points=15)
@@ -49,7 +50,8 @@ def test_the_states_file_gives_back_the_rows_exactly(cold, tmp_path):
     assert len(rows) - len(period_two) == 14 and len(period_two) >= 3  # not the study slope's
     assert {r[3] for r in rows} <= {"central", "forward"}
     GaitAnalysis.of(_study(), smap).save(tmp_path)
-    back = read_warm_rows(tmp_path)
+    back, foot = read_warm_rows(tmp_path)
+    assert foot == smap.foot_sha256 == foot_sha256(POINT) != foot_sha256(FootProfile.circle(0.3))
     assert [r[:2] for r in back] == [r[:2] for r in rows]
     for (_, _, a, ra), (_, _, b, rb) in zip(rows, back, strict=True):
         np.testing.assert_array_equal(a, b)
@@ -58,7 +60,8 @@ def test_the_states_file_gives_back_the_rows_exactly(cold, tmp_path):
 
 def test_a_map_from_its_own_rows_is_the_same_map_for_fewer_calls(cold):
     cycle, smap = cold
-    warm = slope_map(GOSWAMI, POINT, cycle, settings=SETTINGS, warm_rows=smap.warm_rows())
+    warm = slope_map(GOSWAMI, POINT, cycle, settings=SETTINGS, warm_rows=smap.warm_rows(),
+                     warm_foot=smap.foot_sha256)
     _same_rows(warm, smap)
     assert warm.map_calls < smap.map_calls
     assert warm.jacobian_calls == smap.jacobian_calls  # one DG a row either way
@@ -68,7 +71,8 @@ def test_stale_rows_fall_back_to_the_prediction(cold):
     cycle, smap = cold
     stale = [(s, branch, state + 1e-3 * np.r_[0.0, 0.0, 1.0, np.zeros(9)], rule)
              for s, branch, state, rule in smap.warm_rows()]
-    warm = slope_map(GOSWAMI, POINT, cycle, settings=SETTINGS, warm_rows=stale)
+    warm = slope_map(GOSWAMI, POINT, cycle, settings=SETTINGS, warm_rows=stale,
+                     warm_foot=smap.foot_sha256)
     _same_rows(warm, smap)
     assert warm.map_calls > smap.map_calls  # the stale starts' Newton calls are counted
     assert warm.jacobian_calls == smap.jacobian_calls  # but no DG step is spent on them
@@ -83,6 +87,15 @@ def _study():
 def test_other_slopes_are_not_taken(cold):
     cycle, smap = cold
     shifted = [(s + 0.1, *rest) for s, *rest in smap.warm_rows()]
-    warm = slope_map(GOSWAMI, POINT, cycle, settings=SETTINGS, warm_rows=shifted)
+    warm = slope_map(GOSWAMI, POINT, cycle, settings=SETTINGS, warm_rows=shifted,
+                     warm_foot=smap.foot_sha256)
     _same_rows(warm, smap)
     assert warm.map_calls == smap.map_calls
+
+
+def test_rows_of_another_foot_are_not_taken(cold):
+    cycle, smap = cold
+    warm = slope_map(GOSWAMI, POINT, cycle, settings=SETTINGS, warm_rows=smap.warm_rows(),
+                     warm_foot=foot_sha256(FootProfile.circle(0.3)))
+    _same_rows(warm, smap)
+    assert warm.map_calls == smap.map_calls  # not even tried

@@ -60,11 +60,11 @@ def test_the_slope_map_rows_come_with_it(tmp_path):
 
     write_gait(tmp_path, PARAMS, {})
     state = [0.1 * i + 1e-17 * i for i in range(12)]
-    lines = [",".join(STATES_COLUMNS), ",".join(["-2.5", "period-1", "forward",
+    lines = [",".join(STATES_COLUMNS), ",".join(["-2.5", "period-1", "forward", "abc",
                                                  *(repr(x) for x in state)])]
     (tmp_path / STATES_FILE).write_text("\n".join(lines) + "\n")
     hint = previous_gait(tmp_path, PARAMS)
-    assert hint is not None and len(hint.slope_map_rows) == 1
+    assert hint is not None and len(hint.slope_map_rows) == 1 and hint.slope_map_foot == "abc"
     slope, branch, got, rule = hint.slope_map_rows[0]
     assert (slope, branch, rule) == (-2.5, "period-1", "forward")
     np.testing.assert_array_equal(got, state)
