@@ -27,7 +27,7 @@ from pipeline.params import DesignParams, GaitParams
 from pipeline.runner import PREVIOUS, ProgressFn, Stage
 from pipeline.sources import StageInputs, file_sources, input_sources
 from pipeline.stage_tables import bind_stage, table_types, table_where
-from pipeline.warm_start import previous_fixed_point
+from pipeline.warm_start import PreviousGait, previous_gait
 
 if TYPE_CHECKING:  # the earlier stages' and the design's computations: imported where they run
     from dynamics.design import FootDesign, ReferencePath
@@ -48,7 +48,7 @@ period-2 search, when it runs, with the bar already full); the slope map is the 
 # Each stage's version is part of its cache key: bump it when its output changes
 # (the history: docs/ARCHITECTURE.md, "Stage versions").
 VERSIONS = {"keypoints": "10", "trajectory": "15", "foot": "8", "foot-given": "2",
-            "gait": "17", "design": "4"}
+            "gait": "18", "design": "4"}
 
 
 def build_stages(
@@ -245,12 +245,12 @@ def gait_stage(params: dict[str, Any], map_fn: MapFn = serial_map) -> Stage:
                             warm_start=warm)
 
     return _stage("gait", params, compute, GaitAnalysis.load, needs=("foot",),
-                  warm_start=previous_fixed_point)
+                  warm_start=previous_gait)
 
 
 def analyse_gait(foot: FootProfile, study: GaitParams, search: SearchSettings | None,
                  progress: ProgressFn, map_fn: MapFn = serial_map, *,
-                 warm_start: np.ndarray | None = None) -> GaitAnalysis:
+                 warm_start: PreviousGait | None = None) -> GaitAnalysis:
     """Study the gait of ``foot`` and map it over the slope (the ``gait/`` artifact).
 
     The study (`dynamics.study_gait`: the perturbed walks, the forces, the period-2 search)
@@ -258,17 +258,20 @@ def analyse_gait(foot: FootProfile, study: GaitParams, search: SearchSettings | 
     the slope map's period-2 rows wait for its period-2 record (`dynamics.design.slope_map`,
     a `PeriodTwoSource`). The integrator releases the GIL, and each part is a pure function
     of its inputs: the artifact is the one the parts give one after the other. ``warm_start``
-    (a previous run's fixed point, `pipeline.warm_start`) is where the search's Newton starts
-    first.
+    (a previous run's orbits, `pipeline.warm_start`) is where the search's Newton starts first,
+    the study's period-2 Newton (the slope map's period-2 rows wait for its orbit) and each
+    period-1 row of the slope map found there (`slope_map(..., warm_rows=)`).
     """
     walker = CompliantBiped(**study.biped_kwargs())
     phases = iter(range(1, GAIT_PHASES + 1))
     progress(0, GAIT_PHASES)
-    cycle = find_limit_cycle(walker, foot, settings=search, warm_start=warm_start)
+    cycle = find_limit_cycle(walker, foot, settings=search,
+                             warm_start=None if warm_start is None else warm_start.fixed_point)
     with ThreadPoolExecutor(max_workers=1) as pool:
         running = pool.submit(
             study_gait, walker, foot, cycle=cycle, settings=search,
             progress=lambda _message: progress(next(phases, GAIT_PHASES), GAIT_PHASES),
+            period_two_start=None if warm_start is None else warm_start.period_two,
             **study.study_kwargs(),
         )  # fmt: skip
 
@@ -277,7 +280,9 @@ def analyse_gait(foot: FootProfile, study: GaitParams, search: SearchSettings | 
             return done.period_two, done.period_two_matrix
 
         smap = slope_map(walker, foot, cycle, settings=slope_map_settings(study), search=search,
-                         map_fn=map_fn, period_two=period_two if study.period_two else None)
+                         map_fn=map_fn, period_two=period_two if study.period_two else None,
+                         warm_rows=() if warm_start is None else warm_start.slope_map_rows,
+                         warm_foot="" if warm_start is None else warm_start.slope_map_foot)
         result = running.result()
     progress(GAIT_PHASES, GAIT_PHASES)
     return GaitAnalysis.of(result, smap)

@@ -21,9 +21,10 @@ from the correction is a jump to another branch and counts as a failure.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import math
 from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
@@ -86,6 +87,9 @@ class SlopeMap:
         Gait-map steps spent.
     jacobian_calls : int
         Of ``map_calls``, the steps that also integrated the variational equations (DG).
+    foot_sha256 : str
+        `foot_sha256` of the foot mapped ("" when unknown: a map read back from files): the
+        rows' states (`warm_rows`) may seed a map of that foot only.
     seconds : float
         Wall time of the study slope's search plus each job's (a sum: the jobs may overlap).
     """
@@ -96,6 +100,7 @@ class SlopeMap:
     map_calls: int = 0
     seconds: float = 0.0
     jacobian_calls: int = 0
+    foot_sha256: str = ""
 
     def __post_init__(self) -> None:
         if not math.isfinite(self.study_slope_deg):
@@ -118,6 +123,16 @@ class SlopeMap:
                 ranges.append([s, s])
         return ranges
 
+    def warm_rows(self) -> list[tuple[float, str, FloatArray, str]]:
+        """Return the found continued rows as ``slope_map(..., warm_rows=)`` takes them.
+
+        (slope, branch, state (12,), DG rule) of each row with a known rule: the rows solved
+        from the prediction by one Newton (the study slope's rows, a period-2 row searched
+        from scratch or reached through intermediate slopes are not among them).
+        """
+        return [(p.slope_deg, p.branch, p.state, p.rule) for p in self.points
+                if p.found and p.rule]
+
     def at(self, slope_deg: float, branch: str = "period-1") -> GaitPoint | None:
         """Return the row at one grid slope and branch (None when absent)."""
         for p in self.points:
@@ -135,6 +150,8 @@ def slope_map(
     search: SearchSettings | None = None,
     map_fn: MapFn = thread_map,
     period_two: dict[str, Any] | PeriodTwoSource | None = None,
+    warm_rows: Sequence[tuple[float, str, FloatArray, str]] = (),
+    warm_foot: str = "",
 ) -> SlopeMap:
     """Follow the period-1 gait ``cycle`` of ``walker`` on ``foot`` over the slope grid.
 
@@ -160,6 +177,16 @@ def slope_map(
         period-2 rows need it (the gait stage passes its study still running in another
         thread: the period-1 chains start at once; ``map_fn`` must then run threads, or in
         this process).
+    warm_rows : sequence of (float, str, ndarray (12,), str), optional
+        An earlier map's found continued rows (slope, branch, state, DG rule:
+        `SlopeMap.warm_rows`; the gait stage: the previous run's ``slope_map_states.csv``):
+        each row among them is first solved from its state, Newton taking no step
+        (`branch_follow`, `period_two_rows`); the same rows bit for bit on the same foot, the
+        prediction's route wherever that fails.
+    warm_foot : str, optional
+        `foot_sha256` of the foot the ``warm_rows`` were found on: they are used only when it
+        is ``foot``'s (on another foot every warm Newton would move and be discarded: ≈ 9 map
+        calls a row for nothing, measured on the compass gait's stale states).
 
     Returns
     -------
@@ -167,24 +194,62 @@ def slope_map(
     """
     opts, srch = settings or SlopeMapSettings(), search or SearchSettings()
     study = round(math.degrees(walker.slope_rad), 9)
+    digest = foot_sha256(foot)
+    warm_rows = warm_rows if warm_foot == digest else ()
     grid = [float(s) for s in opts.grid_deg(study)]
     if not cycle.found:
         rows = tuple(GaitPoint.missing(s, "period-1") for s in grid)
         return SlopeMap(study, rows, (f"no gait at the study slope {study:.3g} deg to follow",))
     down = tuple(s for s in reversed(grid) if s < study)
     up = tuple(s for s in grid if s > study)
-    start = evaluate_row(walker, foot, cycle, opts, srch, trail=(), search_p2=period_two is None)
-    source, trail, deferred = _period_two_start(study, start, period_two, opts.period_two)
-    origin, spent = _origin(walker, foot, cycle, (opts, srch), study)
-    rows_search = dataclasses.replace(srch, floquet_directions=opts.floquet_directions,
-                                      floquet_differences=opts.floquet_differences)
-    jobs = [BranchJob(walker, foot, cycle, origin, d, opts, rows_search, trail, deferred)
-            for d in (down, up)]
-    parts = [r for r in map_fn(follow_branch, jobs) if isinstance(r, BranchResult)]
-    if source is not None and opts.period_two and (record := source()[0]):
-        mu = (opts.friction_coefficient, opts.friction_normal_fraction)
-        start.append(period_two_from_record(walker, foot, record, srch, mu))
-    return _assembled(study, start, parts, cycle, spent)
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        start = _study_rows(pool, (walker, foot, cycle), (opts, srch), period_two)
+        source, trail, deferred = _period_two_start(study, start, period_two, opts.period_two)
+        origin, spent = _origin(walker, foot, cycle, (opts, srch), study)
+        rows_search = dataclasses.replace(srch, floquet_directions=opts.floquet_directions,
+                                          floquet_differences=opts.floquet_differences)
+        jobs = [BranchJob(walker, foot, cycle, origin, d, opts, rows_search, trail, deferred,
+                          tuple(warm_rows)) for d in (down, up)]
+        parts = [r for r in map_fn(follow_branch, jobs) if isinstance(r, BranchResult)]
+        here = start.result() if isinstance(start, Future) else start
+    return dataclasses.replace(_assembled(study, here, parts, cycle, spent), foot_sha256=digest)
+
+
+def foot_sha256(foot: FootProfile) -> str:
+    """Return a digest of what the gait map reads of ``foot`` (its points and support table)."""
+    table = foot.table
+    digest = hashlib.sha256(repr((foot.kind, foot.smoothing_rad)).encode())
+    for values in (foot.xy_m, table.gamma_rad, table.rho_m, table.h_m, table.dh_m,
+                   table.arc_length_m, table.ankle_x_m):
+        digest.update(np.ascontiguousarray(values, dtype=float).tobytes())
+    return digest.hexdigest()
+
+
+def _study_rows(pool: ThreadPoolExecutor, gait: tuple[Walker, FootProfile, LimitCycle],
+                settings: tuple[SlopeMapSettings, SearchSettings],
+                period_two: dict[str, Any] | PeriodTwoSource | None
+                ) -> list[GaitPoint] | Future[list[GaitPoint]]:
+    """Return the study slope's rows, or their future when the study gives the period-2 row.
+
+    Without ``period_two`` the map searches the period-2 orbit there itself, and the rows'
+    trail starts from it: the rows now. With it, neither branch needs the study slope's rows
+    (their friction steps, the period-2 row from the study's record: `period_two_from_record`,
+    waiting for the record), so they are computed in ``pool`` beside the branches, off the
+    critical path; the same rows either way.
+    """
+    (walker, foot, cycle), (opts, srch) = gait, settings
+    if period_two is None:
+        return evaluate_row(walker, foot, cycle, opts, srch, trail=(), search_p2=True)
+    source = _given(period_two) if isinstance(period_two, dict) else period_two
+
+    def rows() -> list[GaitPoint]:
+        out = evaluate_row(walker, foot, cycle, opts, srch, trail=(), search_p2=False)
+        if opts.period_two and (record := source()[0]):
+            mu = (opts.friction_coefficient, opts.friction_normal_fraction)
+            out.append(period_two_from_record(walker, foot, record, srch, mu))
+        return out
+
+    return pool.submit(rows)
 
 
 def _origin(walker: Walker, foot: FootProfile, cycle: LimitCycle,
@@ -206,16 +271,18 @@ at its first state (``GaitStudy.period_two_matrix``, None when unknown); it may 
 study running in another thread has it."""
 
 
-def _period_two_start(study_deg: float, start: Sequence[GaitPoint],
+def _period_two_start(study_deg: float, start: Sequence[GaitPoint] | Future[list[GaitPoint]],
                       period_two: dict[str, Any] | PeriodTwoSource | None, wanted: bool
                       ) -> tuple[PeriodTwoSource | None, Trail, _DeferredTrail | None]:
     """Where the period-2 branch starts: the study's record (its source), or the map's own row.
 
     Returns the record's source (None: the map searched the study slope's row itself, in
-    ``start``), the trail known now, and the trail to read from the source in the rows'
-    threads (None unless ``period_two`` is a `PeriodTwoSource` and period-2 rows are wanted).
+    ``start``, then a list), the trail known now, and the trail to read from the source in the
+    rows' threads (None unless ``period_two`` is a `PeriodTwoSource` and period-2 rows are
+    wanted).
     """
     if period_two is None:
+        assert not isinstance(start, Future)
         return None, tuple((study_deg, r.state, r.floquet_matrix) for r in start
                            if r.branch == "period-2" and r.found), None
     if isinstance(period_two, dict):
