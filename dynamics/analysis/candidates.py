@@ -18,6 +18,7 @@ import numpy as np
 from dynamics.analysis.finite_differences import FloatArray, fd_jacobian, richardson_jacobian
 from dynamics.analysis.floquet import FloquetMultipliers, floquet_multipliers
 from dynamics.analysis.newton import FixedPointResult, solve_fixed_point
+from dynamics.analysis.newton_polish import polish_fixed_point
 from dynamics.analysis.search_settings import SearchLog, SearchSettings
 from dynamics.analysis.section import Section
 from dynamics.analysis.tangent import step_jacobian, tangent_jacobian, tangent_step
@@ -128,8 +129,8 @@ def numbers_verdict(section: Section, res: StepResult, settings: SearchSettings)
 
 def polish(section: Section, z: FloatArray, settings: SearchSettings, *,
            tol: float | None = None, jacobian: FloatArray | None = None,
-           max_failed: int | None = None, max_distance: float | None = None
-           ) -> FixedPointResult:
+           max_failed: int | None = None, max_distance: float | None = None,
+           far: bool = False) -> FixedPointResult:
     """Newton on the section's map from ``z`` (optionally a looser ``tol``, a starting DG).
 
     The section's failure counts are cleared first, so that afterwards they tell how Newton's
@@ -138,14 +139,37 @@ def polish(section: Section, z: FloatArray, settings: SearchSettings, *,
     """
     opts = dataclasses.replace(settings.newton(), max_failed_calls=max_failed,
                                max_distance=max_distance)
+    if far:
+        opts = dataclasses.replace(opts, trust_growth=settings.start_trust_growth,
+                                   stale_trials=settings.start_stale_trials)
     if tol is not None:
         opts = dataclasses.replace(opts, tol=tol)
     section.failures.clear()
     exact = section.with_jacobian if settings.exact else None
     full = settings.every_step_dg
-    return solve_fixed_point(section, z, scale=section.scale, settings=opts, jacobian=jacobian,
-                             jacobian_fn=exact if full else None,
-                             refresh_fn=None if full else exact)
+    res = solve_fixed_point(section, z, scale=section.scale, settings=opts, jacobian=jacobian,
+                            jacobian_fn=exact if full else None,
+                            refresh_fn=None if full else exact)
+    if tol is not None or not settings.polishes:
+        return res
+    known = None
+    if res.jacobian_exact and res.image is not None and res.jacobian is not None:
+        known = (res.image, res.jacobian)
+    return polish_fixed_point(lambda x: _recorded_jacobian(section, x), res,
+                              scale=section.scale, steps=settings.polish_steps, start=known)
+
+
+def _recorded_jacobian(section: Section, z: FloatArray) -> tuple[FloatArray, FloatArray] | None:
+    """G and DG at ``z`` from one recorded step (kept: the polished point's plausibility check)."""
+    step = section.step(section.lift(z), record=True, jacobian=True)
+    section.memo["recorded dg"] = (np.asarray(z, dtype=float).tobytes(), step)
+    return section.free_jacobian(step)
+
+
+def _recorded_at(section: Section, z: FloatArray) -> StepResult | None:
+    """Return the recorded DG step of :func:`_recorded_jacobian` if it started at ``z``."""
+    last = section.memo.get("recorded dg")
+    return last[1] if last is not None and last[0] == np.asarray(z, float).tobytes() else None
 
 
 def floquet_at(section: Section, z: FloatArray, step: float) -> FloquetMultipliers | None:
@@ -158,10 +182,11 @@ def multipliers_at(section: Section, res: FixedPointResult, settings: SearchSett
                    ) -> FloquetMultipliers | None:
     """Multipliers at Newton's fixed point: its exact DG, else Richardson differences.
 
-    The exact DG with ``floquet = "exact"`` (the default) or an exact ``jacobian``; Richardson
+    The polished point's exact DG (:func:`polish`), else the exact DG with ``floquet =
+    "exact"`` (the default) or an exact ``jacobian``; Richardson
     with ``jacobian = "fd"`` and ``floquet = "richardson"``.
     """
-    if settings.every_step_dg and res.jacobian is not None:
+    if (settings.every_step_dg or res.jacobian_exact) and res.jacobian is not None:
         return floquet_multipliers(res.jacobian, n_structural=section.n_structural)
     if settings.exact_floquet:
         out = _tangent_route(section, res.x, settings)
@@ -219,7 +244,9 @@ def candidate(section: Section, res: FixedPointResult, settings: SearchSettings,
     if _one_step(settings) and not quick:
         verdict, step, fm = _tangent_checked(section, res.x, settings, numbers)
     else:
-        verdict, step = plausibility(section, res.x, settings)
+        known = _recorded_at(section, res.x)  # the polish's last step: DG and a record
+        verdict, step = plausibility(section, res.x, settings) if known is None else (
+            step_verdict(section, known, settings), known)
         fm = None if verdict else (_quick_multipliers(section, res.x, settings) if quick
                                    else multipliers_at(section, res, settings))
     if fm is None and not verdict:

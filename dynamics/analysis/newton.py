@@ -63,6 +63,11 @@ class FixedPointResult:
         The scaled residual after each iteration, the initial one first.
     noise : float
         The map's measured noise floor at ``x`` (scaled; NaN when it was not measured).
+    jacobian_exact : bool
+        Whether ``jacobian`` is the exact DP at ``x`` (full Newton with ``jacobian_fn``, or
+        :func:`dynamics.analysis.newton_polish.polish_fixed_point`), not a Broyden estimate.
+    image : ndarray, shape (n,) or None
+        P(x) at ``x`` (None when the map failed at the guess).
     """
 
     x: FloatArray
@@ -74,6 +79,8 @@ class FixedPointResult:
     jacobian: FloatArray | None = None
     history: tuple[float, ...] = field(default_factory=tuple)
     noise: float = math.nan
+    jacobian_exact: bool = False
+    image: FloatArray | None = None
 
     def __post_init__(self) -> None:
         if self.x.ndim != 1:
@@ -95,6 +102,7 @@ class _State:
     stale: bool = True
     history: list[float] = field(default_factory=list)
     noise: float = math.nan
+    radius: float = math.inf
 
     @property
     def done(self) -> bool:
@@ -111,7 +119,7 @@ class _State:
 def _start(counted: CountedMap | CountedJacobianMap, x0: FloatArray, px: FloatArray,
            sc: FloatArray, *, opts: NewtonSettings, jacobian: FloatArray | None) -> _State:
     """Newton's state at the guess: residual, and the Jacobian it starts from (if any)."""
-    st = _State(x0, px - x0, _norm(px - x0, sc), opts.tol)
+    st = _State(x0, px - x0, _norm(px - x0, sc), opts.tol, radius=opts.max_step)
     if isinstance(counted, CountedJacobianMap):
         st.jac, st.stale, st.fresh = counted.jacobian_at(x0), False, True
     elif jacobian is not None and opts.broyden:
@@ -218,9 +226,10 @@ def _probe_noise(counted: CountedMap, st: _State, sc: FloatArray, opts: NewtonSe
 
 def _result(st: _State, ok: bool, it: int, counted: CountedMap, reason: str) -> FixedPointResult:
     """Freeze the solver state."""
+    exact = isinstance(counted, CountedJacobianMap) and st.jac is not None
     return FixedPointResult(st.x.copy(), ok, st.norm, it, counted.calls, reason,
                             None if st.jac is None else st.jac.copy(), tuple(st.history),
-                            st.noise)
+                            st.noise, exact, st.f + st.x)
 
 
 def _norm(f: FloatArray, sc: FloatArray) -> float:
@@ -295,15 +304,31 @@ def _line_search(
     assert st.jac is not None
     a = st.jac - np.eye(st.x.size)
     dx: FloatArray = np.linalg.lstsq(a, -st.f, rcond=None)[0].astype(float)
-    dx *= min(1.0, opts.max_step / max(_norm(dx, sc), 1e-300))
-    t = 1.0
-    for _ in range(8):
+    cut = min(1.0, st.radius / max(_norm(dx, sc), 1e-300))
+    dx *= cut
+    trials = 8 if st.fresh or opts.stale_trials is None else min(8, opts.stale_trials)
+    t, before = 1.0, st.norm
+    for _ in range(trials):
         trial = _trial(counted, st, t * dx, sc)
         if trial is not None and trial[2] <= (1.0 - 1e-4 * t) * st.norm:
             _accept(st, trial, t == 1.0, opts, exact=_exact(counted, trial[0]))
+            _adapt_radius(st, opts, cut if t == 1.0 else math.nan, before)
             return True
         t *= 0.5
+    st.radius = opts.max_step
     return None
+
+
+def _adapt_radius(st: _State, opts: NewtonSettings, cut: float, before: float) -> None:
+    """Grow the trust radius after a full cut step that did as predicted, else reset it.
+
+    ``cut``: the fraction of the Newton step taken (NaN: a damped step); ``before``: the
+    residual before it. The linear model predicts the residual (1 − cut)·before.
+    """
+    if math.isnan(cut):
+        st.radius = opts.max_step
+    elif cut < 1.0 and before - st.norm >= 0.75 * cut * before:
+        st.radius = min(st.radius * opts.trust_growth, opts.max_trust_factor * opts.max_step)
 
 
 def _levenberg_marquardt(

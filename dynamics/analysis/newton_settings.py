@@ -42,6 +42,19 @@ class NewtonSettings:
         Give up once the residual has fallen by less than half over this many iterations: a
         Newton that only creeps has no root near it (a continuation past its branch's end);
         None never gives up for that.
+    trust_growth : float
+        After a full step cut to the trust radius whose residual fell as the linear model
+        predicted (at least 3/4 of the predicted decrease), the radius grows by this factor, up
+        to ``max_trust_factor``·``max_step``; a damped or failed step resets it to
+        ``max_step``. 1: a fixed radius.
+    max_trust_factor : float
+        The largest trust radius a growing one reaches, in units of ``max_step`` (the direct
+        search on seven fitted feet: 2, 4 and 8 find the same gaits; 4 and 8 in the same calls,
+        2 in up to 7 more).
+    stale_trials : int or None
+        A Broyden-updated (not freshly computed) direction is abandoned after this many failed
+        trial points of its line search, and the Jacobian recomputed (a stale direction rarely
+        succeeds at the later halvings); None: all 8 halvings are tried first.
     """
 
     tol: float = 1e-8
@@ -54,6 +67,9 @@ class NewtonSettings:
     max_failed_calls: int | None = None
     max_distance: float | None = None
     stall_iterations: int | None = None
+    trust_growth: float = 1.0
+    max_trust_factor: float = 4.0
+    stale_trials: int | None = None
 
     def __post_init__(self) -> None:
         if self.tol <= 0 or self.fd_step <= 0 or self.max_step <= 0 or self.max_iterations < 1:
@@ -62,3 +78,7 @@ class NewtonSettings:
             raise ValueError("NewtonSettings.noise_factor must be >= 0")
         if self.stall_iterations is not None and self.stall_iterations < 1:
             raise ValueError("NewtonSettings.stall_iterations must be None or >= 1")
+        if self.trust_growth < 1 or self.max_trust_factor < 1:
+            raise ValueError("NewtonSettings need trust_growth >= 1, max_trust_factor >= 1")
+        if self.stale_trials is not None and self.stale_trials < 1:
+            raise ValueError("NewtonSettings.stale_trials must be None or >= 1")

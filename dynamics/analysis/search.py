@@ -96,7 +96,7 @@ def _newton_over(section: Section, walks: list[Walk], settings: SearchSettings, 
     further = settings.search_further
     for walk in walks[:settings.newton_starts]:
         label = f"direct seed {walk.seed} ({walk.steps} warm-up steps){where}"
-        res = polish(section, walk.z, settings, max_failed=settings.start_failures)
+        res = polish(section, walk.z, settings, max_failed=settings.start_failures, far=True)
         cand, outcome = candidate(section, res, settings, log, label, quick=further)
         outcomes.append(f"seed {walk.seed}: {outcome}")
         if cand is not None and any(same_point(cand.z, c.z, section) for c in found):

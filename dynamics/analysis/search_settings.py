@@ -104,6 +104,20 @@ class SearchSettings:
         equations by central differences (2 right-hand sides a direction) or forward ones
         reusing each stage's f (1; `dynamics.simulation.variational.FORWARD_STEP`, their error
         controlled at the section's rtol: :func:`dynamics.analysis.tangent.tangent_rtol`).
+    polish_steps : int
+        Exact-DG Newton steps after a converged full-accuracy Newton
+        (:mod:`dynamics.analysis.newton_polish`): the fixed point to the map's noise floor
+        whatever the search's path, the multipliers from the DG at it (1 + ``polish_steps`` DG
+        calls, one of them the multipliers' own); 0: none. Only where the multipliers' DG
+        propagates all directions (:attr:`polishes`).
+    start_trust_growth : float
+        The direct search's Newton starts (a seed's walk, typically 2–5 scaled from the gait):
+        the trust radius grows by this factor after a full cut step that did as the linear
+        model predicted (:attr:`dynamics.analysis.newton_settings.NewtonSettings.trust_growth`);
+        1: the fixed radius of every other Newton.
+    start_stale_trials : int or None
+        The direct search's Newton starts: a Broyden direction is refreshed after this many
+        failed trial points (:attr:`NewtonSettings.stale_trials`); None: after all 8.
     """
 
     rtol: float = 1e-9
@@ -126,6 +140,9 @@ class SearchSettings:
     floquet: str = "exact"
     floquet_directions: str = "all"
     floquet_differences: str = "central"
+    polish_steps: int = 1
+    start_trust_growth: float = 2.0
+    start_stale_trials: int | None = 2
 
     def __post_init__(self) -> None:
         if self.jacobian not in JACOBIANS:
@@ -144,6 +161,12 @@ class SearchSettings:
             raise DynamicsError(f"start_failures = {self.start_failures}: must be >= 1")
         if self.stall_iterations is not None and self.stall_iterations < 1:
             raise DynamicsError(f"stall_iterations = {self.stall_iterations}: must be >= 1")
+        if self.start_trust_growth < 1:
+            raise DynamicsError(f"start_trust_growth = {self.start_trust_growth}: must be >= 1")
+        if self.start_stale_trials is not None and self.start_stale_trials < 1:
+            raise DynamicsError(f"start_stale_trials = {self.start_stale_trials}: must be >= 1")
+        if self.polish_steps < 0:
+            raise DynamicsError(f"polish_steps = {self.polish_steps}: must be >= 0")
 
     @property
     def exact(self) -> bool:
@@ -159,6 +182,15 @@ class SearchSettings:
     def every_step_dg(self) -> bool:
         """Whether every Newton evaluation carries its DG (full Newton, ``"exact"``)."""
         return self.jacobian == "exact"
+
+    @property
+    def polishes(self) -> bool:
+        """Whether a converged Newton is polished with the exact DG (:attr:`polish_steps`).
+
+        Where the multipliers come from the exact DG in all directions: the tangent route (the
+        slope map's rows) and Richardson's differences keep Newton's point.
+        """
+        return self.polish_steps > 0 and self.exact_floquet and not self.tangent_floquet
 
     @property
     def tangent_floquet(self) -> bool:

@@ -32,14 +32,17 @@ def example_cycle(example_foot):
     return find_limit_cycle(BIPED, example_foot)
 
 
-# measured 54, 31, 49 (walks ranked by their energy balance; 46, 27, 90 in the previous order)
+# measured 60, 31, 41 (a growing trust radius for the seeds' Newton, stale Broyden directions
+# refreshed after 2 trials, the polish's last DG step as the plausibility record; before: 54, 31,
+# 49 with the walks ranked by their energy balance, 46, 27, 90 in the previous order)
 @pytest.mark.parametrize(("name", "budget"), [("foot_example.csv", 60), ("foot_hl12.csv", 60),
                                                ("foot_example_human.csv", 60)])
 def test_default_search_finds_the_gait_within_its_map_call_budget(name, budget):
     lc = find_limit_cycle(BIPED, FootProfile.from_csv(DATA / name))
     assert lc.found and lc.strategy.startswith("direct search")
     assert lc.map_calls <= budget
-    assert lc.jacobian_calls == 1  # the multipliers' DG, one step with variational equations
+    # the polish: DG at Newton's point, one exact Newton step, DG there (the multipliers' DG)
+    assert lc.jacobian_calls == 1 + SearchSettings().polish_steps
 
 
 def test_exact_floquet_agrees_with_richardson(example_foot, example_cycle):
