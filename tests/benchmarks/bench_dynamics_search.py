@@ -6,7 +6,9 @@ integrated the variational equations) in ``benchmark.extra_info`` beside the sec
 Table I biped and the bundled example's fitted foot (tests/dynamics/data/foot_example.csv):
 
 * the search from scratch (default finite-difference DG; the exact DG with full Newton,
-  ``"exact"``; the exact DG only where Newton refreshes its Jacobian, ``"exact-broyden"``);
+  ``"exact"``; the exact DG only where Newton refreshes its Jacobian, ``"exact-broyden"``),
+  and the default cold search on the human-like fitted feet (the bundled example's,
+  ``foot_example_human.csv``; the generator's ``human_foot`` case, its curvature table);
 * the limit cycle from a nearby guess, multipliers included (``"exact"``: ≤ 5 map calls);
 * the 100-step convergence study from 4 perturbed starts (`study_gait` without the search) on
   Goswami's stable compass gait (the biped's flip-unstable gaits leave their walks in a step);
@@ -54,6 +56,24 @@ def test_bench_search_from_scratch(benchmark, cycle, jacobian):
                             kwargs={"settings": SearchSettings(jacobian=jacobian)})
     _record(benchmark, lc)
     assert lc.found
+
+
+def _human_case():
+    import json
+
+    from footdesign.support_table import SupportTable
+
+    table = np.loadtxt(DATA / "foot_human_case_curvature.csv", delimiter=",", skiprows=1)
+    heel = json.loads((DATA / "foot_human_case.json").read_text())["heel_xy_m"]
+    return FootProfile.from_table(SupportTable.from_curvature(table[:, 0], table[:, 1], heel))
+
+
+@pytest.mark.parametrize("name", ["foot_example_human.csv", "human_case"])
+def test_bench_cold_search_human_like(benchmark, cycle, name):
+    foot = _human_case() if name == "human_case" else FootProfile.from_csv(DATA / name)
+    lc = benchmark.pedantic(find_limit_cycle, args=(BIPED, foot), rounds=2, iterations=1)
+    _record(benchmark, lc)
+    assert lc.found and lc.map_calls <= 60  # issue 11: a gait from the default seeds
 
 
 @pytest.mark.parametrize("jacobian", ["fd", "exact", "exact-broyden"])
