@@ -28,6 +28,10 @@ from dynamics.simulation.step import StepResult
 MAX_SWING_REVERSALS = 2
 """A swing leg may start backward (still rolling at toe-off), swing forward, and retract before
 it strikes: two reversals of ψ̇. More means it oscillated within the step (a spurious gait)."""
+POLISHED = 0.1
+"""A point whose DG step's scaled residual is within this many rtol is polished (measured after
+one polish step on seven fitted feet: 4e-13 … 9e-11 at rtol 1e-9); the polish steps no further.
+"""
 SPURIOUS = "spurious"
 """How a plausibility verdict rejecting a converged gait begins (the slope map ends a branch's
 halving on it: `dynamics.design.branch_follow`)."""
@@ -156,7 +160,8 @@ def polish(section: Section, z: FloatArray, settings: SearchSettings, *,
     if res.jacobian_exact and res.image is not None and res.jacobian is not None:
         known = (res.image, res.jacobian)
     return polish_fixed_point(lambda x: _recorded_jacobian(section, x), res,
-                              scale=section.scale, steps=settings.polish_steps, start=known)
+                              scale=section.scale, steps=settings.polish_steps, start=known,
+                              floor=POLISHED * settings.rtol)
 
 
 def _recorded_jacobian(section: Section, z: FloatArray) -> tuple[FloatArray, FloatArray] | None:

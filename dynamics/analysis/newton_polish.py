@@ -24,8 +24,8 @@ from dynamics.analysis.newton import FixedPointResult
 
 def polish_fixed_point(jacobian_fn: JacobianFunction, res: FixedPointResult, *,
                        scale: FloatArray, steps: int = 1,
-                       start: tuple[FloatArray, FloatArray] | None = None
-                       ) -> FixedPointResult:
+                       start: tuple[FloatArray, FloatArray] | None = None,
+                       floor: float = 0.0) -> FixedPointResult:
     """Return Newton's converged ``res`` moved by ``steps`` exact-DG Newton steps.
 
     Parameters
@@ -40,6 +40,10 @@ def polish_fixed_point(jacobian_fn: JacobianFunction, res: FixedPointResult, *,
         Newton steps x ← x − (DP − I)⁻¹ (P(x) − x), each evaluated with its DP.
     start : tuple of ndarray, optional
         (P, DP) at ``res.x`` when already known (full Newton with the exact DP): saves a call.
+    floor : float
+        No step from a point whose scaled residual is at most this (a point already polished:
+        a step from it would only move it by the map's noise, and a rerun warm-started from a
+        polished point would not return it bit for bit).
 
     Returns
     -------
@@ -61,6 +65,8 @@ def polish_fixed_point(jacobian_fn: JacobianFunction, res: FixedPointResult, *,
     bound = max(res.residual, 10.0 * _norm(here[0] - x, scale))
     for _ in range(steps):
         g, dg = here
+        if _norm(g - x, scale) <= floor:
+            break
         x_new = x - np.linalg.solve(dg - np.eye(x.size), g - x)
         nxt = jacobian_fn(x_new)
         calls += 1

@@ -146,6 +146,7 @@ def test_a_limit_cycle_from_a_nearby_guess_with_multipliers_in_5_map_calls(examp
     lc = find_limit_cycle(near, example_foot, example_cycle.state,
                           settings=SearchSettings(jacobian="exact"))
     assert lc.found and lc.multipliers.matrix is not None
-    # every call counted, the DG ones included: the guess and 3 full-Newton steps, the polish's
-    # one, whose recorded step is also the plausibility check (measured 5 on three committed feet)
-    assert lc.map_calls <= 5 and lc.jacobian_calls == lc.map_calls
+    # every call counted, the DG ones included: the guess and 3 full-Newton steps (all with DG),
+    # the plausibility check (full Newton's last point is already polished: residual 1e-11 <
+    # 0.1 rtol, no polish step); measured 5 on three committed feet
+    assert lc.map_calls <= 5 and lc.jacobian_calls >= lc.map_calls - 1
