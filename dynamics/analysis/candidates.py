@@ -139,7 +139,11 @@ def polish(section: Section, z: FloatArray, settings: SearchSettings, *,
 
     The section's failure counts are cleared first, so that afterwards they tell how Newton's
     trial points failed. ``max_failed``: give up after that many failed trial steps;
-    ``max_distance``: once an iterate is that far from ``z`` (scaled).
+    ``max_distance``: once an iterate is that far from ``z`` (scaled); ``far``: ``z`` is a
+    seed's walk, far from the gait (:attr:`SearchSettings.start_trust_growth`,
+    :attr:`SearchSettings.start_stale_trials`). At full accuracy (no ``tol``) a converged
+    Newton is polished by ``settings.polish_steps`` exact-DG Newton steps
+    (:mod:`dynamics.analysis.newton_polish`; :attr:`SearchSettings.polishes`).
     """
     opts = dataclasses.replace(settings.newton(), max_failed_calls=max_failed,
                                max_distance=max_distance)

@@ -204,7 +204,9 @@ def _from_guess(section: Section, guess: ArrayLike,
     z0 = section.restrict(as_state(guess, what="guess"))
     jac = None if jacobian is None else np.asarray(jacobian, dtype=float)
     far = None if max_jump is None else max_jump + opts.newton().max_step
-    res = polish(section, z0, opts, jacobian=jac, max_failed=max_failed, max_distance=far)
+    # a guess is a continuation's step (the slope map's rows): Newton's point, not polished
+    res = polish(section, z0, dataclasses.replace(opts, polish_steps=0), jacobian=jac,
+                 max_failed=max_failed, max_distance=far)
     if (jumped := _jump(section, res, z0, max_jump)):
         log.add(f"guess: Newton {res.reason}; {jumped}", res)
         return None, jumped

@@ -109,7 +109,9 @@ class SearchSettings:
         (:mod:`dynamics.analysis.newton_polish`): the fixed point to the map's noise floor
         whatever the search's path, the multipliers from the DG at it (1 + ``polish_steps`` DG
         calls, one of them the multipliers' own); 0: none. Only where the multipliers' DG
-        propagates all directions (:attr:`polishes`).
+        propagates all directions (:attr:`polishes`), and in the search and the warm start
+        (:func:`dynamics.find_limit_cycle` without a ``guess``), not from a guess (a
+        continuation's step: the slope map's rows).
     start_trust_growth : float
         The direct search's Newton starts (a seed's walk, typically 2–5 scaled from the gait):
         the trust radius grows by this factor after a full cut step that did as the linear

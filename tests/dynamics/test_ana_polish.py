@@ -103,14 +103,14 @@ def example_cycle(example_foot):
     return find_limit_cycle(BIPED, example_foot)
 
 
-def test_a_cold_search_and_a_guess_give_one_fixed_point(example_foot, example_cycle):
+def test_a_cold_search_and_a_warm_start_give_one_fixed_point(example_foot, example_cycle):
     section = Section(BIPED, example_foot, 1e-9)
     z = section.restrict(example_cycle.state)
-    off = z + 1e-4 * section.scale * np.random.default_rng(1).uniform(-1, 1, z.size)
-    guessed = find_limit_cycle(BIPED, example_foot, section.lift(off))
-    unpolished = find_limit_cycle(BIPED, example_foot, section.lift(off),
+    off = section.lift(z + 1e-4 * section.scale * np.random.default_rng(1).uniform(-1, 1, z.size))
+    guessed = find_limit_cycle(BIPED, example_foot, warm_start=off)
+    unpolished = find_limit_cycle(BIPED, example_foot, warm_start=off,
                                   settings=SearchSettings(polish_steps=0))
-    assert guessed.found and unpolished.found
+    assert guessed.found and unpolished.found and guessed.strategy == "warm start"
     # measured 2e-13 apart (main's unpolished fixed points: 5.6e-11 … 1.2e-8 from the polished)
     assert np.max(np.abs(guessed.state - example_cycle.state)) <= 1e-9
     # Newton stops below 100·rtol; the polished residual is the DG map's noise (5e-12 measured)
@@ -147,6 +147,6 @@ def test_a_limit_cycle_from_a_nearby_guess_with_multipliers_in_5_map_calls(examp
                           settings=SearchSettings(jacobian="exact"))
     assert lc.found and lc.multipliers.matrix is not None
     # every call counted, the DG ones included: the guess and 3 full-Newton steps (all with DG),
-    # the plausibility check (full Newton's last point is already polished: residual 1e-11 <
-    # 0.1 rtol, no polish step); measured 5 on three committed feet
+    # the plausibility check (a guess is not polished: full Newton's last point is within
+    # 1e-11 already); measured 5 on three committed feet
     assert lc.map_calls <= 5 and lc.jacobian_calls >= lc.map_calls - 1

@@ -42,7 +42,10 @@ def test_the_search_multipliers_are_the_full_dg(searches):
 
 
 def test_tangent_dg_keeps_the_fixed_point_and_the_multipliers(searches):
-    full, tangent = searches
+    _, tangent = searches
+    # the same Newton path: the full route without the polish (which moves its point to the
+    # map's noise floor; the tangent route keeps Newton's, within its 1e-7 tolerance)
+    full = find_limit_cycle(BIPED, FOOT, settings=SearchSettings(polish_steps=0))
     section = Section(BIPED, FOOT)
     gap = np.abs(section.restrict(tangent.state) - section.restrict(full.state)) / section.scale
     assert np.max(gap) <= 1e-8
