@@ -48,7 +48,7 @@ period-2 search, when it runs, with the bar already full); the slope map is the 
 # Each stage's version is part of its cache key: bump it when its output changes
 # (the history: docs/ARCHITECTURE.md, "Stage versions").
 VERSIONS = {"keypoints": "10", "trajectory": "15", "foot": "8", "foot-given": "2",
-            "gait": "17", "design": "4"}
+            "gait": "18", "design": "4"}
 
 
 def build_stages(

@@ -50,10 +50,10 @@ def polish_fixed_point(jacobian_fn: JacobianFunction, res: FixedPointResult, *,
     FixedPointResult
         At the last evaluated point: ``residual`` there, ``jacobian`` its exact DP
         (``jacobian_exact``), ``image`` P there, ``map_calls`` and ``history`` extended by
-        the polish. A step whose map fails, or whose residual exceeds ten times the larger of
-        Newton's and the start's (a near-singular DP − I), ends the polish at the point before
-        it; when even the first evaluation fails, ``res`` comes back unchanged (its calls
-        counted).
+        the polish. A step whose map fails, or whose residual exceeds both Newton's and ten
+        times the start's (a near-singular DP − I: the least-squares step), ends the polish at
+        the point before it; when even the first evaluation fails, ``res`` comes back unchanged
+        (its calls counted).
     """
     if not res.converged or steps < 1:
         return res
@@ -67,7 +67,7 @@ def polish_fixed_point(jacobian_fn: JacobianFunction, res: FixedPointResult, *,
         g, dg = here
         if _norm(g - x, scale) <= floor:
             break
-        x_new = x - np.linalg.solve(dg - np.eye(x.size), g - x)
+        x_new = x - np.linalg.lstsq(dg - np.eye(x.size), g - x, rcond=None)[0]
         nxt = jacobian_fn(x_new)
         calls += 1
         if nxt is None or not _norm(nxt[0] - x_new, scale) <= bound:
