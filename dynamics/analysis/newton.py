@@ -4,7 +4,10 @@ The map ``P`` (here: the gait map G of Eq. 23 restricted to free coordinates) is
 ``z -> P(z)`` that may *fail* (return ``None``: a fall, flight, no heel strike ...). We solve
 F(z) = P(z) - z = 0 with Newton's method on the finite-difference Jacobian DP - I, globalised
 by a step cap (trust radius in scaled coordinates) and backtracking on ||F||; when the
-backtracking fails, Levenberg–Marquardt-regularised steps are tried before giving up. Failures of
+backtracking fails, Levenberg–Marquardt-regularised steps are tried before giving up (optionally
+the trust radius grows after cut steps that did as the linear model predicted, and a stale
+Broyden direction is refreshed after a few failed trials: ``NewtonSettings.trust_growth``,
+``stale_trials``; the gait search's starts from far). Failures of
 the map are part of the line search (a failed trial point is treated as an infinitely bad one),
 never exceptions.
 

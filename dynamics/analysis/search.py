@@ -8,7 +8,10 @@ strategy has three parts, each returning only *plausible* fixed points
 1. **Direct.** The 48 seeds of :mod:`dynamics.analysis.seeds` are walked ``warmup_steps`` steps
    through the map; Newton (:mod:`dynamics.analysis.newton`) starts from the walks that
    completed every step, then those whose rates changed least over a step (their energy
-   balance), each from its iterate that moved least; a stable fixed point, or one reached
+   balance), each from its iterate that moved least (its trust radius growing, stale Broyden
+   directions refreshed early: ``SearchSettings.start_trust_growth``, ``start_stale_trials``;
+   a converged point polished with the exact DG, :mod:`dynamics.analysis.newton_polish`); a
+   stable fixed point, or one reached
    twice, ends the attempts and the least unstable of the distinct plausible fixed points
    found is kept.
 2. **Slope.** The direct search on a shallower slope (``slope_start_fraction`` of it), where
