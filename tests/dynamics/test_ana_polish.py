@@ -115,8 +115,8 @@ def test_a_cold_search_and_a_warm_start_give_one_fixed_point(example_foot, examp
     assert np.max(np.abs(guessed.state - example_cycle.state)) <= 1e-9
     # Newton stops below 100·rtol; the polished residual is the DG map's noise (5e-12 measured)
     assert example_cycle.residual <= 1e-10 < unpolished.residual <= 1e-7
-    # the multipliers' DG is integrated at points 1e-13 apart: within its own noise, 1e-7 relative
-    # measured on the dominant |λ| 6.5 (3.8e-8); the issue's 1e-6 relative on every multiplier
+    # the multipliers' DG is integrated at points 1e-13 apart, so they agree to the DG step's own
+    # noise (measured 1.7e-6 abs at most, 2.6e-7 of max |λ| 6.5): the issue's 1e-6 relative
     lam, ref = guessed.multipliers.nontrivial, example_cycle.multipliers.nontrivial
     assert np.max(np.abs(np.sort_complex(lam) - np.sort_complex(ref))) <= 1e-6 * np.max(
         np.abs(ref))
