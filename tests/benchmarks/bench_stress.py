@@ -26,6 +26,9 @@ one far off, a traceback,
 an exit 2, stances missed or invented, heights over 4 mm, an implausible foot far off; and
 the table of ``confidence`` against far off / within (`confidence_table`). ``--keep DIR``
 writes the sequences and their runs there and keeps them (to judge a verdict offline).
+``--full K`` also runs the first K draws through the whole pipeline (`run_full`: the gait
+stage, the report; ``--strict`` adds the CLI's ``--strict``), one JSON line each: exit code,
+traceback or error, the foot verdict, the gait found or its reason.
 """
 
 from __future__ import annotations
@@ -145,6 +148,41 @@ def run_spec(root: Path, name: str, seed: int, spec: ks.SequenceSpec) -> dict[st
     return row
 
 
+def run_full(root: Path, name: str, seed: int, spec: ks.SequenceSpec, *,
+             strict: bool = False) -> dict[str, object]:
+    """Run a written sequence (`run_spec`'s folder) through the whole pipeline; its gait row.
+
+    The stages up to the foot come from the cache where `run_spec` ran them with the same
+    options. The row: exit code, a traceback or the one-line error, the foot verdict and the
+    gait found (step length, m) or its stated reason (``gait.json`` and the summary's line).
+    """
+    folder, data = root / f"{name}_s{seed}", root / "data"
+    options = ["--strict"] if strict else []
+    result = CliRunner().invoke(app, [str(folder), "--data-dir", str(data), "-q", *options,
+                                      "--fps", str(spec.fps),
+                                      "--leg-length-m", str(spec.leg_length_m)])
+    row: dict[str, object] = {"case": name, "seed": seed, "exit": result.exit_code,
+                              "strict": strict}
+    if result.exception is not None and not isinstance(result.exception, SystemExit):
+        row["error"] = f"TRACEBACK {type(result.exception).__name__}: {result.exception}"
+    elif result.exit_code:
+        row["error"] = result.output.strip().splitlines()[-1] if result.output.strip() else "?"
+    run = data / folder.name
+    if (run / "foot" / "fit.json").is_file():
+        info = FootFit.load(run / "foot").fit_json()
+        row["plausible"], row["confidence"] = info["plausible"], info.get("confidence")
+    gait = run / "gait" / "gait.json"
+    if gait.is_file():
+        study = json.loads(gait.read_text(encoding="utf-8"))
+        row["gait"] = f"step {study['step_length_m']:.3f} m" if study["found"] \
+            else f"none: {study.get('reason', '')}"
+    report = run / "report.json"
+    if report.is_file():
+        rows = json.loads(report.read_text(encoding="utf-8"))["summary"]
+        row["summary_gait"] = next((value for key, value in rows if key == "gait found"), None)
+    return row
+
+
 def fuzz_scores(traj: kp.StanceTrajectories, truth: ks.Truth) -> dict[str, float]:
     """Leg angle RMS (deg) and mean-path RMS (mm) against the truth (`compare`)."""
     if not truth.stances:
@@ -212,11 +250,14 @@ def fuzz_row(row: dict[str, object], conditions: dict[str, object]) -> str:
     return f"[{classify(row)}] {format_row(row)} | {extra} | {truth}\n    {drawn}"
 
 
-def run_fuzz(count: int, seed: int, out: Path | None, keep: Path | None = None) -> None:
+def run_fuzz(count: int, seed: int, out: Path | None, keep: Path | None = None, *,
+             full: int = 0, strict: bool = False) -> None:
     """Run ``count`` drawn sequences (seeds ``seed`` …), print them worst first.
 
     With ``keep``, the sequences and their run folders are written there and kept (to
-    judge a verdict on the stored artifacts later), else in a temporary folder.
+    judge a verdict on the stored artifacts later), else in a temporary folder. The first
+    ``full`` draws also go through the whole pipeline (`run_full`, ``--strict`` with
+    ``strict``), one more line each.
     """
     rows = []
     with tempfile.TemporaryDirectory(prefix="bench-fuzz-") as scratch:
@@ -226,6 +267,10 @@ def run_fuzz(count: int, seed: int, out: Path | None, keep: Path | None = None) 
             row = run_spec(Path(tmp), "fuzz", k, draw.spec)
             rows.append((row, draw.conditions))
             print(fuzz_row(row, draw.conditions), flush=True)
+            if k - seed < full:
+                whole = run_full(Path(tmp), "fuzz", k, draw.spec, strict=strict)
+                print("    full:", json.dumps(whole, default=str), flush=True)
+                row["full"] = whole
             if out is not None:
                 with out.open("a") as f:
                     f.write(json.dumps({"row": row, "conditions": draw.conditions},
@@ -275,9 +320,12 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=None, help="append the fuzz rows as JSON")
     parser.add_argument("--keep", type=Path, default=None,
                         help="write the fuzz sequences and runs here and keep them")
+    parser.add_argument("--full", type=int, default=0,
+                        help="run the first FULL fuzz draws through the whole pipeline too")
+    parser.add_argument("--strict", action="store_true", help="the full runs with --strict")
     args = parser.parse_args()
     if args.fuzz:
-        run_fuzz(args.fuzz, args.seed, args.out, args.keep)
+        run_fuzz(args.fuzz, args.seed, args.out, args.keep, full=args.full, strict=args.strict)
         return
     if args.round4 or args.round5:
         args.cases = list(ROUND_4 if args.round4 else ROUND_5)
