@@ -12,7 +12,8 @@ and toe ends within 4 mm, the profile within 2 mm). Three levels, each with its 
 - ``"poor"``: the foot is implausible, or the data cannot place it even within the human range:
   the 2-SD interval of its length (or of its height h(γ)) is wider than the human range of
   foot lengths (ankle heights) itself, 0.153 L (0.071 L), so that the data cannot tell a short
-  foot from a long one.
+  foot from a long one. The input's suspect notes follow the poor reasons too (they may be
+  the cause).
 
 An end's 1-SD uncertainty adds in quadrature what each measure says about it: the stance
 bootstrap's SD; the part of the length beyond the foot angles every stance reaches between
@@ -130,8 +131,9 @@ def judge_confidence(inputs: ConfidenceInputs, *, end_sd_max_m: float,
     """Return the level and its reasons (see the module notes; bounds in m, 1 SD)."""
     poor = [f"implausible: {line}" for line in inputs.failed_checks]
     poor += _poor_lines(inputs, poor_length_sd_m, poor_profile_sd_m)
-    if poor:
-        return Confidence(level="poor", reasons=tuple(poor))
+    inputs_said = [f"input: {note}" for note in inputs.data_notes]
+    if poor:  # the input's notes too: they may be the cause (non-square pixels)
+        return Confidence(level="poor", reasons=(*poor, *inputs_said))
     lines = _stance_lines(inputs.legs)
     if any(not math.isfinite(e.bootstrap_sd_m) for e in inputs.ends):
         lines.append("no stance bootstrap (fewer than 2 stances): the foot's uncertainty is "
@@ -142,7 +144,7 @@ def judge_confidence(inputs: ConfidenceInputs, *, end_sd_max_m: float,
     if math.isfinite(inputs.profile_sd_max_m) and inputs.profile_sd_max_m > profile_sd_max_m:
         lines.append(f"profile ±{_mm(inputs.profile_sd_max_m)} (1 SD, largest over the "
                      f"measured foot angles) is more than {_mm(profile_sd_max_m)}")
-    lines += [f"input: {note}" for note in inputs.data_notes]
+    lines += inputs_said
     return Confidence(level="uncertain" if lines else "good", reasons=tuple(lines))
 
 

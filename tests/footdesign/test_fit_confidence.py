@@ -99,6 +99,15 @@ def test_an_implausible_foot_is_poor_with_its_check():
                                         "range",))
 
 
+def test_a_poor_foot_keeps_the_inputs_note():
+    # fuzz draw 2000 (4:3 pixels shown 16:9): the foot was poor by its roll-over radius and
+    # the summary's confidence row said only "poor", the stretched x that caused it unsaid
+    note = "pixels look non-square: pixel aspect 1.31"
+    level = judged(failed=("roll-over radius 635 mm is above the human range",), notes=(note,))
+    assert level.level == "poor"
+    assert level.reasons[-1] == f"input: {note}"
+
+
 def test_no_bootstrap_is_uncertain():
     level = judged(heel=(math.nan,), toe=(math.nan,), profile_mm=math.nan, legs=("L",))
     assert level.level == "uncertain"
