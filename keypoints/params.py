@@ -107,11 +107,15 @@ class CleanParams(_FromDict):
     pixel_aspect : float or None
         Width over height of the picture's pixels as the keypoints have them (x measured = a ×
         x true; 4/3: a 4:3 picture shown 16:9); None: estimated from the walker's thigh and
-        shank lengths (`keypoints.aspect`) and, when significant, warned of (x divided by it
-        only with ``correct_aspect``); 1: never estimated nor corrected.
+        shank lengths (`keypoints.aspect`) and, when significant, x divided by it (with
+        ``correct_aspect``, the default) or only warned of; 1: never estimated nor corrected.
     correct_aspect : bool
-        Divide x by a significant estimated aspect (off by default: the estimate also reads
-        pose-dependent errors of real keypoints, 1.22 on the shared real clip).
+        Divide x by a significant estimated aspect (default). Left as read, 4:3 pixels shown
+        16:9 put the stance ankle heights 25–39 mm off (8 of 8 such randomised walkers, each
+        found significant; 0 of 51 others); corrected, 2.8–11.7 mm. The estimate also reads
+        pose-dependent errors of real keypoints (1.22 ± 0.065 on the shared real clip, whose
+        pixels are square): there it is not significant, and nothing is corrected. False:
+        warn only.
     aspect_tolerance : float
         An estimated aspect is acted on only when a ± ``aspect_sigmas`` SE lies wholly beyond
         1 ± this (relative): real non-square pixels are 6.7 % off or more (16:15, 10:11, 4:3),
@@ -133,7 +137,7 @@ class CleanParams(_FromDict):
     pixel_aspect: float | None = None
     aspect_tolerance: float = 0.03
     aspect_sigmas: float = 4.0
-    correct_aspect: bool = False
+    correct_aspect: bool = True
 
     def __post_init__(self) -> None:
         _positive(self, "gate_heights", "max_lost_s", "merge_gap_s", "min_travel_heights",

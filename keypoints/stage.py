@@ -88,10 +88,11 @@ def track_square_walker(raw: RawFrames, params: CleanParams | None = None) -> Ke
     KeypointTracks
         `track_walker`'s own result when the pixels are square (within the SE and the
         tolerance) or the input is 3-D markers; an estimated aspect that is not 1 is only
-        warned of and noted (``info.source_notes``) unless ``params.correct_aspect``: the
-        estimate reads pose-dependent keypoint errors too (the shared real clip: 1.22 ± 0.065
-        with square pixels); a given aspect, or an estimated one with ``correct_aspect``, gives
-        the track of the corrected keypoints, ``info.source_notes`` ending with its note.
+        only warned of and noted (``info.source_notes``) when ``params.correct_aspect`` is
+        False; a given aspect, or an estimated one with ``correct_aspect`` (the default),
+        gives the track of the corrected keypoints, ``info.source_notes`` ending with its note
+        (an estimated one's: "pixels estimated non-square: …", which the foot stage reads as
+        a reason for an ``"uncertain"`` foot: x is only as right as the estimate).
     """
     params = params or CleanParams()
     tracks = track_walker(raw, params)
@@ -107,8 +108,11 @@ def track_square_walker(raw: RawFrames, params: CleanParams | None = None) -> Ke
         return replace(tracks, info=replace(tracks.info,
                                             source_notes=(*tracks.info.source_notes, note)))
     centre = 0.5 * float(np.nanmin(raw.points[..., 0]) + np.nanmax(raw.points[..., 0]))
-    note = (f"non-square pixels: pixel aspect {aspect:.4f} ({why}); x divided by it about "
-            f"column {centre:.0f} px before tracking")
+    head = "non-square pixels" if why == "given" else "pixels estimated non-square"
+    note = (f"{head}: pixel aspect {aspect:.4f} ({why}); x divided by it about column "
+            f"{centre:.0f} px before tracking"
+            + ("" if why == "given" else
+               " (if the pixels are square, set pixel_aspect = 1 under [keypoints])"))
     warnings.warn(note, stacklevel=2)
     fixed = replace(raw, points=stretch_x(raw.points, 1.0 / aspect, centre),
                     source_notes=(*raw.source_notes, note))

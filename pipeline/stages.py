@@ -47,7 +47,7 @@ GAIT_PHASES = 4
 period-2 search, when it runs, with the bar already full); the slope map is the fourth."""
 # Each stage's version is part of its cache key: bump it when its output changes
 # (the history: docs/ARCHITECTURE.md, "Stage versions").
-VERSIONS = {"keypoints": "10", "trajectory": "15", "foot": "9", "foot-given": "2",
+VERSIONS = {"keypoints": "11", "trajectory": "15", "foot": "9", "foot-given": "2",
             "gait": "19", "design": "4"}
 
 
@@ -201,9 +201,10 @@ def foot_stage(params: dict[str, Any]) -> Stage:
     return _stage("foot", params, compute, load_foot_fit, needs=("keypoints", "trajectory"))
 
 
-#: ``tracks.json`` ``source_notes`` that say the keypoints' geometry is bent (`keypoints.stage`:
-#: pixels estimated non-square and left as read); the foot stage's data notes.
-GEOMETRY_NOTE_PREFIXES = ("pixels look non-square",)
+#: ``tracks.json`` ``source_notes`` that say the keypoints' geometry is bent or was unbent only
+#: as well as an estimate (`keypoints.stage`: pixels estimated non-square, left as read or x
+#: divided by the estimate); the foot stage's data notes.
+GEOMETRY_NOTE_PREFIXES = ("pixels look non-square", "pixels estimated non-square")
 
 
 def load_foot_fit(directory: Path) -> FootFit:

@@ -137,8 +137,9 @@ def test_anamorphic_pixels_corrected_with_a_note(tmp_path: Path) -> None:
     x is the true one within the estimate's SE (0.3 % of the walker's span)."""
     raw, _ = _raw("human_foot", 4 / 3, str(tmp_path / "wide"))
     square_raw, _ = _raw("human_foot", 1.0, str(tmp_path / "square"))
-    with pytest.warns(UserWarning, match=r"non-square pixels: pixel aspect 1\.3\d+ \(estimated"):
-        tracks = track_square_walker(raw, kp.CleanParams(correct_aspect=True))
+    with pytest.warns(UserWarning,
+                      match=r"pixels estimated non-square: pixel aspect 1\.3\d+ \(estimat"):
+        tracks = track_square_walker(raw)  # correct_aspect is the default
     assert "pixel aspect 1.3" in tracks.info.source_notes[-1]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -153,13 +154,13 @@ def test_anamorphic_pixels_corrected_with_a_note(tmp_path: Path) -> None:
     assert span > 500.0
 
 
-def test_an_estimated_aspect_is_only_warned_of_by_default(tmp_path: Path) -> None:
-    """Without ``correct_aspect`` a significant estimate is said (a warning naming the value to
+def test_an_estimated_aspect_is_only_warned_of_without_correct_aspect(tmp_path: Path) -> None:
+    """``correct_aspect=False``: a significant estimate is said (a warning naming the value to
     give, a ``source_notes`` line) and x is left as read: `track_walker`'s keypoints."""
     raw, _ = _raw("human_foot", 4 / 3, str(tmp_path))
     with pytest.warns(UserWarning, match=r"pixels look non-square: pixel aspect 1\.3\d+ .*"
                       r"set pixel_aspect = 1\.3\d+ under \[keypoints\]"):
-        tracks = track_square_walker(raw)
+        tracks = track_square_walker(raw, kp.CleanParams(correct_aspect=False))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         plain = kp.track_walker(raw)

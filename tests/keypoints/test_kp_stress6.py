@@ -182,10 +182,10 @@ def test_anamorphic_pixels_are_found_or_refused(tmp_path: Path) -> None:
     """Non-square pixels (4:3 shown 16:9): before, heights 34.2 mm RMS on human_foot seed 0
     (the stretched x read as a foot rolling on a line 34 mm low); now the pixel aspect is
     found from the thigh and shank (1.339 ± 0.005, `keypoints.aspect`) and x divided by it:
-    1.69 mm, every stance (with ``correct_aspect``; by default it is only warned of)."""
+    1.69 mm, every stance (``correct_aspect``, the default)."""
     spec = case("human_foot", 0)
     spec = replace(spec, camera=replace(spec.camera, pixel_aspect=4 / 3))
-    traj, sequence = _extract(spec, tmp_path, kp.CleanParams(correct_aspect=True))
+    traj, sequence = _extract(spec, tmp_path, kp.CleanParams())
     assert height_rms_m(traj, sequence.truth) < 0.004
     assert _matched(traj, sequence.truth) == {"L": (3, 3), "R": (3, 3)}
 
@@ -247,15 +247,21 @@ def _foot_json(spec: ks.SequenceSpec, root: Path) -> dict[str, object]:
     return info
 
 
-def test_fuzz_3_anamorphic_foot_is_not_called_good(tmp_path: Path) -> None:
-    """Fuzz draw 3 (4:3 pixels shown 16:9, left as read): plausible, profile 31.8 mm from the
-    truth. Its ``confidence`` names the pixels (and the ends' SDs), never "good"."""
+def test_fuzz_3_anamorphic_pixels_are_corrected_and_said(tmp_path: Path) -> None:
+    """Fuzz draw 3 (4:3 pixels shown 16:9): x divided by the estimated aspect (1.338 ± 0.016),
+    the foot 274 mm for a true 290 (left as read: profile 31.8 mm from the truth, now 5.2).
+    Its ``confidence`` names the estimate, as a reason that keeps the foot from "good": x is
+    only as right as the estimate."""
     info = _foot_json(fuzz_spec(3).spec, tmp_path)
     assert info["plausible"] is True
-    assert info["confidence"] == "uncertain"
+    assert info["confidence"] in ("uncertain", "poor")
     reasons = info["confidence_reasons"]
     assert isinstance(reasons, list)
-    assert any(r.startswith("input: pixels look non-square") for r in reasons)
+    assert any(r.startswith("input: pixels estimated non-square: pixel aspect 1.3")
+               for r in reasons)
+    length = info["foot_length_m"]
+    assert isinstance(length, float)
+    assert length == pytest.approx(0.290, rel=0.15)  # the bench's "far off" bound
 
 
 def test_fuzz_7_runaway_toe_is_poor(tmp_path: Path) -> None:
