@@ -11,6 +11,10 @@ from typing import Any, Self
 
 from keypoints.errors import ParameterError
 
+#: A leg (thigh + shank) this long, in metres, or the length is a slip of units (cm, mm, feet
+#: given as metres): a toddler's is ≈ 0.25 m, the tallest adults' ≈ 1.3 m, walking robots 0.2–2 m.
+LEG_RANGE_M = (0.2, 3.0)
+
 
 def _positive(owner: object, *names: str) -> None:
     """Raise `ParameterError` unless each named field is None or > 0."""
@@ -192,7 +196,8 @@ class TrajectoryParams(_FromDict):
     robot_leg_length_m : float
         Default scale: each stance's thigh + shank length maps to this (Table I L_nat).
     subject_leg_length_m : float or None
-        The subject's real leg length (thigh + shank); overrides the robot's.
+        The subject's real leg length (thigh + shank); overrides the robot's. Both within
+        `LEG_RANGE_M` (0.2–3 m: another value is a slip of units).
     px_per_m : float or None
         An explicit scale; overrides both leg lengths.
     scale_per_leg : bool
@@ -280,5 +285,10 @@ class TrajectoryParams(_FromDict):
                   "bridge_height_m", "min_stance_s", "min_walk_speed_legs", "min_stride_legs",
                   "footfall_ground_sigmas", "nonrigid_sigmas", "nonrigid_floor_m",
                   "unplanted_sigmas", "unplanted_floor_m")
+        for name in ("robot_leg_length_m", "subject_leg_length_m"):
+            value = getattr(self, name)
+            if value is not None and not LEG_RANGE_M[0] <= value <= LEG_RANGE_M[1]:
+                raise ParameterError(f"TrajectoryParams.{name} must be a leg's thigh + shank, "
+                                     f"{LEG_RANGE_M[0]}–{LEG_RANGE_M[1]} m, got {value!r}")
         if self.n_phase < 2:
             raise ParameterError(f"TrajectoryParams.n_phase must be >= 2, got {self.n_phase}")

@@ -44,6 +44,14 @@ def test_version(runner):
     assert result.stdout.startswith("run-pipeline (pose2foot) ")
 
 
+@pytest.mark.parametrize("length", ["50", "0.05"])
+def test_a_leg_length_in_the_wrong_units_is_named(runner, tmp_path, length):
+    """Centimetres (or millimetres, or feet) given as metres: the leg length named, not "no
+    complete stance" after the stages have run on a 50 m walker."""
+    result = invoke(runner, tmp_path, "--leg-length-m", length)
+    assert_one_line_error(result, "subject_leg_length_m", "0.2–3.0 m", length)
+
+
 def test_no_such_folder(runner, tmp_path):
     result = invoke(runner, tmp_path, str(tmp_path / "nope"))
     assert_one_line_error(result, "nope", "no such folder")
