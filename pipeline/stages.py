@@ -47,7 +47,7 @@ GAIT_PHASES = 4
 period-2 search, when it runs, with the bar already full); the slope map is the fourth."""
 # Each stage's version is part of its cache key: bump it when its output changes
 # (the history: docs/ARCHITECTURE.md, "Stage versions").
-VERSIONS = {"keypoints": "10", "trajectory": "15", "foot": "8", "foot-given": "2",
+VERSIONS = {"keypoints": "10", "trajectory": "16", "foot": "8", "foot-given": "2",
             "gait": "17", "design": "4"}
 
 

@@ -46,6 +46,7 @@ from keypoints.trajectory.heading import (
     frame_direction,
     walking_direction,
 )
+from keypoints.trajectory.hip_labels import hips_swapped, near_side, swap_hips
 from keypoints.trajectory.legs import LegPoints, leg_points, mid_hip
 from keypoints.trajectory.planted import heelless_ankle_contact
 from keypoints.trajectory.relabel import alternate_legs, swap_lower, swap_mask
@@ -225,6 +226,7 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
     reverse = frame_direction(pelvis[:, 0], rate, walk, _facing_px(legs)) < 0
     ground, scale, every = _geometry(legs, hip_speed, rate, params, walk_px_s=walk,
                                      reverse=reverse)
+    legs = swap_hips(legs, hips_swapped(legs, reverse, near_side(ground.offset_px)))
     falls = _whole(every)
     motion = footfall_motion(legs, falls, pelvis, ground=ground, scale=scale, rate_hz=rate)
     kinds = classify(falls, motion,

@@ -26,6 +26,11 @@ one far off, a traceback,
 an exit 2, stances missed or invented, heights over 4 mm, an implausible foot far off; and
 the table of ``confidence`` against far off / within (`confidence_table`). ``--keep DIR``
 writes the sequences and their runs there and keeps them (to judge a verdict offline).
+
+``--attribute DIR``: on such a kept campaign, per draw the stance quantities against the truth
+(heights, leg-angle bias over the stances and its scatter, scale error, events, mean path, the
+perspective's predicted lean) and the foot's length and profile errors, then each quantity's
+and condition's Spearman correlation with the foot's errors (`stress_attribution`).
 """
 
 from __future__ import annotations
@@ -275,7 +280,14 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=None, help="append the fuzz rows as JSON")
     parser.add_argument("--keep", type=Path, default=None,
                         help="write the fuzz sequences and runs here and keep them")
+    parser.add_argument("--attribute", type=Path, default=None,
+                        help="attribute the foot errors of a kept fuzz campaign (its --keep)")
     args = parser.parse_args()
+    if args.attribute:
+        from stress_attribution import attribute  # next to this script
+
+        attribute(args.attribute)
+        return
     if args.fuzz:
         run_fuzz(args.fuzz, args.seed, args.out, args.keep)
         return
