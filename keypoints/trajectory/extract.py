@@ -46,7 +46,11 @@ from keypoints.trajectory.heading import (
     frame_direction,
     walking_direction,
 )
-from keypoints.trajectory.hip_labels import hips_swapped, near_side, swap_hips
+from keypoints.trajectory.hip_labels import (
+    depth_vanishing_px,
+    hips_swapped,
+    swap_hips,
+)
 from keypoints.trajectory.legs import LegPoints, leg_points, mid_hip
 from keypoints.trajectory.planted import heelless_ankle_contact
 from keypoints.trajectory.relabel import alternate_legs, swap_lower, swap_mask
@@ -226,7 +230,7 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
     reverse = frame_direction(pelvis[:, 0], rate, walk, _facing_px(legs)) < 0
     ground, scale, every = _geometry(legs, hip_speed, rate, params, walk_px_s=walk,
                                      reverse=reverse)
-    legs = swap_hips(legs, hips_swapped(legs, reverse, near_side(ground.offset_px)))
+    legs = swap_hips(legs, hips_swapped(legs, reverse))
     falls = _whole(every)
     motion = footfall_motion(legs, falls, pelvis, ground=ground, scale=scale, rate_hz=rate)
     kinds = classify(falls, motion,
@@ -240,7 +244,8 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
                             f"footfalls: {_kinds_text(kinds)}")
     check_fixed_camera(planted_drift_m_s(legs, used, ground, scale.px_per_m, rate),
                        walk / scale.px_per_m)
-    ground = with_vertical(ground, pelvis[_walking_frames(used, len(pelvis))])
+    walking = _walking_frames(used, len(pelvis))
+    ground = with_vertical(ground, pelvis[walking], depth_vanishing_px(legs, walking))
     stances, events, unseen = build_stances(legs, used, pelvis=pelvis, ground=ground,
                                             tracks=tracks, params=params)
     if not stances:

@@ -83,7 +83,8 @@ class GroundLine:
         return np.stack([x + y * np.tan(self.tilt_rad), y], axis=-1)
 
 
-def with_vertical(ground: GroundLine, hip_xy_fu: np.ndarray) -> GroundLine:
+def with_vertical(ground: GroundLine, hip_xy_fu: np.ndarray,
+                  depth_vanishing_fu: np.ndarray | None = None) -> GroundLine:
     """Return the ground line with the true vertical taken from the hip's path.
 
     A camera that is rolled tilts the floor line, the hip's path and every vertical alike. A
@@ -99,12 +100,39 @@ def with_vertical(ground: GroundLine, hip_xy_fu: np.ndarray) -> GroundLine:
     ground : GroundLine
     hip_xy_fu : ndarray, shape (m, 2)
         Image-up px of the hip centre while walking (NaN rows ignored).
+    depth_vanishing_fu : ndarray, shape (2,), optional
+        The vanishing point of the direction across the walk (image-up px; from the two hips,
+        `hip_labels.depth_vanishing_px`). It lies on the horizon, and so does the vanishing
+        point of the walk, where the floor line and the hip's path meet: the horizon through
+        both has the roll's slope whatever the camera height (`horizon_slope`), and is used
+        instead of the hip's path when given and the floor line is straight (a bent one,
+        `bend_per_px`, has no one slope to meet the hip's path with).
     """
     good = hip_xy_fu[np.isfinite(hip_xy_fu).all(axis=1)]
     if len(good) < 3 or np.ptp(good[:, 0]) == 0:
         return ground
     hip = fit_ground({"L": good}, per_leg=False)
-    return replace(ground, tilt_rad=hip.slope_rad - ground.slope_rad)
+    level = hip.slope_rad
+    if depth_vanishing_fu is not None and ground.bend_per_px == 0:
+        offset = float(np.mean(list(ground.offset_px.values())))
+        level = horizon_slope(ground.slope_rad, offset, hip.slope_rad, hip.offset_px["L"],
+                              depth_vanishing_fu)
+    return replace(ground, tilt_rad=level - ground.slope_rad)
+
+
+def horizon_slope(floor_rad: float, floor_px: float, hip_rad: float, hip_px: float,
+                  vanishing_px: np.ndarray) -> float:
+    """Return the angle (rad) of the horizon through the walk's and a second vanishing point.
+
+    The floor line Y = floor_px + tan(floor_rad) X and the hip's path meet at the walk's
+    vanishing point (at infinity when parallel: homogeneous coordinates); ``vanishing_px``
+    (2,) is another point of the horizon. All image-up px.
+    """
+    floor = np.array([np.tan(floor_rad), -1.0, floor_px])
+    path = np.array([np.tan(hip_rad), -1.0, hip_px])
+    walk = np.cross(floor, path)
+    horizon = np.cross(np.array([vanishing_px[0], vanishing_px[1], 1.0]), walk)
+    return float(np.arctan(-horizon[0] / horizon[1]))
 
 
 def fit_ground(samples: dict[str, np.ndarray], per_leg: bool, bend: bool = False

@@ -30,6 +30,7 @@ from keypoints.trajectory.legs import LegPoints
 _MIN_FRAMES = 10  # frames with both hips seen, to fit the offset's moments
 _T = 3.0  # noise SDs of evidence that turn an isolated frame's hips round (`_switch_cost`)
 _REJECT = 4.0  # noise SDs off ±the fitted offset: a frame left out of the refit
+_MAD_TO_SD = 1.4826
 
 
 def _moment_fit(d: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -81,8 +82,8 @@ def hip_offset_fit(d_px: np.ndarray, u_px: np.ndarray, near_right: int = 0
     u_px : ndarray, shape (n,)
         The hips' mean column (px).
     near_right : int
-        +1: the leg labelled right is nearer the camera (its foot's ground line lower), −1:
-        the left one, 0: not known.
+        +1: the leg labelled right is nearer the camera (`near_by_shank`), −1: the left one,
+        0: not known.
 
     Returns
     -------
@@ -121,28 +122,25 @@ def _oriented(predicted: np.ndarray, slope_x: float, d_seen: np.ndarray,
     return predicted if agree >= 0 else -predicted
 
 
-def hips_swapped(legs: dict[str, LegPoints], reverse: np.ndarray | None = None,
-                 near_right: int = 0) -> np.ndarray:
+def hips_swapped(legs: dict[str, LegPoints], reverse: np.ndarray | None = None) -> np.ndarray:
     """Return per frame whether to exchange the hip labels.
 
-    The right − left hip offset p predicted from the walk (`hip_offset_fit`) decides: each
-    frame's evidence for a swap is the log-likelihood ratio of its offset about ∓p, and the
-    frames are split into runs as labelled and swapped by the path of least cost with a cost
-    of `_T`² per change (`_two_state_path`): a run is swapped when its offsets together point
-    against p by more than that, and where the offset is within the noise the hips stay as
-    labelled (the lean either hip could then cause is within the noise). Turned round, the
-    walker's right hip is on the other side of the walking line: the frames of each facing
-    (``reverse``) are fitted apart.
+    The right − left hip offset p predicted from the walk (`hip_offset_fit`, oriented by which
+    labelled leg is the near one, `near_by_shank`) decides: each frame's evidence for a swap
+    is the log-likelihood ratio of its offset about ∓p, and the frames are split into runs as
+    labelled and swapped by the path of least cost with a cost of `_T`² per change
+    (`_two_state_path`): a run is swapped when its offsets together point against p by more
+    than that, and where the offset is within the noise the hips stay as labelled (the lean
+    either hip could then cause is within the noise). Turned round, the walker's right hip is
+    on the other side of the walking line: the frames of each facing (``reverse``) are fitted
+    apart.
 
     Parameters
     ----------
     legs : dict of str to LegPoints
-        ``"L"`` and ``"R"``.
+        ``"L"`` and ``"R"``, the lower legs' labels repaired (`relabel`).
     reverse : ndarray of bool, shape (n,), optional
         Frames walked right → left (`heading.frame_direction` < 0); None: one facing.
-    near_right : int
-        Walking left → right, +1 if the leg labelled right is nearer the camera, −1 if the
-        left one is, 0 if not known (`near_side`); turned round, the other.
 
     Returns
     -------
@@ -156,12 +154,32 @@ def hips_swapped(legs: dict[str, LegPoints], reverse: np.ndarray | None = None,
     facing = np.zeros(len(d), dtype=bool) if reverse is None else np.asarray(reverse, dtype=bool)
     for side in (False, True):
         group = facing == side
-        fit = hip_offset_fit(np.where(group[:, None], d, np.nan), u,
-                             -near_right if side else near_right)
+        fit = hip_offset_fit(np.where(group[:, None], d, np.nan), u, near_by_shank(legs, group))
         if fit is not None:
             gain = np.where(group, 2.0 * np.einsum("nk,nk->n", d, fit[0]) / fit[1] ** 2, 0.0)
             out |= group & _two_state_path(np.nan_to_num(gain), _T**2)
     return out
+
+
+def near_by_shank(legs: dict[str, LegPoints], frames: np.ndarray) -> int:
+    """Return +1 if the leg labelled right is the near one over ``frames``, −1 if the left, or 0.
+
+    The near leg is magnified by about 1 + 2Z / D against the far one (Z its offset from the
+    walking line): its shank (knee–ankle, labels repaired by the footfalls and free of the
+    hips) is longer in the picture. The median of the right − left shank length decides when
+    it is beyond `_T` standard errors (from the MAD, over the frames with both seen); 0
+    otherwise. Measured on the fuzz draws: 4.2 % / 5.5 % / 0.5 % / 0.9 % against 2Z / D =
+    4.8 % / 5.9 % / 0.5 % / 1.0 % (draws 1007, 1004, 26, 1).
+    """
+    shank = {k: np.linalg.norm(legs[k].knee[frames] - legs[k].ankle[frames], axis=1)
+             for k in ("R", "L")}
+    diff = shank["R"] - shank["L"]
+    diff = diff[np.isfinite(diff)]
+    if len(diff) < _MIN_FRAMES:
+        return 0
+    median = float(np.median(diff))
+    se = _MAD_TO_SD * float(np.median(np.abs(diff - median))) / np.sqrt(len(diff))
+    return int(np.sign(median)) if abs(median) > _T * se else 0
 
 
 def _two_state_path(gain: np.ndarray, switch_cost: float) -> np.ndarray:
@@ -188,16 +206,6 @@ def _two_state_path(gain: np.ndarray, switch_cost: float) -> np.ndarray:
     return path
 
 
-def near_side(offset_px: dict[str, float]) -> int:
-    """Return +1 if depth side ``"R"``'s ground line is the lower (image-up px), −1 if ``"L"``'s.
-
-    The camera looks down at the floor from above it, so the nearer foot's ground line is
-    lower in the picture (`ground.GroundLine.offset_px`); 0 when the offsets are equal (one
-    offset fitted for both).
-    """
-    return int(np.sign(offset_px["L"] - offset_px["R"]))
-
-
 def swap_hips(legs: dict[str, LegPoints], swapped: np.ndarray) -> dict[str, LegPoints]:
     """Return the legs with their hips (and hip confidences) exchanged where ``swapped``."""
     left, right = legs["L"], legs["R"]
@@ -208,3 +216,31 @@ def swap_hips(legs: dict[str, LegPoints], swapped: np.ndarray) -> dict[str, LegP
         conf_r["hip"] = np.where(swapped, left.confidence["hip"], right.confidence["hip"])
     return {"L": replace(left, hip=np.where(m, right.hip, left.hip), confidence=conf_l),
             "R": replace(right, hip=np.where(m, left.hip, right.hip), confidence=conf_r)}
+
+
+def depth_vanishing_px(legs: dict[str, LegPoints], frames: np.ndarray) -> np.ndarray | None:
+    """Return the vanishing point of the lateral direction (2,), image-up px, from the hips.
+
+    The right and left hip joints lie on a line across the walk (world Z); every such line
+    passes through Z's vanishing point V, which lies on the horizon, and a hip pair's offset
+    is d = λ (V − hip) with λ = ±2Z / D (the near hip magnified more). Fitting d = α + β u
+    over ``frames`` (labels repaired, `hips_swapped`) gives λ = −β_x and V = hip + d / λ at
+    the frames' mean column (λ changes a little along the walk with the walker's depth).
+    None when β_x is within `_T` standard errors of 0 (hips that coincide, a walk too short
+    to show the change): V is then not placed.
+    """
+    right, left = legs["R"].hip[frames], legs["L"].hip[frames]
+    d, u = right - left, 0.5 * (right[:, 0] + left[:, 0])
+    seen = np.isfinite(d).all(axis=1) & np.isfinite(u)
+    if int(seen.sum()) < _MIN_FRAMES or np.ptp(u[seen]) == 0:
+        return None
+    d, u, hip = d[seen], u[seen], 0.5 * (right + left)[seen]
+    design = np.column_stack([np.ones(len(u)), u - u.mean()])
+    coef, *_ = np.linalg.lstsq(design, d, rcond=None)
+    residual = d - design @ coef
+    sd = np.sqrt(np.sum(residual**2, axis=0) / max(len(u) - 2, 1))
+    se_slope = sd[0] / np.sqrt(np.sum((u - u.mean()) ** 2))
+    if abs(coef[1, 0]) <= _T * se_slope:
+        return None
+    lam = -coef[1, 0]
+    return np.asarray(hip.mean(axis=0) + coef[0] / lam)

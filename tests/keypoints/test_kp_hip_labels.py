@@ -20,23 +20,31 @@ import keypoints.trajectory.extract as extract
 from keypoints.stage import track_square_walker
 from keypoints.synthetic.camera import CameraSpec
 from keypoints.synthetic.cases import case
+from keypoints.trajectory.ground import horizon_slope
 from keypoints.trajectory.hip_labels import hips_swapped, swap_hips
 from keypoints.trajectory.legs import LegPoints
 
 _LEG_PARTS = ("Hip", "Knee", "Ankle", "Heel", "BigToe", "SmallToe")
 
 
-def _legs(right_hip: np.ndarray, left_hip: np.ndarray) -> dict[str, LegPoints]:
-    """Two legs with the given hips (image-up px) and placeholder lower legs."""
-    n = len(right_hip)
+def _legs(right_hip: np.ndarray, left_hip: np.ndarray, near: int = 0) -> dict[str, LegPoints]:
+    """Two legs with the given hips (image-up px); shanks 100 px, the near one's 4 % longer.
 
-    def leg(hip: np.ndarray) -> LegPoints:
-        zeros = np.zeros((n, 2))
-        return LegPoints(hip=hip, knee=zeros, ankle=zeros, contacts=zeros[:, None],
-                         contacts_raw=zeros[:, None], contact_names=("Ankle",),
+    ``near``: +1 the right leg is the near one, −1 the left, 0 neither (equal shanks). The
+    shanks jitter by 2 px a frame.
+    """
+    n = len(right_hip)
+    rng = np.random.default_rng(7)
+
+    def leg(hip: np.ndarray, longer: bool) -> LegPoints:
+        knee = hip - [0.0, 100.0]
+        shank = (104.0 if longer else 100.0) + rng.normal(0, 2.0, n)
+        ankle = knee - np.column_stack([np.zeros(n), shank])
+        return LegPoints(hip=hip, knee=knee, ankle=ankle, contacts=ankle[:, None],
+                         contacts_raw=ankle[:, None], contact_names=("Ankle",),
                          confidence={"hip": np.ones(n), "ankle": np.ones(n)})
 
-    return {"R": leg(right_hip), "L": leg(left_hip)}
+    return {"R": leg(right_hip, near > 0), "L": leg(left_hip, near < 0)}
 
 
 def _walk(n: int = 200, noise_px: float = 2.0, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -67,13 +75,13 @@ def test_whole_leg_swap_found_and_lower_only_swap_left() -> None:
     size = np.abs(0.02 * (np.linspace(1700.0, 400.0, 200) - 1075.0))
     clear = size > 6 * 2.0
     assert np.array_equal(found[clear], swapped[clear]) and not found[~swapped].any()
-    # the right leg is the near one here (d's column grows with the column): the sign from
-    # the camera, not from a vote of the labels; two facings fitted apart
-    near = hips_swapped(_legs(r, lf), np.zeros(200, dtype=bool), near_right=1)
-    turned = hips_swapped(_legs(r, lf), np.arange(200) >= 160, near_right=1)
+    # the right leg is the near one here (d's column grows with the column; its shank the
+    # longer): the sign from the camera, not from a vote of the labels; facings fitted apart
+    near = hips_swapped(_legs(r, lf, near=1))
+    turned = hips_swapped(_legs(r, lf, near=1), np.arange(200) >= 160)
     assert np.array_equal(near[clear], swapped[clear])
-    assert np.array_equal(turned[:160][clear[:160]], swapped[:160][clear[:160]])
-    wrong = hips_swapped(_legs(r, lf), np.zeros(200, dtype=bool), near_right=-1)
+    assert np.array_equal(turned[clear], swapped[clear])
+    wrong = hips_swapped(_legs(r, lf, near=-1))
     assert np.array_equal(wrong[clear], ~swapped[clear])  # the camera's sign decides
     fixed = swap_hips(_legs(r, lf), found)
     assert np.allclose(fixed["R"].hip, right) and np.allclose(fixed["L"].hip, left)
@@ -139,8 +147,61 @@ def test_round_trip_whole_leg_swap(yawed: tuple[kp.KeypointTracks, ks.Sequence,
         swapped = _whole_leg_swap(tracks, slice(0, int(0.4 * len(tracks.frame))))
         fixed = _stance_biases_deg(kp.extract_trajectories(swapped, params), truth)
         monkeypatch.setattr(extract, "hips_swapped",
-                            lambda legs, reverse, near: np.zeros(len(reverse), dtype=bool))
+                            lambda legs, reverse: np.zeros(len(reverse), dtype=bool))
         before = _stance_biases_deg(kp.extract_trajectories(swapped, params), truth)
     assert len(clean) == len(fixed) == len(before) >= 4
     assert np.abs(fixed - clean).max() <= 0.3
     assert np.abs(before - clean).max() > 1.0
+
+
+def _image_up_line(cam: CameraSpec, height_m: float) -> tuple[float, float]:
+    """(angle rad, offset px) of the image-up line of the walking plane's height ``height_m``."""
+    pts = cam.project(np.array([[x, height_m, 0.0] for x in (-1.5, 1.5)])) * [1.0, -1.0]
+    slope = (pts[1, 1] - pts[0, 1]) / (pts[1, 0] - pts[0, 0])
+    return math.atan(slope), float(pts[0, 1] - slope * pts[0, 0])
+
+
+def test_horizon_through_the_two_vanishing_points() -> None:
+    """Exact on a pinhole camera: the horizon's angle is the roll's whatever the lines' heights."""
+    cam = CameraSpec(yaw_rad=np.radians(8.0), roll_rad=np.radians(2.0), height_m=0.7,
+                     distance_m=5.0, px_per_m=250.0)
+    across = cam.project(np.array([[0.0, 0.7, -1e7]]))[0] * [1.0, -1.0]
+    floor, hip = _image_up_line(cam, 0.0), _image_up_line(cam, 0.95)
+    level = horizon_slope(floor[0], floor[1], hip[0], hip[1], across)
+    truth = _image_up_line(cam, 0.7)[0]  # the line at the camera's height is the horizon
+    assert level == pytest.approx(truth, abs=1e-6)
+    assert abs(hip[0] - truth) > np.radians(0.3)  # the hip's path is not level with the camera
+    # parallel floor and hip lines (no yaw): the horizon is parallel to them
+    flat = replace(cam, yaw_rad=0.0)
+    f, h = _image_up_line(flat, 0.0), _image_up_line(flat, 0.95)
+    point = flat.project(np.array([[0.0, 0.7, -1e7]]))[0] * [1.0, -1.0]
+    assert horizon_slope(f[0], f[1], h[0], h[1], point) == pytest.approx(f[0], abs=1e-9)
+
+
+def test_round_trip_camera_below_the_hip(tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+                                         ) -> None:
+    """A yawed camera at 0.6 m: the leg angle's shared bias gone (the hip path is no horizon).
+
+    Taking the hip's path as level with the camera leaves a lean of (H − hip height) ·
+    tan(yaw) / D ≈ (0.6 − 0.95) · 0.158 / 4, 0.8° (measured 0.96°), the same in every stance
+    (no bootstrap over stances sees it). Placed by the hips' vanishing point, the mean over
+    the stances is within 0.25° of the truth: the vanishing point's error (its row from the
+    hips' offsets, ~1 px of d_y over ~150 frames at 1.5 px jitter: 5–10 px at ~600 px from
+    the walker) over the walk's vanishing point distance (f / tan yaw ≈ 9000 px) is a few
+    hundredths of a degree; the rest is the noise's (0.06° per stance) and the lens's.
+    """
+    spec = replace(case("human_foot"), leg_depth_m=0.08, noise_px=1.5,
+                   camera=CameraSpec(yaw_rad=np.radians(9.0), distance_m=4.0, px_per_m=360.0,
+                                     height_m=0.6, image_size_px=(2560, 1440)))
+    sequence = ks.generate(spec)
+    ks.write_openpose(sequence, tmp_path)
+    params = kp.TrajectoryParams(subject_leg_length_m=spec.leg_length_m)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        tracks = track_square_walker(kp.read_openpose(tmp_path, fps=spec.fps))
+        fixed = _stance_biases_deg(kp.extract_trajectories(tracks, params), sequence.truth)
+        monkeypatch.setattr(extract, "depth_vanishing_px", lambda legs, frames: None)
+        before = _stance_biases_deg(kp.extract_trajectories(tracks, params), sequence.truth)
+    assert len(fixed) >= 4
+    assert abs(float(np.mean(fixed))) <= 0.25
+    assert abs(float(np.mean(before))) > 0.5  # 0.96° (its sign: the walk's and the yaw's)
