@@ -89,8 +89,10 @@ def hip_offset_fit(d_px: np.ndarray, u_px: np.ndarray, near_right: int = 0
     -------
     (ndarray (n, 2), float) or None
         None with fewer than `_MIN_FRAMES` frames seen, no spread of the column, an offset
-        that does not change along the walk, or a line whose largest offset is below the
-        noise SD (noise alone fits one about that size).
+        that does not change along the walk, or a line whose largest offset is below `_T`
+        noise SDs (hips that coincide: noise and its tails alone fit lines of about the noise
+        SD, and turning such hips round only moves their gaps; fuzz draw 11, legs on the
+        line: one stance 7.3° off).
     """
     seen = np.isfinite(d_px).all(axis=1) & np.isfinite(u_px)
     if int(seen.sum()) < _MIN_FRAMES or np.ptp(u_px[seen]) == 0:
@@ -108,7 +110,7 @@ def hip_offset_fit(d_px: np.ndarray, u_px: np.ndarray, near_right: int = 0
         use = seen & (off <= _REJECT * np.sqrt(2.0) * sd)
         if int(use.sum()) < _MIN_FRAMES:
             return None
-    if float(np.linalg.norm(predicted[seen], axis=1).max()) < sd:
+    if float(np.linalg.norm(predicted[seen], axis=1).max()) < _T * sd:
         return None
     return _oriented(predicted, float(b[0]), d_px[seen], predicted[seen], near_right), sd
 
@@ -226,8 +228,9 @@ def depth_vanishing_px(legs: dict[str, LegPoints], frames: np.ndarray) -> np.nda
     is d = λ (V − hip) with λ = ±2Z / D (the near hip magnified more). Fitting d = α + β u
     over ``frames`` (labels repaired, `hips_swapped`) gives λ = −β_x and V = hip + d / λ at
     the frames' mean column (λ changes a little along the walk with the walker's depth).
-    None when β_x is within `_T` standard errors of 0 (hips that coincide, a walk too short
-    to show the change): V is then not placed.
+    Least squares refitted twice without the frames beyond 3 robust SDs; None when β_x is
+    within `_T` standard errors of 0 or the fitted offset never exceeds `_T` noise SDs (hips
+    that coincide, a walk too short to show the change): V is then not placed.
     """
     right, left = legs["R"].hip[frames], legs["L"].hip[frames]
     d, u = right - left, 0.5 * (right[:, 0] + left[:, 0])
@@ -236,11 +239,16 @@ def depth_vanishing_px(legs: dict[str, LegPoints], frames: np.ndarray) -> np.nda
         return None
     d, u, hip = d[seen], u[seen], 0.5 * (right + left)[seen]
     design = np.column_stack([np.ones(len(u)), u - u.mean()])
-    coef, *_ = np.linalg.lstsq(design, d, rcond=None)
-    residual = d - design @ coef
-    sd = np.sqrt(np.sum(residual**2, axis=0) / max(len(u) - 2, 1))
-    se_slope = sd[0] / np.sqrt(np.sum((u - u.mean()) ** 2))
-    if abs(coef[1, 0]) <= _T * se_slope:
+    keep = np.ones(len(u), dtype=bool)
+    for _ in range(3):  # least squares, then twice without the frames beyond 3 robust SDs
+        coef = np.linalg.lstsq(design[keep], d[keep], rcond=None)[0]
+        residual = d - design @ coef
+        sd = _MAD_TO_SD * np.median(np.abs(residual[keep]), axis=0)
+        keep = (np.abs(residual) <= 3.0 * np.maximum(sd, 1e-9)).all(axis=1)
+        if int(keep.sum()) < _MIN_FRAMES:
+            return None
+    spread = float(np.sqrt(np.sum((u[keep] - u.mean()) ** 2)))
+    offset = np.linalg.norm(design @ coef, axis=1)
+    if abs(coef[1, 0]) <= _T * sd[0] / spread or offset.max() < _T * float(np.max(sd)):
         return None
-    lam = -coef[1, 0]
-    return np.asarray(hip.mean(axis=0) + coef[0] / lam)
+    return np.asarray(hip.mean(axis=0) + coef[0] / -coef[1, 0])
