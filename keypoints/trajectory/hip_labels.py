@@ -13,10 +13,12 @@ hip's column), 5–20 px on the fuzz draws: the other hip leans the leg by d / t
 length, up to 4° (fuzz draw 1047 at the picture's edge).
 
 `hips_swapped` fits that line from the whole walk without trusting any label (the offsets'
-second moments, which a swap leaves alone; `hip_offset_fit`) and swaps the hips in each frame
-whose offset points the other way by more than three noise SDs (`_T`), whatever the lower
-legs do. Where the offset is within the noise the hips stay as labelled: either choice then
-leans the leg by less than the noise.
+second moments, which a swap leaves alone; `hip_offset_fit`), orients it by the near leg (its
+shank is the longer, `near_by_shank`) and splits the frames into runs as labelled and swapped
+by a two-state Viterbi path (`_two_state_path`), whatever the lower legs do. Where the offset
+is within the noise the hips stay as labelled: either choice then leans the leg by less than
+the noise. The same offsets place the lateral direction's vanishing point on the horizon
+(`depth_vanishing_px`), from which `ground.with_vertical` takes the true vertical.
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ import numpy as np
 from keypoints.trajectory.legs import LegPoints
 
 _MIN_FRAMES = 10  # frames with both hips seen, to fit the offset's moments
-_T = 3.0  # noise SDs of evidence that turn an isolated frame's hips round (`_switch_cost`)
+_T = 3.0  # significance (SDs, SEs) of every decision here; `_T`² the cost of a change of labels
 _REJECT = 4.0  # noise SDs off ±the fitted offset: a frame left out of the refit
 _MAD_TO_SD = 1.4826
 
