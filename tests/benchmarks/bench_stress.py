@@ -29,6 +29,11 @@ writes the sequences and their runs there and keeps them (to judge a verdict off
 ``--full K`` also runs the first K draws through the whole pipeline (`run_full`: the gait
 stage, the report; ``--strict`` adds the CLI's ``--strict``), one JSON line each: exit code,
 traceback or error, the foot verdict, the gait found or its reason.
+
+``--attribute DIR``: on such a kept campaign, per draw the stance quantities against the truth
+(heights, leg-angle bias over the stances and its scatter, scale error, events, mean path, the
+perspective's predicted lean) and the foot's length and profile errors, then each quantity's
+and condition's Spearman correlation with the foot's errors (`stress_attribution`).
 """
 
 from __future__ import annotations
@@ -323,7 +328,14 @@ def main() -> None:
     parser.add_argument("--full", type=int, default=0,
                         help="run the first FULL fuzz draws through the whole pipeline too")
     parser.add_argument("--strict", action="store_true", help="the full runs with --strict")
+    parser.add_argument("--attribute", type=Path, default=None,
+                        help="attribute the foot errors of a kept fuzz campaign (its --keep)")
     args = parser.parse_args()
+    if args.attribute:
+        from stress_attribution import attribute  # next to this script
+
+        attribute(args.attribute)
+        return
     if args.fuzz:
         run_fuzz(args.fuzz, args.seed, args.out, args.keep, full=args.full, strict=args.strict)
         return
