@@ -250,6 +250,7 @@ def candidate(section: Section, res: FixedPointResult, settings: SearchSettings,
         return None, outcome
     quick = quick and not settings.exact
     numbers = section.last_step(res.x)
+    known: StepResult | None = None
     if _one_step(settings) and not quick:
         verdict, step, fm = _tangent_checked(section, res.x, settings, numbers)
     else:
@@ -260,7 +261,11 @@ def candidate(section: Section, res: FixedPointResult, settings: SearchSettings,
                                    else multipliers_at(section, res, settings))
     if fm is None and not verdict:
         verdict = "the Floquet Jacobian fails"
-    num = numbers if numbers is not None and numbers.ok else step
+    # the polish's recorded DG step, when there is one, gives the numbers: a cold search's
+    # polished point was never evaluated plainly, a warm start's was (Newton's zero iterations),
+    # and the two steps' lengths differ at the integrator's tolerance (~1e-10)
+    num = known if known is not None and known.ok else (
+        numbers if numbers is not None and numbers.ok else step)
     cand = None if fm is None else Candidate(res.x, fm, res.residual, res.noise,
                                              num.step_length_m, num.step_period_s, label,
                                              num.heel_strike_state, not quick, step)

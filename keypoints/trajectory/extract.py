@@ -230,7 +230,11 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
     reverse = frame_direction(pelvis[:, 0], rate, walk, _facing_px(legs)) < 0
     ground, scale, every = _geometry(legs, hip_speed, rate, params, walk_px_s=walk,
                                      reverse=reverse)
-    legs = swap_hips(legs, hips_swapped(legs, reverse))
+    # a camera's perspective (2-D keypoints) sets the hips apart; 3-D markers projected on the
+    # sagittal plane have no vanishing point, and their hip labels are the markers'
+    camera = tracks.info.source_kind == "openpose"
+    if camera:
+        legs = swap_hips(legs, hips_swapped(legs, reverse))
     falls = _whole(every)
     motion = footfall_motion(legs, falls, pelvis, ground=ground, scale=scale, rate_hz=rate)
     kinds = classify(falls, motion,
@@ -245,7 +249,8 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
     check_fixed_camera(planted_drift_m_s(legs, used, ground, scale.px_per_m, rate),
                        walk / scale.px_per_m)
     walking = _walking_frames(used, len(pelvis))
-    ground = with_vertical(ground, pelvis[walking], depth_vanishing_px(legs, walking))
+    ground = with_vertical(ground, pelvis[walking],
+                           depth_vanishing_px(legs, walking) if camera else None)
     stances, events, unseen = build_stances(legs, used, pelvis=pelvis, ground=ground,
                                             tracks=tracks, params=params)
     if not stances:

@@ -42,7 +42,7 @@ BIPED = CompliantBiped()
 # name: (step length m, step period s, flip multiplier, second multiplier, strategy prefix)
 EXPECTED = {
     "foot_example": (0.825812, 1.296165, -4.565, 0.0166, "direct search"),
-    "foot_example_human": (0.989172, 1.388392, -6.513, 0.0464, "direct search"),
+    "foot_example_human": (0.989239, 1.390087, -6.548, 0.0468, "direct search"),
     "foot_hl12": (0.942990, 1.384812, -6.62, 0.0397, "direct search"),
     "foot_hl8": (0.903436, 1.380059, -6.45, 0.0411, "direct search"),
 }

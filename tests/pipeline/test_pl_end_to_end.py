@@ -113,7 +113,7 @@ def test_foot_files(study):
 
 def test_example_foot_is_the_dynamics_tests_fixture(study):
     # tests/dynamics/data/foot_example_human.csv is this run's foot.csv: the gait numbers the
-    # README quotes for the example (flip −6.51, 0.989 m) are tested on it there. The run is
+    # README quotes for the example (flip −6.55, 0.989 m) are tested on it there. The run is
     # deterministic; 1 µm allows for BLAS rounding across machines.
     run_dir, _, _ = study
     fixture = Path(__file__).parents[1] / "dynamics" / "data" / "foot_example_human.csv"
