@@ -17,8 +17,8 @@ import numpy as np
 
 from dynamics.analysis.finite_differences import FloatArray, fd_jacobian, richardson_jacobian
 from dynamics.analysis.floquet import FloquetMultipliers, floquet_multipliers
-from dynamics.analysis.newton import FixedPointResult, solve_fixed_point
-from dynamics.analysis.newton_polish import polish_fixed_point
+from dynamics.analysis.newton import FixedPointResult
+from dynamics.analysis.polished import recorded_at
 from dynamics.analysis.search_settings import SearchLog, SearchSettings
 from dynamics.analysis.section import Section
 from dynamics.analysis.tangent import step_jacobian, tangent_jacobian, tangent_step
@@ -28,10 +28,6 @@ from dynamics.simulation.step import StepResult
 MAX_SWING_REVERSALS = 2
 """A swing leg may start backward (still rolling at toe-off), swing forward, and retract before
 it strikes: two reversals of ψ̇. More means it oscillated within the step (a spurious gait)."""
-POLISHED = 0.1
-"""A point whose DG step's scaled residual is within this many rtol is polished (measured after
-one polish step on seven fitted feet: 4e-13 … 9e-11 at rtol 1e-9); the polish steps no further.
-"""
 SPURIOUS = "spurious"
 """How a plausibility verdict rejecting a converged gait begins (the slope map ends a branch's
 halving on it: `dynamics.design.branch_follow`)."""
@@ -131,56 +127,6 @@ def numbers_verdict(section: Section, res: StepResult, settings: SearchSettings)
     return ""
 
 
-def polish(section: Section, z: FloatArray, settings: SearchSettings, *,
-           tol: float | None = None, jacobian: FloatArray | None = None,
-           max_failed: int | None = None, max_distance: float | None = None,
-           far: bool = False) -> FixedPointResult:
-    """Newton on the section's map from ``z`` (optionally a looser ``tol``, a starting DG).
-
-    The section's failure counts are cleared first, so that afterwards they tell how Newton's
-    trial points failed. ``max_failed``: give up after that many failed trial steps;
-    ``max_distance``: once an iterate is that far from ``z`` (scaled); ``far``: ``z`` is a
-    seed's walk, far from the gait (:attr:`SearchSettings.start_trust_growth`,
-    :attr:`SearchSettings.start_stale_trials`). At full accuracy (no ``tol``) a converged
-    Newton is polished by ``settings.polish_steps`` exact-DG Newton steps
-    (:mod:`dynamics.analysis.newton_polish`; :attr:`SearchSettings.polishes`).
-    """
-    opts = dataclasses.replace(settings.newton(), max_failed_calls=max_failed,
-                               max_distance=max_distance)
-    if far:
-        opts = dataclasses.replace(opts, trust_growth=settings.start_trust_growth,
-                                   stale_trials=settings.start_stale_trials)
-    if tol is not None:
-        opts = dataclasses.replace(opts, tol=tol)
-    section.failures.clear()
-    exact = section.with_jacobian if settings.exact else None
-    full = settings.every_step_dg
-    res = solve_fixed_point(section, z, scale=section.scale, settings=opts, jacobian=jacobian,
-                            jacobian_fn=exact if full else None,
-                            refresh_fn=None if full else exact)
-    if tol is not None or not settings.polishes:
-        return res
-    known = None
-    if res.jacobian_exact and res.image is not None and res.jacobian is not None:
-        known = (res.image, res.jacobian)
-    return polish_fixed_point(lambda x: _recorded_jacobian(section, x), res,
-                              scale=section.scale, steps=settings.polish_steps, start=known,
-                              floor=POLISHED * settings.rtol)
-
-
-def _recorded_jacobian(section: Section, z: FloatArray) -> tuple[FloatArray, FloatArray] | None:
-    """G and DG at ``z`` from one recorded step (kept: the polished point's plausibility check)."""
-    step = section.step(section.lift(z), record=True, jacobian=True)
-    section.memo["recorded dg"] = (np.asarray(z, dtype=float).tobytes(), step)
-    return section.free_jacobian(step)
-
-
-def _recorded_at(section: Section, z: FloatArray) -> StepResult | None:
-    """Return the recorded DG step of :func:`_recorded_jacobian` if it started at ``z``."""
-    last = section.memo.get("recorded dg")
-    return last[1] if last is not None and last[0] == np.asarray(z, float).tobytes() else None
-
-
 def floquet_at(section: Section, z: FloatArray, step: float) -> FloquetMultipliers | None:
     """Multipliers at the fixed point ``z`` from a Richardson-extrapolated central DG."""
     jac, _, _ = richardson_jacobian(section, z, step=step, scale=section.scale)
@@ -254,7 +200,7 @@ def candidate(section: Section, res: FixedPointResult, settings: SearchSettings,
     if _one_step(settings) and not quick:
         verdict, step, fm = _tangent_checked(section, res.x, settings, numbers)
     else:
-        known = _recorded_at(section, res.x)  # the polish's last step: DG and a record
+        known = recorded_at(section, res.x)  # the polish's last step: DG and a record
         verdict, step = plausibility(section, res.x, settings) if known is None else (
             step_verdict(section, known, settings), known)
         fm = None if verdict else (_quick_multipliers(section, res.x, settings) if quick

@@ -25,9 +25,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
-from dynamics.analysis.candidates import Candidate, candidate, polish, refine, same_point
+from dynamics.analysis.candidates import Candidate, candidate, refine, same_point
 from dynamics.analysis.floquet import FloquetMultipliers
 from dynamics.analysis.newton import FixedPointResult, FloatArray
+from dynamics.analysis.polished import polish, polished_start
 from dynamics.analysis.search import direct_search, follow, morph_search, slope_search
 from dynamics.analysis.search_settings import SearchLog, SearchSettings
 from dynamics.analysis.section import Section
@@ -220,7 +221,10 @@ def _warm(section: Section, warm_start: ArrayLike, opts: SearchSettings, log: Se
           ) -> Candidate | None:
     """Newton from an earlier solution's state, checked like the search's candidates."""
     z0 = section.restrict(as_state(warm_start, what="warm start"))
-    found, outcome = candidate(section, polish(section, z0, opts), opts, log, "warm start")
+    res, dg = polished_start(section, z0, opts)
+    if res is None:
+        res = polish(section, z0, opts, jacobian=dg)
+    found, outcome = candidate(section, res, opts, log, "warm start")
     if found is None:
         log.outcome(f"from the warm start: Newton {outcome}")
     return found

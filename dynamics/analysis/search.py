@@ -49,13 +49,13 @@ from dynamics.analysis.candidates import (
     floquet_at,
     no_convergence,
     plausibility,
-    polish,
     same_point,
 )
 from dynamics.analysis.continuation import StepControl, continue_branch
 from dynamics.analysis.finite_differences import FloatArray
 from dynamics.analysis.morph import morph_foot
 from dynamics.analysis.newton import FixedPointResult
+from dynamics.analysis.polished import polish
 from dynamics.analysis.search_settings import CONTINUATION_TOL, SearchLog, SearchSettings
 from dynamics.analysis.section import Section
 from dynamics.analysis.seeds import Walk, walk_seeds

@@ -1,9 +1,9 @@
 """`find_limit_cycle(..., warm_start=)`: Newton from an earlier solution first, the search after.
 
 On the bundled example's fitted foot (the session's `cycle`, found by the search from the
-seeds): its own fixed point as the warm start is the same gait bit for bit — Newton's first
-evaluation is already within the tolerance — at 3 map calls (that evaluation, the recorded
-tangent DG step of the multipliers and the check) against the search's ≈ 50; a warm start from
+seeds): its own fixed point as the warm start is the same gait bit for bit — the polish's
+recorded DG step there is already within its floor — at 1 map call (that step: the multipliers
+and the check) against the search's ≈ 50; a warm start from
 which Newton cannot reach a gait falls back to the search and still finds it, the attempt
 counted.
 """
@@ -30,6 +30,11 @@ def test_warm_start_at_the_fixed_point_is_the_searched_gait(cycle, example_foot)
     np.testing.assert_array_equal(warm.multipliers.nontrivial, cycle.multipliers.nontrivial)
     assert warm.map_calls <= 5 < cycle.map_calls
     assert warm.attempts[0].startswith("warm start: Newton converged in 0 iterations")
+    # a polished point is recognised on the polish's own step (one recorded DG step), and the
+    # gait's numbers come from that step as the cold search's did: equal to the last bit
+    assert warm.map_calls == 1
+    assert (warm.step_length_m, warm.step_period_s) == (cycle.step_length_m, cycle.step_period_s)
+    assert warm.heel_strike == cycle.heel_strike
 
 
 def test_a_useless_warm_start_falls_back_to_the_search(cycle, example_foot):
