@@ -165,9 +165,12 @@ def figure_specs() -> list[FigureSpec]:
 FIGURES_VERSION = "2"
 """Part of every figure's key: bump it when a figure's drawing changes (2: content hashes)."""
 
-TIMING_KEYS = frozenset({"seconds"})
-"""JSON keys that time a computation (``gait.json`` ``search.seconds``, ``slope_map.seconds``):
-they differ between two runs of the same computation and no figure draws them."""
+PROVENANCE_KEYS = frozenset({"seconds", "search", "map_calls", "attempts", "warm_start"})
+"""JSON keys that say how a result was reached, not what it is: the timings (``search.seconds``,
+``slope_map.seconds``), the limit-cycle search's record (``gait.json`` ``search``), map-call and
+attempt counts and whether a previous run's orbit was the start. A recomputed gait started from
+the previous run's orbits gives the same numbers by another route (the search's 46 map calls
+become 1, the slope map's 513 become 286): these keys differ, and no figure draws them."""
 
 
 def figure_key(result: RunResult, spec: FigureSpec, video: Path | None) -> str:
@@ -181,10 +184,11 @@ def figure_key(result: RunResult, spec: FigureSpec, video: Path | None) -> str:
 
 
 def content_hash(record: StageRecord) -> str:
-    """Return a stage's output hash with the timings left out of its JSON files.
+    """Return a stage's output hash with the `PROVENANCE_KEYS` left out of its JSON files.
 
     A ``--force``d stage that computes the same numbers again differs from its previous
-    output only in how long it took; its figures are then copied, not redrawn. Falls back to
+    output only in how long it took and by which route; its figures are then copied, not
+    redrawn. Falls back to
     the recorded output hash when the folder's manifest is not that record's.
     """
     manifest = read_manifest_file(record.folder / MANIFEST_NAME)
@@ -193,16 +197,16 @@ def content_hash(record: StageRecord) -> str:
     files = dict(manifest["files"])
     for name in (n for n in files if n.endswith(".json")):
         text = (record.folder / name).read_text(encoding="utf-8")
-        files[name] = sha256_text(canonical_json(_without_timings(json.loads(text))))
+        files[name] = sha256_text(canonical_json(_without_provenance(json.loads(text))))
     return combined_hash(files)
 
 
-def _without_timings(value: Any) -> Any:
-    """Return a parsed JSON value without its `TIMING_KEYS` (at any depth)."""
+def _without_provenance(value: Any) -> Any:
+    """Return a parsed JSON value without its `PROVENANCE_KEYS` (at any depth)."""
     if isinstance(value, dict):
-        return {k: _without_timings(v) for k, v in value.items() if k not in TIMING_KEYS}
+        return {k: _without_provenance(v) for k, v in value.items() if k not in PROVENANCE_KEYS}
     if isinstance(value, list):
-        return [_without_timings(v) for v in value]
+        return [_without_provenance(v) for v in value]
     return value
 
 

@@ -84,12 +84,14 @@ def _stage_folder(run_dir: Path, gait_json: dict) -> StageRecord:
     return StageRecord("gait", folder, "computed", "key", manifest["output_hash"], 0.0)
 
 
-def test_a_rerun_that_differs_only_in_its_timings_keeps_its_figures(tmp_path, drawn):
-    # --force gait computes the same numbers again; gait.json's "seconds" differ, and no figure
-    # draws them: the gait figure is copied (before, every forced run redrew Figs. 6, 7 and the
-    # slope map, ≈ 1 s)
+def test_a_rerun_that_differs_only_in_its_route_keeps_its_figures(tmp_path, drawn):
+    # --force gait computes the same numbers again, from the previous run's orbits: gait.json's
+    # "seconds", its search record and the map calls differ, and no figure draws them: the gait
+    # figure is copied (before, the first forced run after a cold one redrew Figs. 6, 7 and the
+    # slope map, 1.2-1.8 s); a changed number redraws it
     gait = {"found": True, "search": {"seconds": 0.62, "map_calls": 49},
-            "slope_map": {"seconds": 11.0, "events": []}}
+            "slope_map": {"seconds": 11.0, "events": []},
+            "period_two": {"found": True, "attempts": 2}}
     first = _stage_folder(tmp_path, gait)
     foot = StageRecord("foot", tmp_path / "foot", "cached", "key", "f1", 0.0)
     result = RunResult(run_dir=tmp_path, stages={}, records={"foot": foot, "gait": first})
@@ -100,7 +102,15 @@ def test_a_rerun_that_differs_only_in_its_timings_keeps_its_figures(tmp_path, dr
     result.records["gait"] = again
     _, keys2 = _render(tmp_path, result, keys)
     assert keys2 == keys and drawn == ["foot.png", "gait.png"]
-    changed = _stage_folder(tmp_path, gait | {"search": {"seconds": 0.74, "map_calls": 50}})
+    warm = _stage_folder(tmp_path, gait | {"search": {"strategy": "warm start", "map_calls": 1},
+                                           "slope_map": {"map_calls": 286, "events": []},
+                                           "period_two": {"found": True, "attempts": 1,
+                                                          "warm_start": True}})
+    result.records["gait"] = warm
+    _, keys_warm = _render(tmp_path, result, keys2)
+    assert keys_warm["gait.png"] == keys["gait.png"] and len(drawn) == 2
+    changed = _stage_folder(tmp_path, gait | {"slope_map": {"seconds": 13.8,
+                                                            "events": ["a flip at -2 deg"]}})
     result.records["gait"] = changed
     _, keys3 = _render(tmp_path, result, keys2)
     assert keys3["gait.png"] != keys["gait.png"] and drawn[-1] == "gait.png" and len(drawn) == 3
