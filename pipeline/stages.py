@@ -15,22 +15,26 @@ from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
 from dynamics import CompliantBiped, SearchSettings, find_limit_cycle, study_gait
 from dynamics.design import SlopeMapSettings, serial_map, slope_map
 from dynamics.design.gait_analysis import GaitAnalysis
 from footdesign import FootProfile
 from keypoints import FilterParams, ParameterError
-from pipeline.errors import ConfigError, PipelineError
-from pipeline.params import DesignParams, GaitParams
+from pipeline.design_stage import (  # noqa: F401 (DESIGN_PHASES, reference_path: public here)
+    DESIGN_PHASES,
+    load_foot_design,
+    reference_path,
+    run_design,
+)
+from pipeline.errors import ConfigError
+from pipeline.params import GaitParams
 from pipeline.runner import PREVIOUS, ProgressFn, Stage
 from pipeline.sources import StageInputs, file_sources, input_sources
 from pipeline.stage_tables import bind_stage, table_types, table_where
 from pipeline.warm_start import PreviousGait, previous_gait
 
 if TYPE_CHECKING:  # the earlier stages' and the design's computations: imported where they run
-    from dynamics.design import FootDesign, ReferencePath
+    from dynamics.design import FootDesign
     from footdesign import FootFit
     from keypoints import KeypointTracks, StanceTrajectories  # pandas: where they are read
 
@@ -40,8 +44,6 @@ MapFn = Any
 Inputs = Mapping[str, Any]
 """The artifacts of the stages a stage needs, by stage name (typed where they are read)."""
 
-DESIGN_PHASES = 2
-"""The design stage's phases: the trade-off traced, the design re-checked."""
 GAIT_PHASES = 4
 """`dynamics.study_gait` reports three phases: limit cycle, perturbed starts, forces (and the
 period-2 search, when it runs, with the bar already full); the slope map is the fourth."""
@@ -307,51 +309,6 @@ def design_stage(params: dict[str, Any], map_fn: MapFn) -> Stage:
         return run_design(foot, gait, p, map_fn, progress)
 
     return _stage("design", params, compute, load_foot_design, needs=("foot", "gait"))
-
-
-def load_foot_design(directory: Path) -> FootDesign:
-    """Read the ``design/`` artifact (`dynamics.design.FootDesign.load`, imported on first use)."""
-    from dynamics.design import FootDesign
-
-    return FootDesign.load(directory)
-
-
-def run_design(foot: FootFit, gait: GaitAnalysis, p: dict[str, Any], map_fn: MapFn,
-               progress: ProgressFn) -> FootDesign:
-    """Design from the fitted foot's gait (``p``: the design, study and search parts)."""
-    from dynamics.design import DesignSettings, design_and_check
-
-    design: DesignParams = p["design"]
-    study: GaitParams = p["study"]
-    if not gait.found:
-        raise PipelineError(f"design: the foot has no gait at the study slope to start from "
-                            f"({gait.reason})")
-    walker = CompliantBiped(**study.biped_kwargs())
-    cycle = find_limit_cycle(walker, foot.profile, gait.fixed_point, settings=p.get("search"))
-    if not cycle.found:
-        raise PipelineError(f"design: the gait stage's fixed point does not solve again "
-                            f"({cycle.reason})")
-    settings = DesignSettings(**design.design_kwargs(),
-                              friction_coefficient=study.friction_coefficient,
-                              friction_normal_fraction=study.friction_normal_fraction)
-    phases = iter(range(1, DESIGN_PHASES + 1))
-    progress(0, DESIGN_PHASES)
-    return design_and_check(
-        walker, foot.profile, reference_path(foot), cycle, settings=settings,
-        search=p.get("search"), study=study.study_kwargs(), map_fn=map_fn,
-        progress=lambda _m: progress(next(phases, DESIGN_PHASES), DESIGN_PHASES),
-        width_m=design.width_m,
-    )  # fmt: skip
-
-
-def reference_path(foot: FootFit, samples: int = 60) -> ReferencePath:
-    """Return the measured mean path the design follows (a given foot: its own rolling path)."""
-    from dynamics.design import ReferencePath
-
-    if foot.path is not None and foot.gamma_rad is not None:
-        return ReferencePath(foot.path.x_m, foot.path.y_m, foot.gamma_rad)
-    lo, hi = foot.roll_range_rad
-    return ReferencePath.of_foot(foot.profile, np.linspace(lo, hi, samples))
 
 
 def _stage(

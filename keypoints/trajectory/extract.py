@@ -25,20 +25,8 @@ from keypoints.reading.layouts import get_layout
 from keypoints.tracking.tracks import KeypointTracks
 from keypoints.trajectory.bearing import assigned, bearing_points, point_speed, still_points
 from keypoints.trajectory.camera_motion import check_fixed_camera, planted_drift_m_s
-from keypoints.trajectory.events import (
-    ground_speed_noise_m_s,
-    median_half_width,
-    running_median,
-    white_speed_noise_m_s,
-)
-from keypoints.trajectory.foot_state import one_foot
-from keypoints.trajectory.footfalls import (
-    SAME_FOOT_M,
-    SIDES,
-    Footfall,
-    FootState,
-    find_footfalls,
-)
+from keypoints.trajectory.footfall_pass import clip_footfalls
+from keypoints.trajectory.footfalls import SIDES, Footfall
 from keypoints.trajectory.ground import GroundLine, depth_side, fit_ground, with_vertical
 from keypoints.trajectory.heading import (
     FORWARD,
@@ -52,75 +40,12 @@ from keypoints.trajectory.hip_labels import (
     swap_hips,
 )
 from keypoints.trajectory.legs import LegPoints, leg_points, mid_hip
-from keypoints.trajectory.planted import heelless_ankle_contact
 from keypoints.trajectory.relabel import alternate_legs, swap_lower, swap_mask
 from keypoints.trajectory.scale import Scale, choose_scale, segment_length_px, target_length
 from keypoints.trajectory.stance_build import build_stances, excluded_rows
 from keypoints.trajectory.statements import warn_stance_durations, warn_without_toes
 from keypoints.trajectory.trajectories import StanceTrajectories, TrajectoryInfo, mean_trajectory
-from keypoints.trajectory.walk_motion import footfall_motion, walking_speed_px_s
-
-
-def _sided(ground: GroundLine, xy: np.ndarray, leg: str, reverse: np.ndarray) -> np.ndarray:
-    """Return a leg's image-up px (n, …, 2) in the ground frame of its depth side per frame."""
-    there = ground.to_ground(xy, depth_side(leg, 1))
-    back = ground.to_ground(xy, depth_side(leg, -1))
-    return np.where(reverse.reshape((-1,) + (1,) * (xy.ndim - 1)), back, there)
-
-
-def _state(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale, rate_hz: float,
-           reverse: np.ndarray, *, contact_height_m: float) -> FootState:
-    """Both labelled feet's contact points and ankle x in metres (3-sample median).
-
-    Without a heel point (toes only) the ankle is a contact too, at its own floor
-    (`planted.heelless_ankle_contact`): the toes come down ~0.2 s after the heel.
-    """
-    contacts, ankles = [], []
-    for leg in SIDES:
-        s = scale.px_per_m_by_leg[leg]
-        contacts.append(_sided(ground, legs[leg].contacts, leg, reverse) / s)
-        ankles.append(_sided(ground, legs[leg].ankle, leg, reverse) / s)
-    points = np.stack(contacts, axis=1)  # (n, 2, P, 2)
-    ankle = np.stack(ankles, axis=1)  # (n, 2, 2)
-    if legs["L"].has_feet and "Heel" not in legs["L"].contact_names:
-        points = np.concatenate([points, heelless_ankle_contact(points, ankle, contact_height_m)],
-                                axis=2)
-    half = median_half_width(rate_hz)
-    same = one_foot(np.stack([legs[leg].contacts_raw for leg in SIDES], axis=1),
-                    np.stack([legs[leg].ankle for leg in SIDES], axis=1),
-                    SAME_FOOT_M * scale.px_per_m)
-    return FootState(contact_xy_m=running_median(points, half),
-                     ankle_x_m=running_median(ankle[..., 0], half), rate_hz=rate_hz,
-                     one_foot=same)
-
-
-def _footfalls(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale, rate_hz: float,
-               params: TrajectoryParams, *, walk_px_s: float, reverse: np.ndarray
-               ) -> list[Footfall]:
-    """Return every footfall of both feet (see `find_footfalls`).
-
-    Footfalls are found with the speed a planted foot's points show in this clip (real
-    keypoints wander: `ground_speed_noise_m_s`), their events placed with the speed white
-    noise allows (`white_speed_noise_m_s`), each ``contact_speed_sigmas`` standard deviations
-    and at least ``contact_speed_m_s``, or ``contact_speed_fraction`` × the walker's speed
-    when that is lower (a slow walk).
-    """
-    state = _state(legs, ground, scale, rate_hz, reverse,
-                   contact_height_m=params.contact_height_m)
-    k = params.contact_speed_sigmas
-    strict = max(_contact_speed_m_s(params, walk_px_s / scale.px_per_m),
-                 k * white_speed_noise_m_s(state))
-    loose = max(strict, k * ground_speed_noise_m_s(state, params.contact_height_m))
-    return find_footfalls(state, contact_height_m=params.contact_height_m,
-                          bridge_height_m=params.bridge_height_m, contact_speed_m_s=loose,
-                          min_stance_s=params.min_stance_s, strict_speed_m_s=strict)
-
-
-def _contact_speed_m_s(params: TrajectoryParams, walk_m_s: float) -> float:
-    """Return the contact speed: ``contact_speed_m_s``, at most the fraction of the walk's."""
-    if params.contact_speed_fraction is None or not np.isfinite(walk_m_s) or walk_m_s <= 0:
-        return params.contact_speed_m_s
-    return min(params.contact_speed_m_s, params.contact_speed_fraction * walk_m_s)
+from keypoints.trajectory.walk_motion import FootfallMotion, footfall_motion, walking_speed_px_s
 
 
 def _stance_lengths(legs: dict[str, LegPoints], falls: list[Footfall]) -> list[float]:
@@ -142,8 +67,8 @@ def _relabelled(legs: dict[str, LegPoints], pelvis: np.ndarray, hip_speed: float
                                       reverse), per_leg=False, bend=params.ground_bend)
     loose = replace(params, contact_height_m=params.bridge_height_m, scale_per_leg=False)
     scale = choose_scale(legs, None, loose)
-    falls = _whole(_footfalls(legs, ground, scale, rate_hz, loose, walk_px_s=walk_px_s,
-                              reverse=reverse))
+    falls = _whole(clip_footfalls(legs, ground, scale, rate_hz, loose, walk_px_s=walk_px_s,
+                                  reverse=reverse))
     travel = [walking_direction(m, leg_length_m=target_length(params)[0],
                                 min_walk_speed_legs=params.min_walk_speed_legs)
               for m in footfall_motion(legs, falls, pelvis, ground=ground, scale=scale,
@@ -182,8 +107,8 @@ def _geometry(legs: dict[str, LegPoints], hip_speed: float, rate_hz: float,
     ground = fit_ground(still_points(legs, hip_speed, rate_hz, params.still_speed_ratio,
                                       reverse), params.scale_per_leg, bend=params.ground_bend)
     scale = choose_scale(legs, None, params)
-    falls = _footfalls(legs, ground, scale, rate_hz, params, walk_px_s=walk_px_s,
-                       reverse=reverse)
+    falls = clip_footfalls(legs, ground, scale, rate_hz, params, walk_px_s=walk_px_s,
+                           reverse=reverse)
     if _whole(falls):
         whole = _whole(falls)
         ground = fit_ground(bearing_points(legs, whole, reverse), params.scale_per_leg,
@@ -191,8 +116,8 @@ def _geometry(legs: dict[str, LegPoints], hip_speed: float, rate_hz: float,
         lengths = _stance_lengths(legs, whole)
         scale = choose_scale(legs, {leg: [v for f, v in zip(whole, lengths, strict=True)
                                           if f.leg == leg] for leg in SIDES}, params)
-        falls = _footfalls(legs, ground, scale, rate_hz, params, walk_px_s=walk_px_s,
-                           reverse=reverse)
+        falls = clip_footfalls(legs, ground, scale, rate_hz, params, walk_px_s=walk_px_s,
+                               reverse=reverse)
     return ground, scale, falls
 
 
@@ -237,15 +162,7 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
         legs = swap_hips(legs, hips_swapped(legs, reverse))
     falls = _whole(every)
     motion = footfall_motion(legs, falls, pelvis, ground=ground, scale=scale, rate_hz=rate)
-    kinds = classify(falls, motion,
-                     leg_length_m=target_length(params)[0],
-                     min_walk_speed_legs=params.min_walk_speed_legs,
-                     min_stride_legs=params.min_stride_legs)
-    used = [(f, d) for f, (kind, d) in zip(falls, kinds, strict=True) if kind == FORWARD]
-    if not used:
-        raise NoStanceError(f"no complete stance in {len(tracks.frame)} frames "
-                            f"({tracks.t_s[-1] - tracks.t_s[0]:.2f} s) walking forward; "
-                            f"footfalls: {_kinds_text(kinds)}")
+    kinds, used = _forward(falls, motion, params, tracks)
     check_fixed_camera(planted_drift_m_s(legs, used, ground, scale.px_per_m, rate),
                        walk / scale.px_per_m)
     walking = _walking_frames(used, len(pelvis))
@@ -262,6 +179,27 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
     warn_stance_durations([float(s.t_s[-1] - s.t_s[0]) for s in stances], tracks.info.fps)
     return StanceTrajectories(stances=stances, mean=mean_trajectory(stances, params.n_phase),
                               info=info)
+
+
+def _forward(falls: list[Footfall], motion: list[FootfallMotion], params: TrajectoryParams,
+             tracks: KeypointTracks) -> tuple[list[tuple[str, int]], list[tuple[Footfall, int]]]:
+    """Return each footfall's kind (`classify`) and the forward ones with their direction.
+
+    Raises
+    ------
+    NoStanceError
+        No footfall walks forward.
+    """
+    kinds = classify(falls, motion,
+                     leg_length_m=target_length(params)[0],
+                     min_walk_speed_legs=params.min_walk_speed_legs,
+                     min_stride_legs=params.min_stride_legs)
+    used = [(f, d) for f, (kind, d) in zip(falls, kinds, strict=True) if kind == FORWARD]
+    if not used:
+        raise NoStanceError(f"no complete stance in {len(tracks.frame)} frames "
+                            f"({tracks.t_s[-1] - tracks.t_s[0]:.2f} s) walking forward; "
+                            f"footfalls: {_kinds_text(kinds)}")
+    return kinds, used
 
 
 def _walking_frames(used: list[tuple[Footfall, int]], frames: int) -> np.ndarray:
