@@ -15,52 +15,31 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
 
 import numpy as np
 
 from dynamics.analysis.friction import FrictionReport, friction_report
 from dynamics.analysis.limit_cycle import LimitCycle, find_limit_cycle
-from dynamics.analysis.linear_tail import LINEAR_TOL, LinearTail
+from dynamics.analysis.linear_tail import LINEAR_TOL
 from dynamics.analysis.newton import FloatArray
 from dynamics.analysis.period_two import find_period_two
 from dynamics.analysis.search import SearchSettings
 from dynamics.analysis.section import Section
 from dynamics.analysis.study_artifact import GaitStudy
+from dynamics.analysis.study_walks import (  # noqa: F401 (re-exported: imported from here)
+    CONVERGED_TOL,
+    PORTRAIT_SAMPLES_PER_STEP,
+    Walk,
+    walk,
+)
+from dynamics.analysis.study_walks import converged as _converged
+from dynamics.analysis.study_walks import perturbed_walks as _perturbed_walks
+from dynamics.analysis.study_walks import portrait_table as _portrait_table
+from dynamics.analysis.study_walks import starts as _starts  # noqa: F401 (tests import it here)
+from dynamics.analysis.study_walks import steps_table as _steps_table
 from dynamics.model.models import Walker
-from dynamics.model.state import PSI, THETA
-from dynamics.simulation.results import History
 from dynamics.simulation.simulate import simulate
 from footdesign import FootProfile
-
-CONVERGED_TOL = 1e-3
-"""A start has converged when max |z − z*| / scale ≤ this after the last step."""
-
-PORTRAIT_SAMPLES_PER_STEP = 40
-"""Decimation of the within-step histories kept for the phase portraits."""
-
-
-@dataclass(frozen=True)
-class Walk:
-    """Steps from one start (:func:`walk`).
-
-    Attributes
-    ----------
-    states : ndarray, shape (k + 1, 12)
-        The state at the start of each completed step, then the last next state.
-    portrait : ndarray, shape (m, 4)
-        ``step, t_s, leg_angle_rad, leg_rate_rad_s`` of physical leg 0, decimated.
-    failure : str
-        Empty, or ``"step k: reason"`` for the step that failed.
-    linear_steps : int
-        How many of the steps were taken from the monodromy next to the fixed point
-        (`dynamics.analysis.linear_tail`), not integrated.
-    """
-
-    states: FloatArray
-    portrait: FloatArray
-    failure: str
-    linear_steps: int = 0
 
 
 def study_gait(
@@ -114,39 +93,50 @@ def study_gait(
     say(f"limit cycle: {'found' if lc.found else 'not found'} in {lc.seconds:.2f} s")
     if not lc.found:
         return _not_found(lc, friction_coefficient)
-    section, mu = Section(walker, foot, opts.rtol), (friction_coefficient, friction_normal_fraction)
+    return _studied(Section(walker, foot, opts.rtol), lc, opts, say,
+                    friction=(friction_coefficient, friction_normal_fraction, n_force_steps),
+                    starts=(n_starts, n_steps, perturbation, seed, linear_tol),
+                    period_two=(period_two, period_two_start))
+
+
+def _studied(section: Section, lc: LimitCycle, opts: SearchSettings,
+             say: Callable[[str], None], *, friction: tuple[float, float, int],
+             starts: tuple[int, int, float, int, float | None],
+             period_two: tuple[bool, FloatArray | None]) -> GaitStudy:
+    """Return the study of a found limit cycle: its walks, forces and period-2 gait.
+
+    Parameters
+    ----------
+    section : Section
+        The gait map of `study_gait`'s walker and foot at the search's rtol.
+    lc : LimitCycle
+        The found period-1 gait.
+    opts : SearchSettings
+        The search's and steps' tolerances.
+    say : callable
+        Called with a one-line message after each stage.
+    friction : (float, float, int)
+        μ, the loaded-stance fraction and the steps with forces (`study_gait`).
+    starts : (int, int, float, int, float or None)
+        ``n_starts, n_steps, perturbation, seed, linear_tol`` of `study_gait`.
+    period_two : (bool, ndarray (12,) or None)
+        Whether to look for a period-2 gait, and where its Newton starts first.
+    """
+    n_starts, n_steps, perturbation, seed, linear_tol = starts
+    mu, n_force_steps = friction[:2], friction[2]
+    walker, foot = section.walker, section.foot
     with ThreadPoolExecutor(max_workers=1) as pool:
-        orbit = pool.submit(_period_two, Section(walker, foot, opts.rtol), lc, opts,
-                            period_two, period_two_start)
+        orbit = pool.submit(_period_two, Section(walker, foot, opts.rtol), lc, opts, *period_two)
         walks = _perturbed_walks(section, lc, n_steps, (n_starts, perturbation, seed), linear_tol)
         converged = sum(_converged(section, lc.state, w) for w in walks)
         say(f"perturbed starts: {converged} of {n_starts} converged over {n_steps} steps")
         rep, forces, impulse_ratio = _friction(section, lc.state, n_force_steps, mu)
-        say(f"forces: max |F_T/F_N| = {rep.max_ratio:.3f} (mu = {friction_coefficient})")
+        say(f"forces: max |F_T/F_N| = {rep.max_ratio:.3f} (mu = {mu[0]})")
         record, matrix, message = orbit.result()
     if message:
         say(message)
     return _found(lc, walks, converged, rep, forces=forces, impulse_ratio=impulse_ratio,
                   period_two=record, period_two_matrix=matrix)
-
-
-def _perturbed_walks(section: Section, lc: LimitCycle, n_steps: int,
-                     starts: tuple[int, float, int], linear_tol: float | None) -> list[Walk]:
-    """Walk ``n_steps`` from each start off the fixed point.
-
-    ``starts``: how many, the perturbation (a fraction of `Section.scale`) and its seed.
-    """
-    tail = _tail(section, lc, linear_tol)
-    return [walk(section, start, n_steps, tail=tail)
-            for start in _starts(section, lc.state, *starts)]
-
-
-def _tail(section: Section, lc: LimitCycle, tol: float | None) -> LinearTail | None:
-    """Return the linearised steps next to the fixed point (None: not asked for, no DG)."""
-    matrix = lc.multipliers.matrix
-    if tol is None or matrix is None or np.shape(matrix) != (len(section.free),) * 2:
-        return None
-    return LinearTail(section, lc.state, np.asarray(matrix, dtype=float), tol)
 
 
 def _friction(section: Section, state: FloatArray, n_steps: int, mu_fraction: tuple[float, float]
@@ -217,85 +207,6 @@ def _search_record(lc: LimitCycle, walks: list[Walk]) -> dict[str, object]:
             "jacobian": lc.jacobian, "seconds": lc.seconds, "fd_step": lc.fd_step,
             "start_failures": [w.failure for w in walks],
             "linear_steps": [w.linear_steps for w in walks]}
-
-
-def _starts(
-    section: Section, state: FloatArray, n: int, size: float, seed: int
-) -> list[FloatArray]:
-    """``n`` perturbed full states around the fixed point."""
-    z = section.restrict(state)
-    rng = np.random.default_rng(seed)
-    out = []
-    for _ in range(n):
-        d = rng.uniform(-1.0, 1.0, z.size)
-        out.append(section.lift(z + size * section.scale * d / np.max(np.abs(d))))
-    return out
-
-
-def walk(section: Section, state: FloatArray, n_steps: int, *,
-         tail: LinearTail | None = None) -> Walk:
-    """Walk up to ``n_steps`` steps from ``state`` (12,), stopping at the first failure.
-
-    Memory is flat in the steps: only the start state of each step (12 floats) and
-    :data:`PORTRAIT_SAMPLES_PER_STEP` rows of physical leg 0's phase portrait are kept.
-    With ``tail``, a step next to the fixed point is its linearisation (`LinearTail`), with
-    the fixed point's own step as its portrait.
-
-    Returns
-    -------
-    Walk
-        ``states`` (k + 1, 12), ``portrait`` (m, 4) = step, t_s, leg_angle_rad,
-        leg_rate_rad_s, ``failure`` ("" or "step k: reason") and ``linear_steps``.
-    """
-    states, portrait, t0, failure, linear = [state], [], 0.0, "", 0
-    for k in range(n_steps):
-        near = None if tail is None else tail.step(states[-1])
-        if near is not None:
-            nxt, history, period_s = near
-            linear += 1
-        else:
-            res = section.step(states[-1], record=True)
-            if not res.ok or res.history is None:
-                failure = f"step {k}: {res.reason}"
-                break
-            nxt, history, period_s = res.next_state, res.history, res.step_period_s
-        portrait.append(_portrait_rows(history, k, t0))
-        t0 += period_s
-        states.append(np.asarray(nxt, dtype=float))
-    rows = np.vstack(portrait) if portrait else np.empty((0, 4))
-    return Walk(np.array(states), rows, failure, linear)
-
-
-def _portrait_rows(history: History, step: int, t0: float) -> FloatArray:
-    """``step, t_s, leg_angle_rad, leg_rate_rad_s`` of physical leg 0 within one step."""
-    t, q, qd = np.asarray(history.t_s), np.asarray(history.q), np.asarray(history.qdot)
-    idx = np.unique(np.linspace(0, t.size - 1, min(t.size, PORTRAIT_SAMPLES_PER_STEP)).astype(int))
-    if step % 2 == 0:  # leg 0 is the stance leg: its angle is θ
-        angle, rate = q[idx, THETA], qd[idx, THETA]
-    else:  # leg 0 swings: its foot angle is −ψ (DESIGN §2)
-        angle, rate = -q[idx, PSI], -qd[idx, PSI]
-    return np.column_stack([np.full(idx.size, step), t0 + t[idx], angle, rate])
-
-
-def _converged(section: Section, fixed: FloatArray, walk: Walk) -> bool:
-    """No failure and the last state within CONVERGED_TOL of the fixed point (scaled)."""
-    if walk.failure:
-        return False
-    err = (section.restrict(walk.states[-1]) - section.restrict(fixed)) / section.scale
-    return bool(np.max(np.abs(err)) <= CONVERGED_TOL)
-
-
-def _portrait_table(walks: list[Walk]) -> FloatArray:
-    """Rows ``start, step, t_s, leg_angle_rad, leg_rate_rad_s`` of all walks."""
-    return np.vstack([np.column_stack([np.full(len(w.portrait), i), w.portrait])
-                      for i, w in enumerate(walks)])
-
-
-def _steps_table(walks: list[Walk]) -> FloatArray:
-    """Rows ``start, step, state (12)`` of all walks."""
-    blocks = [np.column_stack([np.full(len(w.states), i), np.arange(len(w.states)), w.states])
-              for i, w in enumerate(walks)]
-    return np.vstack(blocks)
 
 
 def _forces(section: Section, state: FloatArray, n_steps: int

@@ -12,7 +12,7 @@ flip, not at every flip-unstable slope. Measured on the bundled example's fitted
 −0.25°): the previous rule (the neighbour's orbit as it is, else a cold search at that slope)
 ran 12 cold searches, 60 % of the map's time; the secant continuation finds 20 of those 21
 period-2 orbits from the study slope's one search, ≈ 95 map calls each, 64 of them the
-multipliers' Richardson DGs (``_checked`` says why not cheaper).
+multipliers' Richardson DGs (``checked_period_two`` says why not cheaper).
 """
 
 from __future__ import annotations
@@ -24,18 +24,10 @@ from typing import Any
 
 import numpy as np
 
-from dynamics.analysis.candidates import plausibility, step_verdict
-from dynamics.analysis.floquet import FloquetMultipliers, floquet_multipliers
 from dynamics.analysis.newton import FloatArray, solve_fixed_point
-from dynamics.analysis.period_two import (
-    PeriodTwo,
-    PeriodTwoSettings,
-    find_period_two,
-    period_two_multipliers,
-)
+from dynamics.analysis.period_two import PeriodTwo, PeriodTwoSettings, find_period_two
 from dynamics.analysis.search_settings import SearchSettings
 from dynamics.analysis.section import Section
-from dynamics.analysis.tangent import orbit_bases, orbit_jacobian, tangent_rtol
 from dynamics.design.branch_predictor import (
     BranchPoint,
     latest_jacobian,
@@ -43,10 +35,10 @@ from dynamics.design.branch_predictor import (
     predict_lagged_jacobian,
     predict_state,
 )
+from dynamics.design.period_two_checks import checked_period_two
 from dynamics.design.slope_map_settings import rows_rule
 from dynamics.design.walk_point import GaitPoint, friction_ratio, period_two_gait_point
 from dynamics.model.models import Walker
-from dynamics.simulation.step import StepResult
 from footdesign import FootProfile
 
 Trail = tuple[tuple[float, FloatArray, FloatArray | None], ...]
@@ -207,7 +199,7 @@ def _continued(section: Section, search: SearchSettings, trail: Trail,
                    if halving == 0 else _halved(section, search, trail, halving, forward_above))
         if attempt is None or attempt.orbit is None:
             continue
-        found = _checked(checking, attempt.search, *attempt.orbit[:2])
+        found = checked_period_two(checking, attempt.search, *attempt.orbit[:2])
         if found is not None:
             return found
     return PeriodTwo(False, f"the period-2 branch from {trail[-1][0]:.4g} deg was lost")
@@ -279,64 +271,3 @@ def _two_steps(section: Section, twice: _Twice, z1: FloatArray, jacobian: FloatA
     if z2 is None or np.max(np.abs(z2 - z1) / section.scale) < apart:
         return None
     return z1, z2, section.lift(z1), jacobian
-
-
-def _checked(section: Section, search: SearchSettings, z1: FloatArray, z2: FloatArray
-             ) -> PeriodTwo | None:
-    """Return the orbit z₁ → z₂ → z₁ with its multipliers if both steps are plausible gaits.
-
-    With exact multipliers (the default) each step is taken once, recorded and with its DG,
-    the two side by side (`Section.steps_in_threads`: the row's critical path, the slope map's
-    down direction waits on these rows): the plausibility check, the friction ratio
-    (`PeriodTwo.steps`) and D(G∘G) = DG(z₂) DG(z₁) come from those two steps (the DG the same
-    bits as `Section.with_jacobian`'s; the recorded lengths and periods within 1e-11 of a
-    plain step's: two steps a row saved).
-    Otherwise the multipliers are the cold search's Richardson DGs
-    (`period_two_multipliers`). Cheaper differences were tried and rejected: on the
-    example's orbits a forward difference of G∘G at √rtol and a central one at the Floquet
-    step agree with Richardson to 0.2 % where |λ| is large, but give 1.313 and 0.954 against
-    1.275 at −1° — where a row's stability is decided — the map there is not smooth at the
-    scale of those steps.
-    """
-    if not search.exact_floquet:
-        checks = [plausibility(section, z, search) for z in (z1, z2)]
-        if any(verdict for verdict, _ in checks):
-            return None
-        multipliers = period_two_multipliers(section, z1, z2, search.floquet_step())
-        steps = [step for _, step in checks]
-    else:
-        tangent = search.tangent_floquet
-        bases = orbit_bases(section, [z1, z2]) if tangent else None
-        steps = section.steps_in_threads(
-            [section.lift(z) for z in (z1, z2)], record=True, jacobian=True,
-            directions=None if bases is None else [b[0] for b in bases],
-            sensitivity_rtol=tangent_rtol(section, search.forward_step) if tangent else None,
-            forward_step=search.forward_step if tangent else None)
-        if any(step_verdict(section, step, search) for step in steps):
-            return None
-        multipliers = _exact_multipliers(section, z1, steps, bases, search.newton().fd_step)
-    if multipliers is None:
-        return None
-    return PeriodTwo(True, "", np.stack([section.lift(z1), section.lift(z2)]),
-                     multipliers,
-                     (steps[0].step_length_m, steps[1].step_length_m),
-                     (steps[0].step_period_s, steps[1].step_period_s), attempts=1,
-                     steps=tuple(steps))
-
-
-def _exact_multipliers(section: Section, z1: FloatArray, steps: list[StepResult],
-                       bases: list[tuple[FloatArray, FloatArray]] | None, fd_step: float
-                       ) -> FloquetMultipliers | None:
-    """Eigenvalues of DG(z₂) DG(z₁) from the two steps' own DGs (None when one is not finite).
-
-    ``bases``: the steps propagated these tangent directions only; D(G∘G) from them and
-    forward differences at ``fd_step`` off the manifold at z₁
-    (:func:`dynamics.analysis.tangent.orbit_jacobian`).
-    """
-    pair = [section.free_jacobian(s) for s in steps]
-    if pair[0] is None or pair[1] is None:
-        return None
-    matrix = (pair[1][1] @ pair[0][1] if bases is None
-              else orbit_jacobian(section, z1, pair, bases, fd_step))
-    return None if matrix is None else floquet_multipliers(
-        matrix, n_structural=section.n_structural)

@@ -44,7 +44,12 @@ from dynamics.design.branch_predictor import (
     BranchPoint,
     slope_tangent,
 )
-from dynamics.design.period_two_branch import Trail, period_two_from_record
+from dynamics.design.period_two_branch import period_two_from_record
+from dynamics.design.slope_map_period_two import (
+    PeriodTwoSource,
+    given_source,
+    period_two_start,
+)
 from dynamics.design.slope_map_settings import SlopeMapSettings
 from dynamics.design.walk_point import GaitPoint
 from dynamics.model.models import Walker
@@ -195,24 +200,58 @@ def slope_map(
     opts, srch = settings or SlopeMapSettings(), search or SearchSettings()
     study = round(math.degrees(walker.slope_rad), 9)
     digest = foot_sha256(foot)
-    warm_rows = warm_rows if warm_foot == digest else ()
     grid = [float(s) for s in opts.grid_deg(study)]
     if not cycle.found:
-        rows = tuple(GaitPoint.missing(s, "period-1") for s in grid)
-        return SlopeMap(study, rows, (f"no gait at the study slope {study:.3g} deg to follow",))
+        return _not_followed(study, grid)
+    followed = _followed((walker, foot, cycle), (opts, srch), grid, period_two=period_two,
+                         map_fn=map_fn, warm_rows=tuple(warm_rows if warm_foot == digest else ()))
+    return dataclasses.replace(followed, foot_sha256=digest)
+
+
+def _not_followed(study_deg: float, grid: Sequence[float]) -> SlopeMap:
+    """Return the map of a study slope without a gait: a missing period-1 row at each slope."""
+    rows = tuple(GaitPoint.missing(s, "period-1") for s in grid)
+    return SlopeMap(study_deg, rows,
+                    (f"no gait at the study slope {study_deg:.3g} deg to follow",))
+
+
+def _followed(gait: tuple[Walker, FootProfile, LimitCycle],
+              settings: tuple[SlopeMapSettings, SearchSettings], grid: Sequence[float], *,
+              period_two: dict[str, Any] | PeriodTwoSource | None, map_fn: MapFn,
+              warm_rows: tuple[tuple[float, str, FloatArray, str], ...]) -> SlopeMap:
+    """Return the map from a found study cycle: the study slope's rows and both directions'.
+
+    Parameters
+    ----------
+    gait : (Walker, FootProfile, LimitCycle)
+        The body at the study slope, its feet and the found gait there (`slope_map`).
+    settings : (SlopeMapSettings, SearchSettings)
+        The grid and continuation controls; the tolerances of every limit cycle.
+    grid : sequence of float
+        The grid's slopes (deg), the study slope's among them or not.
+    period_two, map_fn, warm_rows
+        As in `slope_map` (``warm_rows`` already kept only for this foot).
+
+    Returns
+    -------
+    SlopeMap
+        Without its ``foot_sha256``.
+    """
+    (walker, foot, cycle), (opts, srch) = gait, settings
+    study = round(math.degrees(walker.slope_rad), 9)
     down = tuple(s for s in reversed(grid) if s < study)
     up = tuple(s for s in grid if s > study)
     with ThreadPoolExecutor(max_workers=1) as pool:
         start = _study_rows(pool, (walker, foot, cycle), (opts, srch), period_two)
-        source, trail, deferred = _period_two_start(study, start, period_two, opts.period_two)
+        source, trail, deferred = period_two_start(study, start, period_two, opts.period_two)
         origin, spent = _origin(walker, foot, cycle, (opts, srch), study)
         rows_search = dataclasses.replace(srch, floquet_directions=opts.floquet_directions,
                                           floquet_differences=opts.floquet_differences)
         jobs = [BranchJob(walker, foot, cycle, origin, d, opts, rows_search, trail, deferred,
-                          tuple(warm_rows)) for d in (down, up)]
+                          warm_rows) for d in (down, up)]
         parts = [r for r in map_fn(follow_branch, jobs) if isinstance(r, BranchResult)]
         here = start.result() if isinstance(start, Future) else start
-    return dataclasses.replace(_assembled(study, here, parts, cycle, spent), foot_sha256=digest)
+    return _assembled(study, here, parts, cycle, spent)
 
 
 def foot_sha256(foot: FootProfile) -> str:
@@ -240,7 +279,7 @@ def _study_rows(pool: ThreadPoolExecutor, gait: tuple[Walker, FootProfile, Limit
     (walker, foot, cycle), (opts, srch) = gait, settings
     if period_two is None:
         return evaluate_row(walker, foot, cycle, opts, srch, trail=(), search_p2=True)
-    source = _given(period_two) if isinstance(period_two, dict) else period_two
+    source = given_source(period_two) if isinstance(period_two, dict) else period_two
 
     def rows() -> list[GaitPoint]:
         out = evaluate_row(walker, foot, cycle, opts, srch, trail=(), search_p2=False)
@@ -263,55 +302,6 @@ def _origin(walker: Walker, foot: FootProfile, cycle: LimitCycle,
     section = Section(walker, foot, opts.period_one_search(srch).rtol)
     tangent, spent = slope_tangent(section, cycle.state, cycle.multipliers.matrix)
     return BranchPoint(study_deg, cycle.state, cycle.multipliers.matrix, tangent), spent
-
-
-PeriodTwoSource = Callable[[], tuple[dict[str, Any], FloatArray | None]]
-"""Returns the study's period-2 record at the study slope (``GaitStudy.period_two``) and D(G∘G)
-at its first state (``GaitStudy.period_two_matrix``, None when unknown); it may block until a
-study running in another thread has it."""
-
-
-def _period_two_start(study_deg: float, start: Sequence[GaitPoint] | Future[list[GaitPoint]],
-                      period_two: dict[str, Any] | PeriodTwoSource | None, wanted: bool
-                      ) -> tuple[PeriodTwoSource | None, Trail, _DeferredTrail | None]:
-    """Where the period-2 branch starts: the study's record (its source), or the map's own row.
-
-    Returns the record's source (None: the map searched the study slope's row itself, in
-    ``start``, then a list), the trail known now, and the trail to read from the source in the
-    rows' threads (None unless ``period_two`` is a `PeriodTwoSource` and period-2 rows are
-    wanted).
-    """
-    if period_two is None:
-        assert not isinstance(start, Future)
-        return None, tuple((study_deg, r.state, r.floquet_matrix) for r in start
-                           if r.branch == "period-2" and r.found), None
-    if isinstance(period_two, dict):
-        return _given(period_two), _study_trail(study_deg, period_two, None) if wanted else (), None
-    return period_two, (), _DeferredTrail(study_deg, period_two) if wanted else None
-
-
-def _given(record: dict[str, Any]) -> PeriodTwoSource:
-    """Return the source of a record already known (without its D(G∘G))."""
-    return lambda: (record, None)
-
-
-def _study_trail(study_deg: float, record: dict[str, Any], matrix: FloatArray | None) -> Trail:
-    """Return the period-2 trail that starts at the study slope (empty: no orbit there)."""
-    if not record.get("found"):
-        return ()
-    return ((study_deg, np.asarray(record["states"], dtype=float)[0], matrix),)
-
-
-@dataclass(frozen=True)
-class _DeferredTrail:
-    """The study slope's period-2 trail, read from a `PeriodTwoSource` when first needed."""
-
-    study_deg: float
-    source: PeriodTwoSource
-
-    def __call__(self) -> Trail:
-        """Wait for the source and return the trail (`_study_trail`)."""
-        return _study_trail(self.study_deg, *self.source())
 
 
 def _assembled(study_deg: float, start: Sequence[GaitPoint], parts: Sequence[BranchResult],
