@@ -65,13 +65,14 @@ def previous_gait(folder: Path, params: Any) -> PreviousGait | None:
     (`previous_fixed_point` is None); its ``period_two`` None when the record holds no usable
     orbit (the period-2 search then starts from the flip eigenvector as usual).
     """
-    fixed = previous_fixed_point(folder, params)
-    if fixed is None:
+    gait = _previous_record(folder, params)
+    fixed = None if gait is None else _fixed_point(gait)
+    if gait is None or fixed is None:
         return None
     try:
-        record = json.loads((folder / "gait.json").read_text(encoding="utf-8"))["period_two"]
+        record = gait["period_two"]
         first = np.asarray(record["states"], dtype=float)[0] if record["found"] is True else None
-    except (OSError, ValueError, KeyError, TypeError, IndexError):
+    except (ValueError, KeyError, TypeError, IndexError):
         first = None
     usable = first is not None and first.shape == (12,) and bool(np.all(np.isfinite(first)))
     try:
@@ -98,12 +99,26 @@ def previous_fixed_point(folder: Path, params: Any) -> NDArray[np.float64] | Non
         same parameters and a gait was found; None otherwise (no folder, another walker or
         search, no gait, unreadable files: the search from the seeds then runs as usual).
     """
+    gait = _previous_record(folder, params)
+    return None if gait is None else _fixed_point(gait)
+
+
+def _previous_record(folder: Path, params: Any) -> dict[str, Any] | None:
+    """Return the previous ``gait.json`` when its manifest records ``params``; else None."""
     manifest = read_manifest(folder)
     if manifest is None or canonical_json(manifest.get("params")) != canonical_json(params):
         return None
     try:
         gait = json.loads((folder / "gait.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    return gait if isinstance(gait, dict) else None
+
+
+def _fixed_point(gait: dict[str, Any]) -> NDArray[np.float64] | None:
+    """Return a found gait's fixed point (DESIGN §7 order) from its record, or None."""
+    try:
         state = np.array([float(gait["fixed_point"][k]) for k in STATE_NAMES])
-    except (OSError, ValueError, KeyError, TypeError):
+    except (ValueError, KeyError, TypeError):
         return None
     return state if gait.get("found") is True and np.all(np.isfinite(state)) else None

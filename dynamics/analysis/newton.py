@@ -122,7 +122,7 @@ class _State:
 def _start(counted: CountedMap | CountedJacobianMap, x0: FloatArray, px: FloatArray,
            sc: FloatArray, *, opts: NewtonSettings, jacobian: FloatArray | None) -> _State:
     """Newton's state at the guess: residual, and the Jacobian it starts from (if any)."""
-    st = _State(x0, px - x0, _norm(px - x0, sc), opts.tol, radius=opts.max_step)
+    st = _State(x0, px - x0, scaled_norm(px - x0, sc), opts.tol, radius=opts.max_step)
     if isinstance(counted, CountedJacobianMap):
         st.jac, st.stale, st.fresh = counted.jacobian_at(x0), False, True
     elif jacobian is not None and opts.broyden:
@@ -200,8 +200,8 @@ def _stop_early(st: _State, moved: FloatArray, sc: FloatArray, opts: NewtonSetti
     """
     if st.done:
         return ""
-    if opts.max_distance is not None and _norm(moved, sc) > opts.max_distance:
-        return f"left the guess's neighbourhood ({_norm(moved, sc):.2g} scaled)"
+    if opts.max_distance is not None and scaled_norm(moved, sc) > opts.max_distance:
+        return f"left the guess's neighbourhood ({scaled_norm(moved, sc):.2g} scaled)"
     k = opts.stall_iterations
     if k is not None and len(st.history) > k and st.history[-1] > 0.5 * st.history[-1 - k]:
         return f"stalled (the residual fell by less than half over {k} iterations)"
@@ -235,8 +235,8 @@ def _result(st: _State, ok: bool, it: int, counted: CountedMap, reason: str) -> 
                             st.noise, exact, st.f + st.x)
 
 
-def _norm(f: FloatArray, sc: FloatArray) -> float:
-    """Scaled infinity norm."""
+def scaled_norm(f: FloatArray, sc: FloatArray) -> float:
+    """Scaled infinity norm max |f / sc| (Newton's and the polish's residual and step)."""
     return float(np.max(np.abs(f / sc)))
 
 
@@ -277,7 +277,7 @@ def _trial(counted: CountedMap, st: _State, dx: FloatArray, sc: FloatArray) -> t
     p = counted(x_new)
     if p is None:
         return None
-    return x_new, p - x_new, _norm(p - x_new, sc)
+    return x_new, p - x_new, scaled_norm(p - x_new, sc)
 
 
 def _exact(counted: CountedMap, x: FloatArray) -> FloatArray | None:
@@ -307,7 +307,7 @@ def _line_search(
     assert st.jac is not None
     a = st.jac - np.eye(st.x.size)
     dx: FloatArray = np.linalg.lstsq(a, -st.f, rcond=None)[0].astype(float)
-    cut = min(1.0, st.radius / max(_norm(dx, sc), 1e-300))
+    cut = min(1.0, st.radius / max(scaled_norm(dx, sc), 1e-300))
     dx *= cut
     trials = 8 if st.fresh or opts.stale_trials is None else min(8, opts.stale_trials)
     t, before = 1.0, st.norm
@@ -345,7 +345,7 @@ def _levenberg_marquardt(
     for _ in range(6):
         dy = -np.linalg.solve(a.T @ a + mu * np.eye(st.x.size), g)
         dx = dy * sc
-        dx *= min(1.0, opts.max_step / max(_norm(dx, sc), 1e-300))
+        dx *= min(1.0, opts.max_step / max(scaled_norm(dx, sc), 1e-300))
         trial = _trial(counted, st, dx, sc)
         if trial is not None and trial[2] < st.norm:
             _accept(st, trial, False, opts, exact=_exact(counted, trial[0]))

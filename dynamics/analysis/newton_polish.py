@@ -19,7 +19,7 @@ import dataclasses
 import numpy as np
 
 from dynamics.analysis.finite_differences import FloatArray, JacobianFunction
-from dynamics.analysis.newton import FixedPointResult
+from dynamics.analysis.newton import FixedPointResult, scaled_norm
 
 
 def polish_fixed_point(jacobian_fn: JacobianFunction, res: FixedPointResult, *,
@@ -62,24 +62,19 @@ def polish_fixed_point(jacobian_fn: JacobianFunction, res: FixedPointResult, *,
     if here is None:
         return dataclasses.replace(res, map_calls=res.map_calls + calls)
     x, history = res.x, list(res.history)
-    bound = max(res.residual, 10.0 * _norm(here[0] - x, scale))
+    bound = max(res.residual, 10.0 * scaled_norm(here[0] - x, scale))
     for _ in range(steps):
         g, dg = here
-        if _norm(g - x, scale) <= floor:
+        if scaled_norm(g - x, scale) <= floor:
             break
         x_new = x - np.linalg.lstsq(dg - np.eye(x.size), g - x, rcond=None)[0]
         nxt = jacobian_fn(x_new)
         calls += 1
-        if nxt is None or not _norm(nxt[0] - x_new, scale) <= bound:
+        if nxt is None or not scaled_norm(nxt[0] - x_new, scale) <= bound:
             break
         x, here = x_new, nxt
-        history.append(_norm(here[0] - x, scale))
-    return dataclasses.replace(res, x=x, residual=_norm(here[0] - x, scale),
+        history.append(scaled_norm(here[0] - x, scale))
+    return dataclasses.replace(res, x=x, residual=scaled_norm(here[0] - x, scale),
                                map_calls=res.map_calls + calls, jacobian=here[1].copy(),
                                jacobian_exact=True, history=tuple(history),
                                image=here[0].copy())
-
-
-def _norm(f: FloatArray, scale: FloatArray) -> float:
-    """Scaled infinity norm."""
-    return float(np.max(np.abs(f / scale)))

@@ -14,7 +14,7 @@ import dataclasses
 import numpy as np
 
 from dynamics.analysis.finite_differences import FloatArray
-from dynamics.analysis.newton import FixedPointResult, solve_fixed_point
+from dynamics.analysis.newton import FixedPointResult, scaled_norm, solve_fixed_point
 from dynamics.analysis.newton_polish import polish_fixed_point
 from dynamics.analysis.search_settings import SearchSettings
 from dynamics.analysis.section import Section
@@ -78,7 +78,7 @@ def polished_start(section: Section, z: FloatArray, settings: SearchSettings
     here = recorded_jacobian(section, z)
     if here is None:
         return None, None
-    residual = float(np.max(np.abs((here[0] - z) / section.scale)))
+    residual = scaled_norm(here[0] - z, section.scale)
     if residual > POLISHED * settings.rtol:
         return None, here[1]
     return FixedPointResult(np.asarray(z, dtype=float).copy(), True, residual, 0, 1,
