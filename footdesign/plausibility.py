@@ -44,6 +44,7 @@ from footdesign.plausibility_ends import (
     inner_range_rad,
     pivot_spans_rad,
 )
+from footdesign.plausibility_noise import end_noise_floor_m
 from footdesign.profile import FootProfile
 from footdesign.rollover import rollover_radius_m
 
@@ -202,6 +203,11 @@ class FitEvidence:
     data_notes : tuple of str
         Statements about the input that bend the foot's geometry (the pipeline passes the
         keypoints stage's non-square pixels), each a reason for ``"uncertain"``.
+    keypoint_noise_m : float
+        The keypoints' noise SD per coordinate in the stances' metres (the trajectory
+        stage's stance ``noise_sd_m``, :func:`footdesign.plausibility_noise.
+        stance_keypoint_noise_m`; NaN: unknown, no floor): it sets the least SD of each end
+        (:func:`footdesign.plausibility_noise.end_noise_floor_m`).
     """
 
     gamma_rad: FloatArray
@@ -214,6 +220,7 @@ class FitEvidence:
     profile_sd_max_m: float = math.nan
     legs: tuple[str, ...] = ()
     data_notes: tuple[str, ...] = ()
+    keypoint_noise_m: float = math.nan
 
 
 def _range_warning(name: str, value_m: float, lo_l: float, hi_l: float, leg_m: float) -> list[str]:
@@ -264,7 +271,9 @@ def confidence(profile: FootProfile, evidence: FitEvidence, failed: tuple[str, .
     """Return the ``confidence`` level (:mod:`footdesign.plausibility_confidence`).
 
     The ends' evidence: the bootstrap SDs, the x extent beyond :func:`inner_range_rad` at each
-    end (0 without ``evidence.stance``), the pivot/arc ambiguity (:func:`end_ambiguity_m`).
+    end (0 without ``evidence.stance``), the pivot/arc ambiguity (:func:`end_ambiguity_m`),
+    the keypoint-noise floor (:func:`end_noise_floor_m`, NaN without
+    ``evidence.keypoint_noise_m``).
     The poor bounds are a quarter of the human ranges' widths (length, ankle height) × L.
     """
     xy = profile.xy_m
@@ -273,8 +282,10 @@ def confidence(profile: FootProfile, evidence: FitEvidence, failed: tuple[str, .
         x_in, _ = profile.contact_point(np.array(inner_range_rad(evidence.gamma_rad,
                                                                  evidence.stance)))
         ext = (float(x_in[0] - xy[0, 0]), float(xy[-1, 0] - x_in[1]))
+    floors = end_noise_floor_m(evidence.gamma_rad, evidence.keypoint_noise_m)
     ends = tuple(EndEvidence(name=name, bootstrap_sd_m=sd, extrapolated_m=max(e, 0.0),
-                             ambiguity_m=end_ambiguity_m(evidence.free_noise_m, pivots, k)[1])
+                             ambiguity_m=end_ambiguity_m(evidence.free_noise_m, pivots, k)[1],
+                             noise_floor_m=floors[k])
                  for k, (name, sd, e) in enumerate((("heel", evidence.heel_sd_m, ext[0]),
                                                     ("toe", evidence.toe_sd_m, ext[1]))))
     inputs = ConfidenceInputs(failed_checks=failed, ends=(ends[0], ends[1]),

@@ -16,11 +16,16 @@ and toe ends within 4 mm, the profile within 2 mm). Three levels, each with its 
   the cause).
 
 An end's 1-SD uncertainty adds in quadrature what each measure says about it: the stance
-bootstrap's SD; the part of the length beyond the foot angles every stance reaches between
-its first and last samples (:func:`footdesign.plausibility_ends.inner_range_rad`; one sample
-per stance places it, and a bootstrap over stances resamples those same samples, so it is
-counted whole); and half the pivot/arc ambiguity (its reach bounds arcs within twice the path
-noise, :func:`footdesign.plausibility_ends.end_ambiguity_m`: half is the 1-SD equivalent).
+bootstrap's SD, raised to the least SD the keypoints' own noise allows when it is below it
+(:func:`footdesign.plausibility_noise.end_noise_floor_m`: the trajectory stage has fitted one
+rolling foot to each leg's stances, so the stance paths agree with one another more than the
+keypoints do, and a bootstrap over them can state an end to 1 mm from keypoints 10 mm apart —
+fuzz draw 2012, "good" with a foot 25 % short); the part of the length beyond the foot
+angles every stance reaches between its first and last samples
+(:func:`footdesign.plausibility_ends.inner_range_rad`; one sample per stance places it, and a
+bootstrap over stances resamples those same samples, so it is counted whole); and half the
+pivot/arc ambiguity (its reach bounds arcs within twice the path noise,
+:func:`footdesign.plausibility_ends.end_ambiguity_m`: half is the 1-SD equivalent).
 None of the bounds comes from a test sequence: 4 mm and 2 mm are the issue's targets, the
 stance count is a χ² argument (:data:`MIN_STANCES`), the poor bounds the human references'.
 """
@@ -76,26 +81,48 @@ class EndEvidence:
         its first and last samples.
     ambiguity_m : float
         How much further out an arc that rolls the ankle like the end's pivot puts the end.
+    noise_floor_m : float
+        The least SD of the end the keypoints' own noise allows
+        (:func:`footdesign.plausibility_noise.end_noise_floor_m`; NaN: the noise unknown).
     """
 
     name: str
     bootstrap_sd_m: float
     extrapolated_m: float
     ambiguity_m: float
+    noise_floor_m: float = math.nan
+
+    def statistical_sd_m(self) -> float:
+        """Return the bootstrap SD, raised to the keypoint-noise floor when below it (m).
+
+        Both estimate the end's error from the stances' noise; the bootstrap sees only what
+        the stance paths still differ by after the trajectory stage's shared foot, the floor
+        what the keypoints themselves allow, so the larger holds (NaN: no bootstrap).
+        """
+        if not math.isfinite(self.bootstrap_sd_m):
+            return math.nan
+        return max(self.bootstrap_sd_m, _or_zero(self.noise_floor_m))
+
+    def floor_rules(self) -> bool:
+        """Whether the keypoint-noise floor, not the bootstrap, sets :meth:`statistical_sd_m`."""
+        return math.isfinite(self.noise_floor_m) and self.noise_floor_m > self.bootstrap_sd_m
 
     def sd_m(self) -> float:
-        """Return the end's 1-SD uncertainty: √(sd² + extrapolated² + (ambiguity / 2)²) (m).
+        """Return the end's 1-SD uncertainty: √(stat² + extrapolated² + (ambiguity / 2)²) (m).
 
-        NaN when the bootstrap SD is missing (a missing extrapolation or ambiguity counts 0).
+        stat is :meth:`statistical_sd_m`; NaN when the bootstrap SD is missing (a missing
+        extrapolation, ambiguity or floor counts 0).
         """
-        parts = (self.bootstrap_sd_m, _or_zero(self.extrapolated_m),
+        parts = (self.statistical_sd_m(), _or_zero(self.extrapolated_m),
                  0.5 * _or_zero(self.ambiguity_m))
         return math.sqrt(sum(p * p for p in parts))
 
     def describe(self) -> str:
         """Return the parts of :meth:`sd_m` in mm."""
-        return (f"bootstrap {_mm(self.bootstrap_sd_m)}, extrapolated "
-                f"{_mm(_or_zero(self.extrapolated_m))}, pivot/arc "
+        stat = (f"keypoint-noise floor {_mm(self.noise_floor_m)} (the stance bootstrap's "
+                f"{_mm(self.bootstrap_sd_m)} is below what the keypoints allow)"
+                if self.floor_rules() else f"bootstrap {_mm(self.bootstrap_sd_m)}")
+        return (f"{stat}, extrapolated {_mm(_or_zero(self.extrapolated_m))}, pivot/arc "
                 f"{_mm(0.5 * _or_zero(self.ambiguity_m))}")
 
 
