@@ -34,6 +34,8 @@ traceback or error, the foot verdict, the gait found or its reason.
 (heights, leg-angle bias over the stances and its scatter, scale error, events, mean path, the
 perspective's predicted lean) and the foot's length and profile errors, then each quantity's
 and condition's Spearman correlation with the foot's errors (`stress_attribution`).
+``--rejudge DIR``: on such a kept campaign, each stored foot judged again by the current
+``confidence`` code, stored → new level against far off / within (`stress_attribution.rejudge`).
 """
 
 from __future__ import annotations
@@ -330,11 +332,16 @@ def main() -> None:
     parser.add_argument("--strict", action="store_true", help="the full runs with --strict")
     parser.add_argument("--attribute", type=Path, default=None,
                         help="attribute the foot errors of a kept fuzz campaign (its --keep)")
+    parser.add_argument("--rejudge", type=Path, default=None,
+                        help="judge a kept campaign's feet again with the current confidence")
     args = parser.parse_args()
-    if args.attribute:
-        from stress_attribution import attribute  # next to this script
+    if args.attribute or args.rejudge:
+        from stress_attribution import attribute, rejudge  # next to this script
 
-        attribute(args.attribute)
+        if args.attribute:
+            attribute(args.attribute)
+        else:
+            rejudge(args.rejudge)
         return
     if args.fuzz:
         run_fuzz(args.fuzz, args.seed, args.out, args.keep, full=args.full, strict=args.strict)

@@ -17,7 +17,14 @@ stored ``trajectory`` and ``foot`` stages against the truth:
 - the foot: ``length_err_pct`` (fitted / true − 1) and ``profile_mm`` (`compare_foot`).
 
 `correlations` ranks each quantity by its Spearman correlation with the foot's length error
-(absolute) and profile RMS.
+(absolute) and profile RMS. ``keypoint_noise_mm`` (the stances' median ``noise_sd_m``) and
+``end_floor_mm`` (the larger end's keypoint-noise floor,
+`footdesign.plausibility_noise.end_noise_floor_m`) are what ``confidence`` knows of the noise.
+
+`rejudge` (``bench_stress.py --rejudge DIR``) judges a kept campaign's stored feet again with
+the current ``confidence`` code (`footdesign.plausibility.assess` on the stored fit, the
+trajectory's keypoint noise) and tabulates stored → new level against far off / within; the
+stored level, judged again without the noise, must come back (it is counted when not).
 """
 
 from __future__ import annotations
@@ -33,13 +40,15 @@ from scipy.stats import spearmanr
 import keypoints as kp
 import keypoints.synthetic as ks
 from footdesign import FootFit
+from footdesign.plausibility import FitEvidence, assess
+from footdesign.plausibility_noise import end_noise_floor_m, stance_keypoint_noise_m
 from keypoints.synthetic.compare import compare, compare_foot, event_errors
 from keypoints.synthetic.fuzz import fuzz_spec
 
 #: Stance quantities and conditions correlated with the foot's errors (`correlations`).
 QUANTITIES = ("height_mm", "angle_bias_abs_deg", "angle_scatter_deg", "angle_rms_deg",
               "scale_err_abs_pct", "scale_sd_pct", "event_frames", "path_mm",
-              "persp_lean_abs_deg")
+              "persp_lean_abs_deg", "keypoint_noise_mm", "end_floor_mm")
 CONDITIONS = ("yaw_abs_deg", "roll_abs_deg", "cam_height_m", "distance_m", "fps", "noise_px",
               "knee_mid_deg", "leg_depth_m", "shutter_s", "h_minus_hip_m")
 
@@ -97,7 +106,70 @@ def draw_row(keep: Path, seed: int) -> dict[str, Any] | None:
         true_length = truth.to_json(spec.fps)["foot"]["foot_length_m"]
         row["length_err_pct"] = 100 * (fit.fit_json()["foot_length_m"] / true_length - 1)
         row["profile_mm"] = 1e3 * compare_foot(fit.profile, truth).profile_rms_m
+        noise = keypoint_noise_m(traj)
+        row["keypoint_noise_mm"] = 1e3 * noise
+        if fit.gamma_rad is not None:
+            row["end_floor_mm"] = 1e3 * max(end_noise_floor_m(fit.gamma_rad, noise))
     return row
+
+
+def keypoint_noise_m(traj: kp.StanceTrajectories) -> float:
+    """The stances' keypoint noise (median ``noise_sd_m``, m; NaN: none stored)."""
+    return stance_keypoint_noise_m([float(e.get("noise_sd_m", math.nan))
+                                    for e in traj.info.stance_events])
+
+
+def judge_again(run: Path, *, with_noise: bool = True) -> tuple[str | None, str | None]:
+    """A stored foot's stored ``confidence`` and the current code's on the same evidence.
+
+    The evidence is the stored fit's (foot angles, stances, RMS, free-path noise, bootstrap
+    SDs), the legs and keypoint noise of the stored trajectory (``with_noise``), the data
+    notes of the stored reasons. The L/R gap is not stored: an implausible foot stays poor.
+    """
+    fit, traj = FootFit.load(run / "foot"), kp.StanceTrajectories.load(run / "trajectory")
+    info = fit.fit_json()
+    u = info["uncertainty"] or {}
+    legs = tuple(s.leg for s in traj.stances)
+    notes = tuple(r.removeprefix("input: ") for r in info["confidence_reasons"]
+                  if r.startswith("input: "))
+    assert fit.gamma_rad is not None
+    evidence = FitEvidence(
+        gamma_rad=fit.gamma_rad, rmse_m=info["rmse_m"],
+        free_noise_m=_nan(info.get("free_noise_m")), heel_sd_m=_nan(u.get("heel_sd_m")),
+        toe_sd_m=_nan(u.get("toe_sd_m")), stance=fit.stance,
+        profile_sd_max_m=_nan(u.get("profile_sd_max_m")),
+        legs=legs if len(legs) == info["stance_count"] else (), data_notes=notes,
+        keypoint_noise_m=keypoint_noise_m(traj) if with_noise else math.nan)
+    level = assess(fit.profile, evidence).confidence
+    return info["confidence"], "poor" if not info["plausible"] else level
+
+
+def _nan(value: float | None) -> float:
+    """NaN for a missing value."""
+    return math.nan if value is None else float(value)
+
+
+def rejudge(keep: Path) -> dict[str, dict[str, int]]:
+    """Print and return stored → new ``confidence`` by far off / within for a kept campaign."""
+    table: dict[str, dict[str, int]] = {}
+    for run in sorted((keep / "data").glob("fuzz_s*")):
+        if not (run / "foot" / "fit.json").is_file():
+            continue
+        stored, again = judge_again(run, with_noise=False)
+        _, new = judge_again(run, with_noise=True)
+        seed = int(run.name.removeprefix("fuzz_s"))
+        cells = draw_row(keep, seed) or {}
+        key = f"{stored} -> {new}" + ("" if again == stored else " (not reproduced)")
+        cell = table.setdefault(key, {"far off": 0, "within": 0})
+        cell["far off" if far_off(cells) else "within"] += 1
+        if "good" in (stored, new):
+            print(f"{seed}: {key}, far off {far_off(cells)}, length "
+                  f"{cells.get('length_err_pct', math.nan):+.1f} %, profile "
+                  f"{cells.get('profile_mm', math.nan):.1f} mm, keypoints "
+                  f"{cells.get('keypoint_noise_mm', math.nan):.1f} mm, floor "
+                  f"{cells.get('end_floor_mm', math.nan):.1f} mm")
+    print("# confidence stored -> new:", table)
+    return table
 
 
 def _trajectory_cells(traj: kp.StanceTrajectories, truth: ks.Truth, spec: ks.SequenceSpec
@@ -158,8 +230,8 @@ def print_report(rows: list[dict[str, Any]]) -> None:
     """Print the per-draw table, the correlations and the far-off counts."""
     cols = ("seed", "stances", "foot", "length_err_pct", "profile_mm", "height_mm",
             "angle_bias_deg", "angle_scatter_deg", "persp_lean_deg", "scale_err_pct",
-            "scale_sd_pct", "event_frames", "path_mm", "yaw_abs_deg", "cam_height_m",
-            "distance_m")
+            "scale_sd_pct", "event_frames", "path_mm", "keypoint_noise_mm", "end_floor_mm",
+            "yaw_abs_deg", "cam_height_m", "distance_m")
     print(" ".join(f"{c[:10]:>10}" for c in cols))
     for r in rows:
         print(" ".join(f"{r.get(c, math.nan):>10.2f}" if isinstance(r.get(c, math.nan), float)
