@@ -8,6 +8,7 @@ parameter dataclasses, bound from its config table (`pipeline.config.bind_table`
 
 from __future__ import annotations
 
+import math
 import warnings
 from collections.abc import Mapping
 from concurrent.futures import ThreadPoolExecutor
@@ -49,7 +50,7 @@ GAIT_PHASES = 4
 period-2 search, when it runs, with the bar already full); the slope map is the fourth."""
 # Each stage's version is part of its cache key: bump it when its output changes
 # (the history: docs/ARCHITECTURE.md, "Stage versions").
-VERSIONS = {"keypoints": "11", "trajectory": "16", "foot": "9", "foot-given": "2",
+VERSIONS = {"keypoints": "11", "trajectory": "16", "foot": "10", "foot-given": "2",
             "gait": "19", "design": "4"}
 
 
@@ -193,12 +194,15 @@ def foot_stage(params: dict[str, Any]) -> Stage:
 
     def compute(inputs: Inputs, p: dict[str, Any], progress: ProgressFn) -> FootFit:
         from footdesign import fit_foot_stances
+        from footdesign.plausibility_noise import stance_keypoint_noise_m
 
         trajectories: StanceTrajectories = inputs["trajectory"]
         notes = tuple(n for n in inputs["keypoints"].info.source_notes
                       if n.startswith(GEOMETRY_NOTE_PREFIXES))
+        noise = stance_keypoint_noise_m([float(e.get("noise_sd_m", math.nan))
+                                         for e in trajectories.info.stance_events])
         return fit_foot_stances(trajectories.stances, p["fit"], plausibility=p["plausibility"],
-                                data_notes=notes)
+                                data_notes=notes, keypoint_noise_m=noise)
 
     return _stage("foot", params, compute, load_foot_fit, needs=("keypoints", "trajectory"))
 

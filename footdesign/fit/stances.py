@@ -32,7 +32,8 @@ SIDE_ITERATIONS = 8
 
 def fit_foot_stances(stances: Sequence[Any], params: FitParams | None = None, *,
                      plausibility: PlausibilityParams | None = None,
-                     data_notes: Sequence[str] = (), **overrides: Any) -> FootFit:
+                     data_notes: Sequence[str] = (), keypoint_noise_m: float = math.nan,
+                     **overrides: Any) -> FootFit:
     """Fit one convex foot to every stance jointly, with its uncertainty and plausibility.
 
     Parameters
@@ -50,6 +51,10 @@ def fit_foot_stances(stances: Sequence[Any], params: FitParams | None = None, *,
     data_notes : sequence of str
         Statements about the input that bend the foot's geometry (non-square pixels): each
         makes ``confidence`` at best ``"uncertain"`` (`footdesign.plausibility_confidence`).
+    keypoint_noise_m : float
+        The keypoints' noise SD per coordinate in the stances' metres (the trajectory stage's
+        median stance ``noise_sd_m``; NaN: unknown): the least SD of the foot's ends
+        (`footdesign.plausibility_noise.end_noise_floor_m`) that ``confidence`` allows.
     **overrides
         Fields of :class:`FitParams` replacing those of ``params``.
 
@@ -83,8 +88,9 @@ def fit_foot_stances(stances: Sequence[Any], params: FitParams | None = None, *,
                       "iterations (FitParams.max_iterations); the foot is the last iterate",
                       FitWarning, stacklevel=2)
     fit = _result(data, state, params, tuple(left_out), uncertainty)
-    verdict = assess(fit.profile, _evidence(fit, uncertainty, (gap, tuple(data.legs)),
-                                            data_notes), plausibility)
+    evidence = replace(_evidence(fit, uncertainty, (gap, tuple(data.legs)), data_notes),
+                       keypoint_noise_m=keypoint_noise_m)
+    verdict = assess(fit.profile, evidence, plausibility)
     for line in verdict.warnings:
         if " uncertain: " in line:  # said now: a plausible foot's summary shows no warnings
             warnings.warn(f"foot fit: {line}", FitWarning, stacklevel=2)
