@@ -21,7 +21,14 @@ from dynamics.analysis.newton import FixedPointResult
 from dynamics.analysis.polished import recorded_at
 from dynamics.analysis.search_settings import SearchLog, SearchSettings
 from dynamics.analysis.section import Section
-from dynamics.analysis.tangent import step_jacobian, tangent_jacobian, tangent_step
+from dynamics.analysis.tangent import (
+    DeferredJacobian,
+    deferred_completion,
+    step_jacobian,
+    tangent_jacobian,
+    tangent_multipliers,
+    tangent_step,
+)
 from dynamics.model.state import PSI
 from dynamics.simulation.step import StepResult
 
@@ -57,6 +64,9 @@ class Candidate:
     step : StepResult or None
         The recorded step from ``z`` that :func:`plausibility` took (in memory: the friction
         ratio of a slope-map row starts from it instead of taking it again).
+    completion : DeferredJacobian or None
+        With ``candidate(..., defer=True)`` on the tangent route: the full DG at ``z``,
+        computed when first asked for (``multipliers.matrix`` is None then).
     """
 
     z: FloatArray
@@ -70,6 +80,8 @@ class Candidate:
         default_factory=lambda: np.full(12, np.nan))
     refined: bool = True
     step: StepResult | None = dataclasses.field(default=None, compare=False, repr=False)
+    completion: DeferredJacobian | None = dataclasses.field(default=None, compare=False,
+                                                            repr=False)
 
     def describe(self) -> str:
         """One-line summary: largest |multiplier|, step length and period."""
@@ -176,12 +188,13 @@ def _quick_multipliers(section: Section, z: FloatArray, settings: SearchSettings
 
 
 def candidate(section: Section, res: FixedPointResult, settings: SearchSettings,
-              log: SearchLog, label: str, *, quick: bool = False
+              log: SearchLog, label: str, *, quick: bool = False, defer: bool = False
               ) -> tuple[Candidate | None, str]:
     """Check a Newton result: converged, plausible, multipliers computable.
 
     ``quick`` (finite-difference DG only): rank by a forward-difference DG, 4× cheaper than
-    the Richardson one; the kept gait is :func:`refine`-d.
+    the Richardson one; the kept gait is :func:`refine`-d. ``defer`` (the tangent route): the
+    multipliers from DG V alone, the full DG left to ``Candidate.completion``.
 
     Returns
     -------
@@ -197,8 +210,10 @@ def candidate(section: Section, res: FixedPointResult, settings: SearchSettings,
     quick = quick and not settings.exact
     numbers = section.last_step(res.x)
     known: StepResult | None = None
+    completion: DeferredJacobian | None = None
     if _one_step(settings) and not quick:
-        verdict, step, fm = _tangent_checked(section, res.x, settings, numbers)
+        verdict, step, fm, completion = _tangent_checked(section, res.x, settings, numbers,
+                                                         defer)
     else:
         known = recorded_at(section, res.x)  # the polish's last step: DG and a record
         verdict, step = plausibility(section, res.x, settings) if known is None else (
@@ -214,7 +229,8 @@ def candidate(section: Section, res: FixedPointResult, settings: SearchSettings,
         numbers if numbers is not None and numbers.ok else step)
     cand = None if fm is None else Candidate(res.x, fm, res.residual, res.noise,
                                              num.step_length_m, num.step_period_s, label,
-                                             num.heel_strike_state, not quick, step)
+                                             num.heel_strike_state, not quick, step,
+                                             completion)
     outcome = cand.describe() if cand is not None else f"rejected: {verdict}"
     log.add(f"{label}: Newton {res.reason} in {res.iterations} iterations; {outcome}", res)
     return cand, outcome
@@ -226,8 +242,9 @@ def _one_step(settings: SearchSettings) -> bool:
 
 
 def _tangent_checked(section: Section, z: FloatArray, settings: SearchSettings,
-                     numbers: StepResult | None
-                     ) -> tuple[str, StepResult, FloquetMultipliers | None]:
+                     numbers: StepResult | None, defer: bool = False
+                     ) -> tuple[str, StepResult, FloquetMultipliers | None,
+                                DeferredJacobian | None]:
     """Plausibility and multipliers at the fixed point ``z`` from one recorded step with DG.
 
     The tangent route (``floquet_directions = "tangent"``, the slope map's rows): the step of
@@ -236,18 +253,25 @@ def _tangent_checked(section: Section, z: FloatArray, settings: SearchSettings,
     recorded plain step and then a DG step from the same point. ``numbers``: the plain step
     Newton ended with at ``z`` (:meth:`Section.last_step`), whose period and length are checked
     first: a spurious gait is rejected without the DG step. Returns the verdict, the recorded
-    step (the friction ratio starts from it) and the multipliers (None when rejected).
+    step (the friction ratio starts from it), the multipliers (None when rejected) and, with
+    ``defer``, the full DG to come: the multipliers are then those of DG V alone
+    (:func:`dynamics.analysis.tangent.tangent_multipliers`), the columns off T (n_structural
+    plain steps) computed only when asked for (the next slope-map row's prediction).
     """
     if numbers is not None and (verdict := numbers_verdict(section, numbers, settings)):
-        return verdict, numbers, None
+        return verdict, numbers, None, None
     taken = tangent_step(section, z, settings.forward_step, record=True)
     verdict = step_verdict(section, taken[0], settings, numbers)
     if verdict:
-        return verdict, taken[0], None
-    out = step_jacobian(section, z, taken, settings.newton().fd_step)
+        return verdict, taken[0], None, None
+    fd_step = settings.newton().fd_step
+    if defer and (dg_v := section.free_jacobian(taken[0])) is not None:
+        return ("", taken[0], tangent_multipliers(section, dg_v[1], taken[1][0]),
+                deferred_completion(section, z, taken, fd_step))
+    out = step_jacobian(section, z, taken, fd_step)
     out = out or section.with_jacobian(z)
     fm = None if out is None else floquet_multipliers(out[1], n_structural=section.n_structural)
-    return "", taken[0], fm
+    return "", taken[0], fm, None
 
 
 def no_convergence(section: Section, res: FixedPointResult) -> str:

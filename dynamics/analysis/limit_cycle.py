@@ -32,6 +32,7 @@ from dynamics.analysis.polished import polish, polished_start
 from dynamics.analysis.search import direct_search, follow, morph_search, slope_search
 from dynamics.analysis.search_settings import SearchLog, SearchSettings
 from dynamics.analysis.section import Section
+from dynamics.analysis.tangent import DeferredJacobian
 from dynamics.errors import DynamicsError
 from dynamics.model.models import Walker
 from dynamics.model.state import PSI, STATE_NAMES, THETA, as_state
@@ -88,6 +89,10 @@ class LimitCycle:
         The recorded step from ``state`` (stance foot 0) that the plausibility check took, when
         known (in memory only: the slope map's friction ratio starts from it); with tangent
         ``floquet_directions`` the recorded step that also gave DG.
+    completion : DeferredJacobian or None
+        With ``find_limit_cycle(..., defer_jacobian=True)``: DG at ``state``, computed when
+        first called (``multipliers.matrix`` is None then; its map calls are not in
+        ``map_calls``: `DeferredJacobian.claim`).
     """
 
     found: bool
@@ -109,6 +114,7 @@ class LimitCycle:
     jacobian_calls: int = 0
     jacobian: str = ""
     step: StepResult | None = field(default=None, compare=False, repr=False)
+    completion: DeferredJacobian | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         if self.state.shape != (12,):
@@ -142,6 +148,7 @@ def find_limit_cycle(
     max_jump: float | None = None,
     warm_start: ArrayLike | None = None,
     max_failed: int | None = None,
+    defer_jacobian: bool = False,
 ) -> LimitCycle:
     """Find the period-1 gait of ``walker`` on ``foot`` and its Floquet multipliers.
 
@@ -170,6 +177,11 @@ def find_limit_cycle(
         when that gives no plausible gait (the attempt counted in ``attempts``, ``map_calls``).
     max_failed : int, optional
         With a guess: Newton gives up after this many failed trial steps (the slope map's rows).
+    defer_jacobian : bool, optional
+        With a guess and tangent ``floquet_directions``: the multipliers from the tangent
+        directions' DG alone (`dynamics.analysis.tangent.tangent_multipliers`), the full DG
+        (its n_structural difference steps) left to ``LimitCycle.completion`` (the slope
+        map's rows: only a prediction needs it).
 
     Returns
     -------
@@ -182,7 +194,8 @@ def find_limit_cycle(
     log = SearchLog()
     section = log.section(walker, foot, opts.rtol)
     if guess is not None:
-        found, jumped = _from_guess(section, guess, (jacobian, max_jump, max_failed), opts, log)
+        found, jumped = _from_guess(section, guess, (jacobian, max_jump, max_failed),
+                                    (opts, defer_jacobian), log)
         if jumped:
             return _not_found(f"no plausible period-1 gait: {jumped}", log, t0)
     else:
@@ -195,12 +208,16 @@ def find_limit_cycle(
 
 
 def _from_guess(section: Section, guess: ArrayLike,
-                near: tuple[ArrayLike | None, float | None, int | None], opts: SearchSettings,
-                log: SearchLog) -> tuple[Candidate | None, str]:
+                near: tuple[ArrayLike | None, float | None, int | None],
+                settings: tuple[SearchSettings, bool], log: SearchLog
+                ) -> tuple[Candidate | None, str]:
     """Return Newton's gait from a guess, or None and why it jumped ("" when it did not).
 
-    ``near``: a DG near the guess or None, the jump bound, the failed-trial-step budget.
+    ``near``: a DG near the guess or None, the jump bound, the failed-trial-step budget;
+    ``settings``: the search's settings and whether the full DG is deferred (`candidate`'s
+    ``defer``).
     """
+    opts, defer = settings
     jacobian, max_jump, max_failed = near
     z0 = section.restrict(as_state(guess, what="guess"))
     jac = None if jacobian is None else np.asarray(jacobian, dtype=float)
@@ -211,7 +228,7 @@ def _from_guess(section: Section, guess: ArrayLike,
     if (jumped := _jump(section, res, z0, max_jump)):
         log.add(f"guess: Newton {res.reason}; {jumped}", res)
         return None, jumped
-    found, outcome = candidate(section, res, opts, log, "guess")
+    found, outcome = candidate(section, res, opts, log, "guess", defer=defer)
     if found is None:
         log.outcome(f"from the guess: Newton {outcome}")
     return found, ""
@@ -291,7 +308,7 @@ def _finalise(section: Section, found: Candidate, opts: SearchSettings, log: Sea
         log.iterations, log.map_calls, tuple(log.lines),
         opts.floquet_step() if not opts.exact else math.nan, time.perf_counter() - t0,
         found.strategy, found.residual, found.noise, log.tally["jacobian calls"], opts.jacobian,
-        found.step,
+        found.step, found.completion,
     )
 
 

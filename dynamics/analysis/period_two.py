@@ -30,7 +30,12 @@ from dynamics.analysis.floquet import FloquetMultipliers, floquet_multipliers
 from dynamics.analysis.newton import FloatArray, solve_fixed_point
 from dynamics.analysis.search_settings import SearchSettings
 from dynamics.analysis.section import Section
-from dynamics.analysis.tangent import orbit_bases, orbit_jacobian, tangent_rtol
+from dynamics.analysis.tangent import (
+    DeferredJacobian,
+    orbit_bases,
+    orbit_jacobian,
+    tangent_rtol,
+)
 from dynamics.simulation.step import StepResult
 
 
@@ -84,6 +89,10 @@ class PeriodTwo:
         The two recorded steps z₁ → z₂ and z₂ → z₁ of the plausibility check (each with stance
         foot 0; in memory only: a slope-map row's friction ratio comes from them); empty when
         not found.
+    completion : DeferredJacobian or None
+        A slope-map row's D(G∘G) when deferred (``multipliers.matrix`` None then: the
+        multipliers from the two steps' tangent DGs alone,
+        `dynamics.analysis.tangent.orbit_multipliers`): computed when first called.
     """
 
     found: bool
@@ -95,6 +104,7 @@ class PeriodTwo:
     attempts: int = 0
     steps: tuple[StepResult, ...] = field(default=(), compare=False, repr=False)
     warm_start: bool = False
+    completion: DeferredJacobian | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         if self.states.shape != (2, 12):

@@ -43,13 +43,68 @@ SPURIOUS_ROW = f"Newton rejected: {SPURIOUS}"
 """How a row's attempt that converged to an implausible gait fails (`candidates.candidate`)."""
 
 
-@dataclass(frozen=True)
+@dataclass
 class _Solved:
-    """A solved slope of the branch: the predictor's record and the limit cycle."""
+    """A solved slope of the branch: the limit cycle, and the predictor's record of it.
 
-    point: BranchPoint
+    The record (:meth:`point`: DG, the slope tangent) is made when a prediction from this
+    slope first needs it: the cycle's DG completed off the tangent space
+    (`LimitCycle.completion`: n_structural plain steps) and the tangent (one plain step) are
+    spent only then, none when the next slope is solved from an earlier map's row. Made
+    later or at once, the record is the same bits.
+
+    Attributes
+    ----------
+    slope_deg : float
+        Where.
+    cycle : LimitCycle
+        The gait there.
+    rule : str
+        Its DG difference rule.
+    section : Section or None
+        The slope's section at the rows' rtol (the tangent's map), None when ``known``.
+    tangent : bool
+        Whether its record still lacks the slope tangent it gets (none for the direction's
+        last slope; False once made).
+    known : BranchPoint or None
+        The record, once made (given for the study slope).
+    """
+
+    slope_deg: float
     cycle: LimitCycle
     rule: str = ""
+    section: Section | None = None
+    tangent: bool = False
+    known: BranchPoint | None = None
+
+    def point(self, tally: Counter[str], *, tangent: bool = True) -> BranchPoint:
+        """Return the record, making it now if needed (its map calls go to ``tally``).
+
+        ``tangent`` False: the DG only (the point before the trail's last: the predictor
+        reads its DG, not its tangent); the tangent then comes with a later call.
+        """
+        if self.known is None or (tangent and self.known.tangent is None and self.tangent):
+            jac = self.known.jacobian if self.known is not None else self._jacobian(tally)
+            slope_tangent_: FloatArray | None = None
+            if tangent and self.tangent and self.section is not None:
+                self.tangent = False  # made once, None when it fails
+                slope_tangent_, spent = slope_tangent(self.section, self.cycle.state, jac)
+                tally["map calls"] += spent
+            self.known = BranchPoint(self.slope_deg, self.cycle.state, jac, slope_tangent_)
+        return self.known
+
+    def bare(self) -> BranchPoint:
+        """Return the record as far as it is made (its state at least: a trail's older point)."""
+        return self.known or BranchPoint(self.slope_deg, self.cycle.state)
+
+    def _jacobian(self, tally: Counter[str]) -> FloatArray | None:
+        """Return the cycle's DG, completed now when deferred (`LimitCycle.completion`)."""
+        completion = self.cycle.completion
+        if completion is None:
+            return self.cycle.multipliers.matrix
+        jac = completion()
+        tally.update(completion.claim())
+        return jac
 
 
 @dataclass(frozen=True)
@@ -118,7 +173,7 @@ def _period_one_chain(job: BranchJob, out: Queue[tuple[float, LimitCycle, str] |
     Returns the rows of the slopes past the branch's end (not found), the event that says where
     it ended (none when it reached the last slope) and the chain's map calls.
     """
-    history = [_Solved(job.start_point, job.start)]
+    history = [_Solved(job.start_point.slope_deg, job.start, known=job.start_point)]
     tally: Counter[str] = Counter()
     for i, slope in enumerate(job.slopes_deg):
         solved = _continue_to(job, history, slope, tally)
@@ -188,7 +243,7 @@ def _continue_to(job: BranchJob, history: list[_Solved], target: float,
     """
     why = ""
     for halving in range(job.settings.max_halvings + 1):
-        last = history[-1].point.slope_deg
+        last = history[-1].slope_deg
         slopes = np.linspace(last, target, 2 ** halving + 1)[1:]
         trail = list(history)
         for s in slopes:
@@ -206,40 +261,37 @@ def _continue_to(job: BranchJob, history: list[_Solved], target: float,
 
 def _corrected(job: BranchJob, trail: Sequence[_Solved], slope: float, tally: Counter[str]
                ) -> _Solved | str:
-    """Solve the limit cycle at ``slope`` from the trail's prediction, and its tangent there.
+    """Solve the limit cycle at ``slope`` from the trail's prediction (its record deferred).
 
-    Newton starts from the tangent prediction with the extrapolated DG
-    (:mod:`dynamics.design.branch_predictor`); a correction farther than ``max_jump`` from the
-    prediction is a jump to another branch, rejected before the row's DG step
-    (``find_limit_cycle(..., max_jump=)``). A slope of ``job.warm_rows`` is first solved from
-    its earlier state (`_warm_row`). The direction's last slope gets no tangent (no slope is
-    predicted from it). On failure: why. The calls go to ``tally``.
+    A slope of ``job.warm_rows`` is first solved from its earlier state (`_warm_row`);
+    otherwise Newton starts from the tangent prediction with the extrapolated DG
+    (:mod:`dynamics.design.branch_predictor`: the trail's last two records, made now:
+    `_Solved.point`); a correction farther than ``max_jump`` from the prediction is a jump to
+    another branch, rejected before the row's DG step (``find_limit_cycle(..., max_jump=)``).
+    The direction's last slope gets no tangent (no slope is predicted from it). On failure:
+    why. The calls go to ``tally``.
     """
     walker = _at_slope(job.walker, slope)
-    points = [t.point for t in trail]
-    jac = predict_jacobian(points, slope)
-    warm = _warm_row(job, walker, (slope, jac), tally)
+    warm = _warm_row(job, walker, slope, tally)
     if warm is not None:
         lc, search = warm
     else:
+        points = [t.bare() for t in trail[:-2]] + [t.point(tally, tangent=t is trail[-1])
+                                                     for t in trail[-2:]]
+        jac = predict_jacobian(points, slope)
         guess = predict_state(points, slope)
         search = _row_search(job, rows_rule(job.settings.period_one_search(job.search),
                                             (points[-1].jacobian, jac),
                                             job.settings.forward_above))
         lc = find_limit_cycle(walker, job.foot, guess, settings=search, jacobian=jac,
                               max_jump=job.settings.max_jump,
-                              max_failed=job.settings.max_failed_steps)
+                              max_failed=job.settings.max_failed_steps, defer_jacobian=True)
         tally.update({"map calls": lc.map_calls, "jacobian calls": lc.jacobian_calls})
     if not lc.found:
         return lc.reason.removeprefix("no plausible period-1 gait: ").removeprefix(
             "from the guess: ")
-    tangent: FloatArray | None = None
-    if slope != job.slopes_deg[-1]:
-        section = Section(walker, job.foot, search.rtol)
-        tangent, spent = slope_tangent(section, lc.state, lc.multipliers.matrix)
-        tally["map calls"] += spent
-    return _Solved(BranchPoint(slope, lc.state, lc.multipliers.matrix, tangent), lc,
-                   search.floquet_differences)
+    return _Solved(slope, lc, search.floquet_differences, Section(walker, job.foot, search.rtol),
+                   tangent=slope != job.slopes_deg[-1])
 
 
 def _row_search(job: BranchJob, search: SearchSettings) -> SearchSettings:
@@ -249,8 +301,8 @@ def _row_search(job: BranchJob, search: SearchSettings) -> SearchSettings:
     return dataclasses.replace(search, stall_iterations=job.settings.stall_iterations)
 
 
-def _warm_row(job: BranchJob, walker: Walker, at: tuple[float, FloatArray | None],
-              tally: Counter[str]) -> tuple[LimitCycle, SearchSettings] | None:
+def _warm_row(job: BranchJob, walker: Walker, slope: float, tally: Counter[str]
+              ) -> tuple[LimitCycle, SearchSettings] | None:
     """Solve ``slope`` from an earlier map's row there (``job.warm_rows``), if it is still one.
 
     Newton starts at the row's state with the row's DG rule and may take no step: the earlier
@@ -260,19 +312,19 @@ def _warm_row(job: BranchJob, walker: Walker, at: tuple[float, FloatArray | None
     Newton instead of the prediction's three, and the halvings that reached it skipped.
     Returns None (its calls still counted) when the slope has no earlier row or Newton would
     have to move (another foot): the prediction's route then runs as without a warm start.
-    ``max_jump`` 0 rejects a Newton that moved before its DG step (`find_limit_cycle`), and its
-    one step starts from the trail's extrapolated DG (``at``: the slope and that DG), not from
-    forward differences: a stale row costs a few plain calls, never a DG.
+    ``max_jump`` 0 rejects a Newton that moved before its DG step (`find_limit_cycle`). Its
+    one step would start from forward differences (n plain calls), not from the trail's
+    extrapolated DG: that DG needs the trail's records (`_Solved.point`), which a warm row
+    accepted does not; a stale row costs a few plain calls, never a DG.
     """
-    slope, jac = at
     row = next((r for r in job.warm_rows if r[1] == "period-1"
                 and math.isclose(r[0], slope, abs_tol=1e-9)), None)
     if row is None:
         return None
     search = dataclasses.replace(job.settings.period_one_search(job.search),
                                  floquet_differences=row[3], max_iterations=1)
-    lc = find_limit_cycle(walker, job.foot, row[2], settings=search, jacobian=jac,
-                          max_jump=0.0, max_failed=job.settings.max_failed_steps)
+    lc = find_limit_cycle(walker, job.foot, row[2], settings=search, max_jump=0.0,
+                          max_failed=job.settings.max_failed_steps, defer_jacobian=True)
     tally.update({"map calls": lc.map_calls, "jacobian calls": lc.jacobian_calls})
     return (lc, search) if lc.found and lc.iterations == 0 else None
 
@@ -287,7 +339,7 @@ def _branch_end(last: _Solved, target: float, why: str) -> str:
 
     ``why``: how the last (most halved) attempt failed (a fall, flight, a spurious gait ...).
     """
-    slope, lc = last.point.slope_deg, last.cycle
+    slope, lc = last.slope_deg, last.cycle
     lam = lc.multipliers.nontrivial
     real = lam.real[np.abs(lam.imag) < 1e-9]
     top = float(np.max(real)) if real.size else -math.inf

@@ -28,6 +28,7 @@ from dynamics.analysis.newton import FloatArray, solve_fixed_point
 from dynamics.analysis.period_two import PeriodTwo, PeriodTwoSettings, find_period_two
 from dynamics.analysis.search_settings import SearchSettings
 from dynamics.analysis.section import Section
+from dynamics.analysis.tangent import DeferredJacobian
 from dynamics.design.branch_predictor import (
     BranchPoint,
     latest_jacobian,
@@ -41,10 +42,14 @@ from dynamics.design.walk_point import GaitPoint, friction_ratio, period_two_gai
 from dynamics.model.models import Walker
 from footdesign import FootProfile
 
-Trail = tuple[tuple[float, FloatArray, FloatArray | None], ...]
+Trail = tuple[tuple[float, FloatArray, FloatArray | DeferredJacobian | None], ...]
 """The branch so far in one direction: (slope_deg, first state (12,), D(G∘G) at it on the free
-coordinates or None) of each solved orbit; the next orbit's Newton starts from the last D(G∘G),
+coordinates, deferred (`PeriodTwo.completion`: computed when a prediction first reads it) or
+None) of each solved orbit; the next orbit's Newton starts from the last D(G∘G),
 Broyden-updated, instead of 2n forward-difference calls."""
+RESOLVED = 5
+"""The trail's last orbits whose deferred D(G∘G) a prediction computes (:func:`_path`): the
+lagged cubic reads the four before the last, the parabola the last three."""
 
 
 def period_two_row(walker: Walker, foot: FootProfile, fixed_state: FloatArray,
@@ -139,7 +144,7 @@ def continued_orbit(section: Section, search: SearchSettings, trail: Trail,
     from the cubic through the four before it (:func:`predict_lagged_jacobian`).
     """
     slope = round(math.degrees(section.walker.slope_rad), 9)
-    path = [BranchPoint(s, np.asarray(x, dtype=float), j) for s, x, j in trail]
+    path = _path(section, trail)
     jac = predict_lagged_jacobian(path, slope, 4)
     orbit = _orbit(section, search, predict_state(path, slope, 4), jac)
     last = path[-1].jacobian if path[-1].jacobian is not None else latest_jacobian(path[:-1])
@@ -199,7 +204,7 @@ def _continued(section: Section, search: SearchSettings, trail: Trail,
                    if halving == 0 else _halved(section, search, trail, halving, forward_above))
         if attempt is None or attempt.orbit is None:
             continue
-        found = checked_period_two(checking, attempt.search, *attempt.orbit[:2])
+        found = checked_period_two(checking, attempt.search, *attempt.orbit[:2], defer=True)
         if found is not None:
             return found
     return PeriodTwo(False, f"the period-2 branch from {trail[-1][0]:.4g} deg was lost")
@@ -212,7 +217,7 @@ def _halved(section: Section, search: SearchSettings, trail: Trail, halving: int
     Each intermediate orbit is Newton's (no checks) and carries Newton's own D(G∘G).
     """
     slope = round(math.degrees(section.walker.slope_rad), 9)
-    path = [BranchPoint(s, np.asarray(x, dtype=float), j) for s, x, j in trail]
+    path = _path(section, trail)
     for s in (float(v) for v in np.linspace(trail[-1][0], slope, 2 ** halving + 1)[1:-1]):
         walker = dataclasses.replace(section.walker, slope_rad=math.radians(s))
         orbit = _orbit(Section(walker, section.foot, search.rtol, tally=section.tally),
@@ -223,6 +228,25 @@ def _halved(section: Section, search: SearchSettings, trail: Trail, halving: int
     jac = predict_jacobian(path, slope, 3)
     orbit = _orbit(section, search, predict_state(path, slope, 4), jac)
     return Attempt(orbit, rows_rule(search, (path[-1].jacobian, jac), forward_above))
+
+
+def _path(section: Section, trail: Trail) -> list[BranchPoint]:
+    """Return the trail as the predictor's points, the last :data:`RESOLVED` D(G∘G)s made.
+
+    A deferred D(G∘G) (a row's checks left it: `checked_period_two`) is computed here, its
+    map calls added to ``section.tally``; an older one stays unknown (None: no prediction
+    reads it).
+    """
+    path = []
+    for i, (slope, state, matrix) in enumerate(trail):
+        jac: FloatArray | None = None
+        if not isinstance(matrix, DeferredJacobian):
+            jac = matrix
+        elif i >= len(trail) - RESOLVED:
+            jac = matrix()
+            section.tally.update(matrix.claim())
+        path.append(BranchPoint(slope, np.asarray(state, dtype=float), jac))
+    return path
 
 
 @dataclass

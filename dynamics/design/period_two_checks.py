@@ -16,12 +16,19 @@ from dynamics.analysis.newton import FloatArray
 from dynamics.analysis.period_two import PeriodTwo, period_two_multipliers
 from dynamics.analysis.search_settings import SearchSettings
 from dynamics.analysis.section import Section
-from dynamics.analysis.tangent import orbit_bases, orbit_jacobian, tangent_rtol
+from dynamics.analysis.tangent import (
+    DeferredJacobian,
+    deferred_orbit_jacobian,
+    orbit_bases,
+    orbit_jacobian,
+    orbit_multipliers,
+    tangent_rtol,
+)
 from dynamics.simulation.step import StepResult
 
 
-def checked_period_two(section: Section, search: SearchSettings, z1: FloatArray, z2: FloatArray
-             ) -> PeriodTwo | None:
+def checked_period_two(section: Section, search: SearchSettings, z1: FloatArray, z2: FloatArray,
+                       *, defer: bool = False) -> PeriodTwo | None:
     """Return the orbit z₁ → z₂ → z₁ with its multipliers if both steps are plausible gaits.
 
     With exact multipliers (the default) each step is taken once, recorded and with its DG,
@@ -36,6 +43,11 @@ def checked_period_two(section: Section, search: SearchSettings, z1: FloatArray,
     step agree with Richardson to 0.2 % where |λ| is large, but give 1.313 and 0.954 against
     1.275 at −1° — where a row's stability is decided — the map there is not smooth at the
     scale of those steps.
+
+    ``defer`` (tangent directions): the multipliers from the two steps' tangent DGs alone
+    (:func:`dynamics.analysis.tangent.orbit_multipliers`) and D(G∘G) — its n_structural
+    difference steps — left to ``PeriodTwo.completion`` (only the next row's prediction reads
+    it).
     """
     if not search.exact_floquet:
         checks = [plausibility(section, z, search) for z in (z1, z2)]
@@ -53,14 +65,34 @@ def checked_period_two(section: Section, search: SearchSettings, z1: FloatArray,
             forward_step=search.forward_step if tangent else None)
         if any(step_verdict(section, step, search) for step in steps):
             return None
-        multipliers = exact_multipliers(section, z1, steps, bases, search.newton().fd_step)
+        multipliers, completion = _orbit_multipliers(section, z1, steps, bases,
+                                                     (search.newton().fd_step, defer))
     if multipliers is None:
         return None
     return PeriodTwo(True, "", np.stack([section.lift(z1), section.lift(z2)]),
                      multipliers,
                      (steps[0].step_length_m, steps[1].step_length_m),
                      (steps[0].step_period_s, steps[1].step_period_s), attempts=1,
-                     steps=tuple(steps))
+                     steps=tuple(steps), completion=completion)
+
+
+def _orbit_multipliers(section: Section, z1: FloatArray, steps: list[StepResult],
+                       bases: list[tuple[FloatArray, FloatArray]] | None,
+                       step_defer: tuple[float, bool]
+                       ) -> tuple[FloquetMultipliers | None, DeferredJacobian | None]:
+    """Return the orbit's multipliers, and D(G∘G) deferred when asked for (tangent bases).
+
+    ``step_defer``: the normals' difference step and whether to defer D(G∘G).
+    """
+    fd_step, defer = step_defer
+    if not defer or bases is None:
+        return exact_multipliers(section, z1, steps, bases, fd_step), None
+    pair = [section.free_jacobian(s) for s in steps]
+    if pair[0] is None or pair[1] is None:
+        return None, None
+    known = [pair[0], pair[1]]
+    return (orbit_multipliers(section, known, bases),
+            deferred_orbit_jacobian(section, z1, known, bases, fd_step))
 
 
 def exact_multipliers(section: Section, z1: FloatArray, steps: list[StepResult],

@@ -142,14 +142,20 @@ class PeriodTwoRows:
         return newton
 
     def _warm(self, slope_deg: float) -> tuple[Section, Attempt] | None:
-        """Return the slope's first attempt from ``warm_rows`` (None: no row, or Newton moves)."""
+        """Return the slope's first attempt from ``warm_rows`` (None: no row, or Newton moves).
+
+        Newton's one step, if it must move, starts from the trail's latest D(G∘G) when that is
+        known, forward differences when it is deferred (`PeriodTwo.completion`: a warm row
+        accepted needs none).
+        """
         row = next((r for r in self.warm_rows if r[1] == "period-2"
                     and math.isclose(r[0], slope_deg, abs_tol=1e-9)), None)
         if row is None:
             return None
         section = Section(self._at(slope_deg), self.foot, self.search.rtol)
         latest = next((m for _, _, m in reversed(self.trail) if m is not None), None)
-        attempt = warm_orbit(section, self.search, row[2], row[3], latest)
+        attempt = warm_orbit(section, self.search, row[2], row[3],
+                             latest if isinstance(latest, np.ndarray) else None)
         if attempt is None:
             self.dropped.update(section.tally)
             return None
@@ -198,8 +204,8 @@ class PeriodTwoRows:
         if not row.found and self.trail:
             self.events.append(f"period-2 branch lost between {self.trail[-1][0]:.4g} and "
                                f"{slope_deg:.4g} deg")
-        self.trail = (*self.trail, (slope_deg, row.state, row.floquet_matrix)) if row.found \
-            else ()
+        matrix = row.floquet_matrix if row.completion is None else row.completion
+        self.trail = (*self.trail, (slope_deg, row.state, matrix)) if row.found else ()
         self.points.append(row)
 
     def _at(self, slope_deg: float) -> Walker:

@@ -20,6 +20,7 @@ from dynamics.analysis.newton import FloatArray
 from dynamics.analysis.period_two import PeriodTwo
 from dynamics.analysis.search_settings import SearchSettings
 from dynamics.analysis.section import Section
+from dynamics.analysis.tangent import DeferredJacobian
 from dynamics.model.models import Walker
 from dynamics.simulation.simulate import simulate
 from dynamics.simulation.step import StepResult, gait_map
@@ -62,6 +63,9 @@ class GaitPoint:
         A continued period-1 row's DG difference rule (``"central"`` or ``"forward"``,
         `dynamics.design.slope_map_settings.rows_rule`; empty elsewhere): kept with its state
         (``slope_map_states.csv``) so that a warm start computes the row the same way.
+    completion : DeferredJacobian or None
+        A continued period-2 row's D(G∘G) when deferred (``floquet_matrix`` None then:
+        `PeriodTwo.completion`).
     """
 
     slope_deg: float
@@ -79,6 +83,7 @@ class GaitPoint:
     floquet_matrix: FloatArray | None = field(default=None, compare=False, repr=False)
     jacobian_calls: int = 0
     rule: str = field(default="", compare=False)
+    completion: DeferredJacobian | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         if self.branch not in BRANCHES:
@@ -195,4 +200,4 @@ def period_two_gait_point(section: Section, p2: PeriodTwo, search: SearchSetting
     return GaitPoint(slope, "period-2", True, p2.stable, p2.multipliers.max_abs,
                      min_real(p2.multipliers), float(lengths.mean()), float(periods.mean()),
                      float(lengths.sum() / periods.sum()), ratio, calls + more, p2.states[0],
-                     p2.multipliers.matrix, jac)
+                     p2.multipliers.matrix, jac, completion=p2.completion)

@@ -4,8 +4,8 @@ On Goswami's compass gait (test_design_slope_map), from 3° down to 5.5° and up
 0.25° grid (a flip at 4.3°: period-2 rows from 4.5° on, the first searched from scratch, the
 others continued): from the map's own rows (`SlopeMap.warm_rows`, read back from
 ``slope_map_states.csv`` as the gait stage reads them) every row's Newton takes no step, so
-every row — flags, multipliers, fixed point, step, friction — and every event is the cold
-map's bit for bit, for fewer map calls (one Newton evaluation a row instead of the
+every row — flags, multipliers, fixed point, step, friction, a period-2 row's deferred D(G∘G)
+once made — and every event is the cold map's bit for bit, for fewer map calls (one Newton evaluation a row instead of the
 prediction's guess and corrections); rows whose earlier state is stale (moved off the fixed
 point) fall back to the prediction's route, again the cold map's rows bit for bit.
 """
@@ -36,6 +36,9 @@ def _same_rows(a: SlopeMap, b: SlopeMap) -> None:
     for p, q in zip(a.points, b.points, strict=True):  # every field, bit for bit
         for f in dataclasses.fields(p):
             x, y = getattr(p, f.name), getattr(q, f.name)
+            if f.name == "completion":  # a deferred D(G∘G): the same bits once made
+                assert (x is None) == (y is None), (p.slope_deg, f.name)
+                x, y = (None, None) if x is None else (x(), y())
             if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
                 np.testing.assert_array_equal(x, y)
             elif f.name != "map_calls" and not (x != x and y != y):  # NaN: a missing row's
