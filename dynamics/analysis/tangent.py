@@ -301,6 +301,11 @@ class DeferredJacobian:
                 self.section = own
             return self._value[0]
 
+    @property
+    def made(self) -> bool:
+        """Whether the DG has been computed (by a first call)."""
+        return bool(self._value)
+
     def claim(self) -> Counter[str]:
         """Return the map calls spent so far not yet claimed (empty before the first call)."""
         with self._lock:

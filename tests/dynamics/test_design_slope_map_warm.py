@@ -5,9 +5,10 @@ On Goswami's compass gait (test_design_slope_map), from 3° down to 5.5° and up
 others continued): from the map's own rows (`SlopeMap.warm_rows`, read back from
 ``slope_map_states.csv`` as the gait stage reads them) every row's Newton takes no step, so
 every row — flags, multipliers, fixed point, step, friction, a period-2 row's deferred D(G∘G)
-once made — and every event is the cold map's bit for bit, for fewer map calls (one Newton evaluation a row instead of the
-prediction's guess and corrections); rows whose earlier state is stale (moved off the fixed
-point) fall back to the prediction's route, again the cold map's rows bit for bit.
+once made — and every event is the cold map's bit for bit, for fewer map calls (one Newton
+evaluation a row instead of the prediction's guess and corrections, no deferred D(G∘G) made);
+rows whose earlier state is stale (moved off the fixed point) fall back to the prediction's
+route, again the cold map's rows bit for bit.
 """
 
 import dataclasses
@@ -65,6 +66,8 @@ def test_a_map_from_its_own_rows_is_the_same_map_for_fewer_calls(cold):
     cycle, smap = cold
     warm = slope_map(GOSWAMI, POINT, cycle, settings=SETTINGS, warm_rows=smap.warm_rows(),
                      warm_foot=smap.foot_sha256)
+    deferred = [p.completion for p in warm.points if p.completion is not None]
+    assert deferred and not any(d.made for d in deferred)  # no prediction needed them
     _same_rows(warm, smap)
     assert warm.map_calls < smap.map_calls
     assert warm.jacobian_calls == smap.jacobian_calls  # one DG a row either way
