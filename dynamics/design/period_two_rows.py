@@ -2,10 +2,11 @@
 
 A continued period-2 row (:mod:`dynamics.design.period_two_branch`) is two stages: Newton on
 G∘G from the trail's prediction (:func:`continued_orbit`: the next row needs its orbit), then
-its checks — the two recorded DG steps, the multipliers and D(G∘G), the plausibility and the
-friction ratio (:func:`continued_row`) — of which the next row needs only D(G∘G), as Newton's
-starting Jacobian. So the next row's Newton starts from the D(G∘G) of the rows before the last
-one, extrapolated two spacings (:func:`dynamics.design.branch_predictor.
+its checks — the two recorded DG steps, the multipliers, the plausibility and the friction
+ratio (:func:`continued_row`), D(G∘G) deferred (`PeriodTwo.completion`: made when a
+prediction first reads it, never before a warm row) — of which the next row needs only
+D(G∘G), as Newton's starting Jacobian. So the next row's Newton starts from the D(G∘G) of the
+rows before the last one, extrapolated two spacings (:func:`dynamics.design.branch_predictor.
 predict_lagged_jacobian`), while the last row's checks run beside it in another thread; it
 then waits for them. The branch's rows were a chain of Newton + checks + Newton + checks …
 (the slope map's critical path: ARCHITECTURE §dynamics, "The slope map's critical path");

@@ -7,7 +7,9 @@ two directions are independent jobs of ``map_fn``: by default two threads of thi
 dz*/ds = (I − DG)⁻¹ ∂G/∂s of the last solved point (one plain map call there; quadratic with the
 point before) and from the last two DGs extrapolated (:mod:`dynamics.design.branch_predictor`;
 :func:`dynamics.find_limit_cycle` with ``guess=`` and ``jacobian=``: two Newton corrections, a
-plausibility step and the exact DG of the multipliers, which is the next row's Jacobian); a
+plausibility step and the exact DG of the multipliers, which is the next row's Jacobian — its
+columns off the section's manifold and the slope tangent made only when a prediction reads
+them, `dynamics.analysis.tangent.DeferredJacobian`: never for a row followed by a warm one); a
 failed step is retried at half the spacing, up to ``max_halvings`` times, and then the branch
 ends there. A branch that ends with a real multiplier near +1 has met a *fold* (DESIGN §4: the
 fixed point and a twin merge and vanish); one whose most negative real multiplier crosses −1
