@@ -21,6 +21,7 @@ subspace_multipliers`), so DG·V (k = n − n_structural propagated directions) 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import threading
 from collections import Counter
@@ -301,6 +302,17 @@ class DeferredJacobian:
                 self.section = own
             return self._value[0]
 
+    def __getstate__(self) -> dict[str, object]:
+        """Pickle without the lock (a slope-map direction run in another process)."""
+        state = dict(self.__dict__)
+        del state["_lock"]
+        return state
+
+    def __setstate__(self, state: dict[str, object]) -> None:
+        """Unpickle with a lock of its own."""
+        self.__dict__.update(state)
+        self._lock = threading.Lock()
+
     @property
     def made(self) -> bool:
         """Whether the DG has been computed (by a first call)."""
@@ -323,11 +335,7 @@ def deferred_completion(section: Section, z: FloatArray,
     :func:`step_jacobian`, or — when its difference steps fail — the full DG step
     (:meth:`Section.with_jacobian`), as the eager route does.
     """
-    def compute(own: Section) -> FloatArray | None:
-        out = step_jacobian(own, z, taken, step) or own.with_jacobian(z)
-        return None if out is None else out[1]
-
-    return DeferredJacobian(section, compute)
+    return DeferredJacobian(section, functools.partial(_completed_dg, z, taken, step))
 
 
 def deferred_orbit_jacobian(section: Section, z1: FloatArray,
@@ -335,7 +343,18 @@ def deferred_orbit_jacobian(section: Section, z1: FloatArray,
                             bases: list[tuple[FloatArray, FloatArray]], step: float
                             ) -> DeferredJacobian:
     """D(G∘G)(z₁) of :func:`orbit_jacobian` from the orbit's two DG steps, when asked for."""
-    def compute(own: Section) -> FloatArray | None:
-        return orbit_jacobian(own, z1, list(pair), bases, step)
+    return DeferredJacobian(section, functools.partial(_orbit_dg, z1, pair, bases, step))
 
-    return DeferredJacobian(section, compute)
+
+def _completed_dg(z: FloatArray, taken: tuple[StepResult, tuple[FloatArray, FloatArray]],
+                  step: float, own: Section) -> FloatArray | None:
+    """Return the DG of :func:`deferred_completion` on the deferred object's own section."""
+    out = step_jacobian(own, z, taken, step) or own.with_jacobian(z)
+    return None if out is None else out[1]
+
+
+def _orbit_dg(z1: FloatArray, pair: list[tuple[FloatArray, FloatArray]],
+              bases: list[tuple[FloatArray, FloatArray]], step: float, own: Section
+              ) -> FloatArray | None:
+    """Return :func:`deferred_orbit_jacobian`'s D(G∘G) on the deferred object's section."""
+    return orbit_jacobian(own, z1, list(pair), bases, step)

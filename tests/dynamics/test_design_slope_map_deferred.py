@@ -87,3 +87,15 @@ def test_a_deferred_period_two_row_is_the_eager_checks_bit_for_bit(period_two_ro
         lam = np.sort_complex(eager.multipliers.nontrivial)
         assert row.max_abs_multiplier == pytest.approx(eager.multipliers.max_abs, rel=1e-6)
         assert row.min_real_multiplier == pytest.approx(float(np.min(lam.real)), rel=1e-6)
+
+
+def test_a_deferred_dg_pickles_made_or_not(cycle):
+    """A direction may run in another process (`slope_map(..., map_fn=)`): its rows pickle."""
+    import pickle
+
+    lazy = _rows(cycle, defer=True)
+    back = pickle.loads(pickle.dumps(lazy.completion))
+    assert not back.made
+    np.testing.assert_array_equal(back(), lazy.completion())
+    again = pickle.loads(pickle.dumps(lazy.completion))
+    assert again.made and again.claim() == lazy.completion.claim()
