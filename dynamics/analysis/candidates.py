@@ -265,11 +265,13 @@ def _tangent_checked(section: Section, z: FloatArray, settings: SearchSettings,
     if verdict:
         return verdict, taken[0], None, None
     fd_step = settings.newton().fd_step
-    if defer and (dg_v := section.free_jacobian(taken[0])) is not None:
+    if not defer:
+        out = step_jacobian(section, z, taken, fd_step) or section.with_jacobian(z)
+    elif (dg_v := section.free_jacobian(taken[0])) is not None:
         return ("", taken[0], tangent_multipliers(section, dg_v[1], taken[1][0]),
                 deferred_completion(section, z, taken, fd_step))
-    out = step_jacobian(section, z, taken, fd_step)
-    out = out or section.with_jacobian(z)
+    else:  # the step's DG failed: the full DG step, as the eager route falls back to
+        out = section.with_jacobian(z)
     fm = None if out is None else floquet_multipliers(out[1], n_structural=section.n_structural)
     return "", taken[0], fm, None
 
