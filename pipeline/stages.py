@@ -51,7 +51,7 @@ period-2 search, when it runs, with the bar already full); the slope map is the 
 # Each stage's version is part of its cache key: bump it when its output changes
 # (the history: docs/ARCHITECTURE.md, "Stage versions").
 VERSIONS = {"keypoints": "11", "trajectory": "16", "foot": "10", "foot-given": "2",
-            "gait": "19", "design": "4"}
+            "gait": "20", "design": "4"}
 
 
 def build_stages(
