@@ -20,122 +20,24 @@ import dataclasses
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from dynamics.analysis.candidates import Candidate, candidate, refine, same_point
-from dynamics.analysis.floquet import FloquetMultipliers
+from dynamics.analysis.limit_cycle_record import HEEL_STRIKE_KEYS, LimitCycle, heel_strike_angles
 from dynamics.analysis.newton import FixedPointResult, FloatArray
 from dynamics.analysis.polished import polish, polished_start
 from dynamics.analysis.search import direct_search, follow, morph_search, slope_search
 from dynamics.analysis.search_settings import SearchLog, SearchSettings
 from dynamics.analysis.section import Section
-from dynamics.analysis.tangent import DeferredJacobian
 from dynamics.errors import DynamicsError
 from dynamics.model.models import Walker
-from dynamics.model.state import PSI, STATE_NAMES, THETA, as_state
-from dynamics.simulation.step import StepResult
+from dynamics.model.state import as_state
 from footdesign import FootProfile
 
-HEEL_STRIKE_KEYS = ("stance_angle_rad", "stance_rate_rad_s", "swing_angle_rad",
-                    "swing_rate_rad_s")
-
-
-@dataclass(frozen=True)
-class LimitCycle:
-    """A period-1 gait (or the record of a failed search).
-
-    Attributes
-    ----------
-    found : bool
-        Whether a plausible fixed point was found.
-    reason : str
-        Why not (empty when found).
-    state : ndarray, shape (12,)
-        The fixed point at the start of single stance (DESIGN §7 order); NaN when not found.
-    multipliers : FloquetMultipliers
-        Nontrivial multipliers and structural zeros of DG on the free coordinates.
-    step_length_m, step_period_s, speed_m_s : float
-        Of the fixed-point step (NaN when not found).
-    heel_strike : dict of str to float
-        Just after the impact, in the labels of the next step: the leg that has just struck is
-        the stance leg (angle θ: positive when the hip is ahead of its ankle), the trailing leg
-        the swing leg (angle ψ), both from the slope normal (Fig. 1).
-    iterations, map_calls : int
-        Newton iterations and map evaluations spent (Jacobians included).
-    attempts : tuple of str
-        What the search tried, in order.
-    fd_step : float
-        Relative central-difference step of the Floquet Jacobian (NaN with the exact one).
-    seconds : float
-        Wall time of the search.
-    strategy : str
-        Which part of the search found the gait: ``"guess"``, ``"warm start"``, ``"direct
-        search"``, ``"slope continuation from … deg"``, ``"foot-morph continuation from the
-        reference circle (…)"``, ``"parameter continuation"`` (empty when not found).
-    residual : float
-        Newton's final scaled residual max |G(z) − z| / scale (NaN when not found).
-    noise : float
-        The map's measured noise floor at the fixed point, in the same units (NaN when Newton
-        converged below ``tol`` without measuring it): the residual is within ``noise_factor``
-        of it, and the fixed point is as accurate as the computed map allows.
-    jacobian_calls : int
-        Of ``map_calls``, the steps that also integrated the variational equations (DG).
-    jacobian : str
-        How DG was computed: ``"exact"`` or ``"fd"`` (:attr:`SearchSettings.jacobian`).
-    step : StepResult or None
-        The recorded step from ``state`` (stance foot 0) that the plausibility check took, when
-        known (in memory only: the slope map's friction ratio starts from it); with tangent
-        ``floquet_directions`` the recorded step that also gave DG.
-    completion : DeferredJacobian or None
-        With ``find_limit_cycle(..., defer_jacobian=True)``: DG at ``state``, computed when
-        first called (``multipliers.matrix`` is None then; its map calls are not in
-        ``map_calls``: `DeferredJacobian.claim`).
-    """
-
-    found: bool
-    reason: str
-    state: FloatArray
-    multipliers: FloquetMultipliers = field(default_factory=FloquetMultipliers.none)
-    step_length_m: float = math.nan
-    step_period_s: float = math.nan
-    speed_m_s: float = math.nan
-    heel_strike: dict[str, float] = field(default_factory=dict)
-    iterations: int = 0
-    map_calls: int = 0
-    attempts: tuple[str, ...] = ()
-    fd_step: float = math.nan
-    seconds: float = 0.0
-    strategy: str = ""
-    residual: float = math.nan
-    noise: float = math.nan
-    jacobian_calls: int = 0
-    jacobian: str = ""
-    step: StepResult | None = field(default=None, compare=False, repr=False)
-    completion: DeferredJacobian | None = field(default=None, compare=False, repr=False)
-
-    def __post_init__(self) -> None:
-        if self.state.shape != (12,):
-            raise ValueError("LimitCycle.state must be a 12-vector")
-        if self.found == bool(self.reason):
-            raise ValueError("LimitCycle: a reason exactly when not found")
-
-    @property
-    def stable(self) -> bool:
-        """Found, and all nontrivial multipliers strictly inside the unit circle."""
-        return self.found and self.multipliers.stable
-
-    @property
-    def max_abs_multiplier(self) -> float:
-        """Largest nontrivial |λ| (NaN when not found)."""
-        return self.multipliers.max_abs if self.found else math.nan
-
-    @property
-    def named_state(self) -> dict[str, float]:
-        """The fixed point keyed by DESIGN §7 names."""
-        return dict(zip(STATE_NAMES, (float(v) for v in self.state), strict=True))
+__all__ = ["HEEL_STRIKE_KEYS", "LimitCycle", "continue_limit_cycle", "find_limit_cycle",
+           "heel_strike_angles"]
 
 
 def find_limit_cycle(
@@ -193,18 +95,35 @@ def find_limit_cycle(
     t0 = time.perf_counter()
     log = SearchLog()
     section = log.section(walker, foot, opts.rtol)
+    found, why = _locate(section, (walker, foot), (guess, warm_start),
+                         ((jacobian, max_jump, max_failed), (opts, defer_jacobian)), log)
+    if found is None:
+        return _not_found(f"no plausible period-1 gait: {why}", log, t0)
+    return _finalise(section, found, opts, log, t0)
+
+
+def _locate(section: Section, body: tuple[Walker, FootProfile],
+            starts: tuple[ArrayLike | None, ArrayLike | None],
+            near: tuple[tuple[ArrayLike | None, float | None, int | None],
+                        tuple[SearchSettings, bool]],
+            log: SearchLog) -> tuple[Candidate | None, str]:
+    """Return the gait of :func:`find_limit_cycle` before its numbers, or None and why not.
+
+    ``body``: the walker and foot; ``starts``: the guess and the warm start (either None);
+    ``near``: :func:`_from_guess`'s ``near`` and ``settings``. From a guess: Newton from it
+    (why: the jump); else the warm start, then the search (why: every strategy's outcome).
+    """
+    opts = near[1][0]
+    guess, warm_start = starts
     if guess is not None:
-        found, jumped = _from_guess(section, guess, (jacobian, max_jump, max_failed),
-                                    (opts, defer_jacobian), log)
+        found, jumped = _from_guess(section, guess, near[0], near[1], log)
         if jumped:
-            return _not_found(f"no plausible period-1 gait: {jumped}", log, t0)
+            return None, jumped
     else:
         found = None if warm_start is None else _warm(section, warm_start, opts, log)
         if found is None:
-            found = _search(walker, foot, section, opts, log)
-    if found is None:
-        return _not_found("no plausible period-1 gait: " + " | ".join(log.outcomes), log, t0)
-    return _finalise(section, found, opts, log, t0)
+            found = _search(*body, section, opts, log)
+    return found, ("" if found is not None else " | ".join(log.outcomes))
 
 
 def _from_guess(section: Section, guess: ArrayLike,
@@ -354,23 +273,3 @@ def continue_limit_cycle(
         return _not_found("continuation failed: " + " | ".join(log.outcomes), log, t0)
     return _finalise(make(end), dataclasses.replace(cand, strategy="parameter continuation"),
                      opts, log, t0)
-
-
-def heel_strike_angles(state: FloatArray) -> dict[str, float]:
-    """Leg angles and rates just after the impact (see :class:`LimitCycle`).
-
-    Parameters
-    ----------
-    state : ndarray, shape (12,)
-        ``StepResult.heel_strike_state``: just after the impact, relabelled (leg 1 is the
-        leading leg that has just struck).
-
-    Returns
-    -------
-    dict
-        ``stance_angle_rad = θ``, ``stance_rate_rad_s = θ̇``, ``swing_angle_rad = ψ``,
-        ``swing_rate_rad_s = ψ̇`` (rad, rad/s, from the slope normal).
-    """
-    s = np.asarray(state, dtype=float)
-    values = (s[THETA], s[6 + THETA], s[PSI], s[6 + PSI])
-    return dict(zip(HEEL_STRIKE_KEYS, (float(v) for v in values), strict=True))

@@ -30,12 +30,16 @@ from dynamics.design.branch_predictor import (
     predict_state,
     slope_tangent,
 )
-from dynamics.design.period_two_branch import Trail, period_two_row
-from dynamics.design.period_two_rows import PeriodTwoRows
+from dynamics.design.branch_rows import at_slope, evaluate_row
+from dynamics.design.branch_rows import rows_along as _rows_along
+from dynamics.design.period_two_branch import Trail
 from dynamics.design.slope_map_settings import SlopeMapSettings, rows_rule
-from dynamics.design.walk_point import GaitPoint, evaluate_cycle
+from dynamics.design.walk_point import GaitPoint
 from dynamics.model.models import Walker
 from footdesign import FootProfile
+
+__all__ = ["FOLD_MULTIPLIER", "SPURIOUS_ROW", "BranchJob", "BranchResult", "evaluate_row",
+           "follow_branch"]
 
 FOLD_MULTIPLIER = 0.9
 """A branch that ends with a real multiplier above this has reached a fold (λ → +1)."""
@@ -185,48 +189,6 @@ def _period_one_chain(job: BranchJob, out: Queue[tuple[float, LimitCycle, str] |
     return [], [], tally
 
 
-def _rows_along(job: BranchJob, solved: Queue[tuple[float, LimitCycle, str] | None]
-                ) -> tuple[list[GaitPoint], list[str], Counter[str]]:
-    """Return the rows of each solved slope from ``solved`` in order (until None), and events.
-
-    The period-1 rows (friction) here; the period-2 rows by :class:`PeriodTwoRows`, each row's
-    checks in a thread of their own beside the next row's Newton. Also the map calls of the
-    Newton solves it dropped.
-    """
-    points: list[GaitPoint] = []
-    period_one = job.settings.period_one_search(job.search)
-    mu = (job.settings.friction_coefficient, job.settings.friction_normal_fraction)
-    with ThreadPoolExecutor(max_workers=1) as pool:
-        trail = job.period_two_trail if job.deferred_trail is None else job.deferred_trail()
-        rows = PeriodTwoRows(job.walker, job.foot, job.settings, job.search, pool, trail,
-                             job.start.multipliers.has_flip, warm_rows=job.warm_rows)
-        while (item := solved.get()) is not None:
-            slope, lc, rule = item
-            points.append(dataclasses.replace(evaluate_cycle(
-                _at_slope(job.walker, slope), job.foot, lc, search=period_one, mu_fraction=mu),
-                rule=rule))
-            rows.add(slope, lc)
-        rows.settle()
-    return points + rows.points, rows.events, rows.dropped
-
-
-def evaluate_row(walker: Walker, foot: FootProfile, lc: LimitCycle, opts: SlopeMapSettings,
-                 search: SearchSettings, *, trail: Trail, search_p2: bool,
-                 period_one: SearchSettings | None = None) -> list[GaitPoint]:
-    """Return the rows of one solved slope: period-1, and period-2 when flip-unstable.
-
-    ``search_p2`` False (the period-2 branch was lost and no new flip since): no period-2 row;
-    ``period_one``: the period-1 row's settings (its friction steps' rtol; default ``search``).
-    """
-    mu = (opts.friction_coefficient, opts.friction_normal_fraction)
-    rows = [evaluate_cycle(walker, foot, lc, search=period_one or search, mu_fraction=mu)]
-    if opts.period_two and search_p2 and lc.multipliers.has_flip:
-        rows.append(period_two_row(walker, foot, lc.state, search, mu, trail=trail,
-                                   forward_above=opts.forward_above,
-                                   dg_rtol=opts.period_two_dg_rtol))
-    return rows
-
-
 def _continue_to(job: BranchJob, history: list[_Solved], target: float,
                  tally: Counter[str]) -> _Solved | str:
     """Reach ``target`` from the last solved slope, halving the spacing on failure.
@@ -271,7 +233,7 @@ def _corrected(job: BranchJob, trail: Sequence[_Solved], slope: float, tally: Co
     The direction's last slope gets no tangent (no slope is predicted from it). On failure:
     why. The calls go to ``tally``.
     """
-    walker = _at_slope(job.walker, slope)
+    walker = at_slope(job.walker, slope)
     warm = _warm_row(job, walker, slope, tally)
     if warm is not None:
         lc, search = warm
@@ -327,11 +289,6 @@ def _warm_row(job: BranchJob, walker: Walker, slope: float, tally: Counter[str]
                           max_failed=job.settings.max_failed_steps, defer_jacobian=True)
     tally.update({"map calls": lc.map_calls, "jacobian calls": lc.jacobian_calls})
     return (lc, search) if lc.found and lc.iterations == 0 else None
-
-
-def _at_slope(walker: Walker, slope_deg: float) -> Walker:
-    """Return the same walker on another slope."""
-    return dataclasses.replace(walker, slope_rad=math.radians(slope_deg))
 
 
 def _branch_end(last: _Solved, target: float, why: str) -> str:

@@ -88,12 +88,25 @@ def fit_foot_stances(stances: Sequence[Any], params: FitParams | None = None, *,
                       "iterations (FitParams.max_iterations); the foot is the last iterate",
                       FitWarning, stacklevel=2)
     fit = _result(data, state, params, tuple(left_out), uncertainty)
-    evidence = replace(_evidence(fit, uncertainty, (gap, tuple(data.legs)), data_notes),
+    return _judged(fit, uncertainty, (gap, tuple(data.legs)), (data_notes, keypoint_noise_m),
+                   plausibility)
+
+
+def _judged(fit: FootFit, uncertainty: FitUncertainty, sides: tuple[float, tuple[str, ...]],
+            inputs: tuple[Sequence[str], float], plausibility: PlausibilityParams | None
+            ) -> FootFit:
+    """Return ``fit`` with its plausibility verdict, warning of its ``uncertain`` lines.
+
+    ``sides``: as :func:`_evidence`'s; ``inputs``: the data notes and the keypoint noise SD (m)
+    of :func:`fit_foot_stances`, whose caller the warnings name (``stacklevel`` 3).
+    """
+    data_notes, keypoint_noise_m = inputs
+    evidence = replace(_evidence(fit, uncertainty, sides, data_notes),
                        keypoint_noise_m=keypoint_noise_m)
     verdict = assess(fit.profile, evidence, plausibility)
     for line in verdict.warnings:
         if " uncertain: " in line:  # said now: a plausible foot's summary shows no warnings
-            warnings.warn(f"foot fit: {line}", FitWarning, stacklevel=2)
+            warnings.warn(f"foot fit: {line}", FitWarning, stacklevel=3)
     return replace(fit, plausibility=verdict)
 
 
