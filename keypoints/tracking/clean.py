@@ -11,6 +11,7 @@ that is `smooth_tracks`, whose cut-off then changes the trajectories without re-
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import replace
 
 import numpy as np
@@ -21,6 +22,7 @@ from keypoints.reading.reader import RawFrames
 from keypoints.tracking.filtering import fill_gaps, hampel
 from keypoints.tracking.fragments import choose_walker
 from keypoints.tracking.held import gaps_holding, held_points
+from keypoints.tracking.other_walks import describe_other_walks, other_walks
 from keypoints.tracking.shake import remove_shake
 from keypoints.tracking.swaps import correct_swaps
 from keypoints.tracking.time_order import check_time_order, interlopers
@@ -137,6 +139,10 @@ def track_walker(raw: RawFrames, params: CleanParams | None = None) -> KeypointT
                       f"longest, or as long and nearer) over {sel.reason}")
     if joined:
         sel = replace(sel, reason=f"{sel.reason}; {joined} later/earlier fragment(s) joined")
+    walks, reach = other_walks(raw.points, track_of, raw.frame[raw.person_file], sel.track,
+                               fps=raw.fps)
+    if walks:
+        warnings.warn(describe_other_walks(walks, reach), stacklevel=2)
     frame, points = walker_grid(raw, track_of, sel.track)
     held = held_points(points[..., :2])
     points[held] = np.nan

@@ -1,0 +1,212 @@
+"""The shared real clip transformed as other real clips would present it (issue 9, item 8).
+
+Each variant (`real_variants`, next to this file) has a known right answer from the original:
+a mirrored, shifted, rescaled, rolled, relabelled or bystander-crowded clip must give the same
+stances (events within one frame period; the legs exchanged by a label swap) and the same foot;
+a time-reversed clip walks forward in its (formerly backward) second half; a backward-only crop
+is refused with a message naming why. The foot's tolerance is the original's own stance
+bootstrap: its heel and toe SDs (measured 20 and 58 mm, `bench_real_variants.py`), or less
+where the transformation is exact in the geometry (a shift, a uniform scale: the same numbers
+up to px round-off in the reader's thresholds).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+import sys
+import warnings
+from pathlib import Path
+from types import ModuleType
+
+import numpy as np
+import pytest
+
+import keypoints as kp
+from footdesign import fit_foot_stances
+
+
+def _variants_module() -> ModuleType:
+    spec = importlib.util.spec_from_file_location(
+        "real_variants", Path(__file__).with_name("real_variants.py"))
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules.setdefault("real_variants", module)
+    spec.loader.exec_module(module)
+    return module
+
+
+rv = _variants_module()
+
+
+@pytest.fixture(scope="module")
+def frames(tmp_path_factory: pytest.TempPathFactory) -> list:
+    archive = rv.REAL / f"{rv.CLIP}_keypoints.tar.gz"
+    if not archive.is_file():
+        pytest.skip(f"{archive} is absent (the shared real clip is not in this checkout)")
+    return rv.read_frames(rv.extract_clip(tmp_path_factory.mktemp("real"), archive))
+
+
+def _run(frames: list, folder: Path, fps: float = 30.0) -> kp.StanceTrajectories:
+    raw = kp.read_openpose(rv.write_frames(frames, folder), fps=fps)
+    return kp.extract_trajectories(kp.track_walker(raw, kp.CleanParams()))
+
+
+def _events(traj: kp.StanceTrajectories) -> list[tuple[str, int, int]]:
+    return [(e["leg"], e["heel_strike_frame"], e["toe_off_frame"])
+            for e in traj.info.stance_events]
+
+
+@pytest.fixture(scope="module")
+def original(frames: list, tmp_path_factory: pytest.TempPathFactory
+             ) -> tuple[kp.StanceTrajectories, object]:
+    traj = _run(frames, tmp_path_factory.mktemp("original"))
+    return traj, fit_foot_stances(traj.stances).plausibility
+
+
+def _same_events(found: list, expected: list, *, swap_legs: bool = False) -> None:
+    """Same stances, each event within one frame period (the events' own resolution)."""
+    other = {"L": "R", "R": "L"}
+    assert len(found) == len(expected), (found, expected)
+    for (leg, hs, to), (leg0, hs0, to0) in zip(found, expected, strict=True):
+        assert leg == (other[leg0] if swap_legs else leg0)
+        assert abs(hs - hs0) <= 1 and abs(to - to0) <= 1, ((leg, hs, to), (leg0, hs0, to0))
+
+
+GEOMETRIC = {
+    "mirror": (lambda f: rv.mirror(f, width_px=rv.W_PX), 1.0),
+    "scale2": (lambda f: rv.scale(f, factor=2.0), 0.25),
+    "scale05": (lambda f: rv.scale(f, factor=0.5), 0.25),
+    "shift": (lambda f: rv.shift(f, dx_px=150.0, dy_px=-80.0), 0.25),
+    "roll2deg": (lambda f: rv.roll(f, angle_rad=math.radians(2.0),
+                                   centre_px=(rv.W_PX / 2, rv.H_PX / 2)), 1.0),
+}
+#: The original's stance bootstrap SDs of the foot's heel and toe ends (m), measured by the
+#: foot stage (30 replicates): the band a transformation that keeps the walk may move them in.
+HEEL_SD_M, TOE_SD_M = 0.020, 0.058
+
+
+#: Known to fail: the swap priors (``CleanParams.swap_prior_px2``, ``partial_swap_prior_px2``)
+#: are fixed px² while the prediction costs grow with the walker's size²: at ×2 the partial
+#: prior is a quarter as strong, 9 more frames are swapped and the right stance 74–90 splits
+#: into two shuffles. Scaling the priors with the size² fixes it here but breaks the stress
+#: case "close" (fixed-px noise on an 890-px walker; measured: it needs the partial prior
+#: ≤ 4×, this clip ×2 needs ≥ 2.8×): the lead's to settle (see the report).
+SCALE_SWAPS = pytest.mark.xfail(strict=True, reason="px² swap priors (issue 9 item 8)")
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=SCALE_SWAPS) if n == "scale2" else n
+                                  for n in sorted(GEOMETRIC)])
+def test_geometric_variants_keep_stances_and_foot(name: str, frames: list, original,
+                                                  tmp_path: Path) -> None:
+    """The walk seen by another camera placement: the same stances, the same foot in metres.
+
+    Tolerance: `fraction` of the original's bootstrap SD of the heel and toe ends (1 for the
+    mirror and the roll, which change the keypoints' noise against the image axes; 1/4 for
+    the exact shift and scales).
+    """
+    make, fraction = GEOMETRIC[name]
+    traj0, check0 = original
+    traj = _run(make(frames), tmp_path)
+    _same_events(_events(traj), _events(traj0))
+    expected = "left_to_right" if name == "mirror" else "right_to_left"
+    assert traj.info.direction == expected
+    check = fit_foot_stances(traj.stances).plausibility
+    length_sd = math.hypot(HEEL_SD_M, TOE_SD_M)
+    assert abs(check.foot_length_m - check0.foot_length_m) <= fraction * length_sd
+    assert abs(check.ankle_height_m - check0.ankle_height_m) <= fraction * HEEL_SD_M
+
+
+@SCALE_SWAPS
+def test_the_scale_does_not_change_the_swap_correction(frames: list, tmp_path: Path) -> None:
+    """The swap priors follow the walker's size: ×2 and ×0.5 correct the same frames."""
+    counts = []
+    for i, factor in enumerate((0.5, 1.0, 2.0)):
+        raw = kp.read_openpose(rv.write_frames(rv.scale(frames, factor=factor),
+                                               tmp_path / str(i)), fps=30.0)
+        counts.append(kp.track_walker(raw, kp.CleanParams()).info.swaps_corrected)
+    assert counts[0] == counts[1] == counts[2], counts
+
+
+@pytest.mark.parametrize("name", ["bystander", "truncated", "conf03"])
+def test_detector_variants_keep_stances(name: str, frames: list, original,
+                                        tmp_path: Path) -> None:
+    """A small far bystander, a corrupt frame, another detector's confidence scale."""
+    variants = {v.name: v for v in rv.VARIANTS}
+    traj = _run(variants[name].make(frames), tmp_path)
+    _same_events(_events(traj), _events(original[0]))
+
+
+def test_a_truncated_person_is_skipped_and_named(frames: list, tmp_path: Path) -> None:
+    folder = rv.write_frames(rv.truncate_person(frames, index=100, values=40), tmp_path)
+    with pytest.warns(UserWarning, match=r"000000000100_keypoints\.json.*40 values"):
+        raw = kp.read_openpose(folder, fps=30.0)
+    assert [s for s in raw.skipped if "000000000100" in s] == [
+        "variant_000000000100_keypoints.json"]
+
+
+def test_swapped_labels_swap_the_legs_only(frames: list, original, tmp_path: Path) -> None:
+    traj = _run(rv.swap_legs(frames), tmp_path)
+    _same_events(_events(traj), _events(original[0]), swap_legs=True)
+
+
+def test_time_reversed_uses_the_former_backward_walk(frames: list, tmp_path: Path) -> None:
+    """Reversed, the backward walk (195–343) is walked forward (heel first, toe last) and the
+    forward walk backward: the stances used must all come from the former, which the meta
+    lists as 9 contacts (5 L, 4 R) by hand: each stance used must be one of them, i.e. overlap
+    its leg's listed contact by more than half of both (the first one, out of the standing
+    pause, ends 9 frames before the listed onset there)."""
+    traj = _run(rv.reverse_time(frames), tmp_path)
+    last = len(frames) - 1
+    found = sorted((leg, last - to, last - hs) for leg, hs, to in _events(traj))
+    meta = {"L": [(204, 217), (231, 247), (266, 278), (290, 310), (321, 342)],
+            "R": [(211, 226), (243, 256), (275, 285), (306, 325)]}
+    assert all(195 <= hs and to <= 343 for _, hs, to in found), found
+    for leg, hs, to in found:
+        overlap = max(min(to, b) - max(hs, a) for a, b in meta[leg])
+        match = next(c for c in meta[leg] if min(to, c[1]) - max(hs, c[0]) == overlap)
+        assert overlap > 0.5 * max(to - hs, match[1] - match[0]), (leg, hs, to, match)
+    assert len(found) >= 7, found
+    assert {r["kind"] for r in traj.info.excluded_stances} >= {"backward"}
+
+
+def test_backward_only_is_refused_with_a_reason(frames: list, tmp_path: Path) -> None:
+    with pytest.raises(kp.KeypointsError, match="walking forward.*backward"):
+        _run(rv.crop(frames, first=190, last=350), tmp_path)
+
+
+def test_forward_crop_keeps_the_stances(frames: list, original, tmp_path: Path) -> None:
+    """Only frames 30–160: the same five stances, each event within 2 frames (the crop ends
+    move the ground line and the contact thresholds fitted to the walk)."""
+    traj = _run(rv.crop(frames, first=30, last=160), tmp_path)
+    found, expected = _events(traj), _events(original[0])
+    assert len(found) == len(expected)
+    for (leg, hs, to), (leg0, hs0, to0) in zip(found, expected, strict=True):
+        assert leg == leg0 and abs(hs - hs0) <= 2 and abs(to - to0) <= 2
+
+
+def test_generator_transformations_are_exact(frames: list) -> None:
+    """Round trips of the generator itself: mirror twice, swap twice, scale and back."""
+    def pose(fs: list) -> np.ndarray:
+        return np.array([p["pose_keypoints_2d"] for _, d in fs[100:110] for p in d["people"]])
+    assert np.allclose(pose(rv.mirror(rv.mirror(frames, width_px=640.0), width_px=640.0)),
+                       pose(frames))
+    assert np.array_equal(pose(rv.swap_legs(rv.swap_legs(frames))), pose(frames))
+    assert np.allclose(pose(rv.scale(rv.scale(frames, factor=2.0), factor=0.5)), pose(frames))
+    assert len(rv.drop_random(frames, fraction=0.25, seed=0)) == len(frames) - 100
+
+
+def test_a_second_pass_is_named_when_left_out(frames: list, original, tmp_path: Path) -> None:
+    """The clip played twice: one run uses one walk (the first pass: the same five stances)
+    and warns of the other, naming its frames; the original and the bystander warn of none."""
+    folder = rv.write_frames(rv.concatenate(frames, times=2), tmp_path / "twice")
+    raw = kp.read_openpose(folder, fps=30.0)
+    with pytest.warns(UserWarning, match=r"1 other walk\(s\) at other times left out \(frames "
+                      r"4\d\d–7\d\d"):
+        tracks = kp.track_walker(raw, kp.CleanParams())
+    _same_events(_events(kp.extract_trajectories(tracks)), _events(original[0]))
+    for variant in (frames, rv.add_bystander(frames, factor=0.5, dx_px=320.0, dy_px=-100.0)):
+        raw = kp.read_openpose(rv.write_frames(variant, tmp_path / str(id(variant))), fps=30.0)
+        with warnings.catch_warnings():
+            warnings.filterwarnings("error", message=".*other walk")
+            kp.track_walker(raw, kp.CleanParams())
