@@ -23,7 +23,9 @@ import numpy as np
 import pytest
 
 import keypoints as kp
+import keypoints.synthetic as ks
 from footdesign import fit_foot_stances
+from keypoints.synthetic.cases import case
 
 
 def _variants_module() -> ModuleType:
@@ -210,3 +212,23 @@ def test_a_second_pass_is_named_when_left_out(frames: list, original, tmp_path: 
         with warnings.catch_warnings():
             warnings.filterwarnings("error", message=".*other walk")
             kp.track_walker(raw, kp.CleanParams())
+
+
+def test_other_walks_on_a_generated_walk(tmp_path: Path) -> None:
+    """Without the real clip: a generated walk, 3 s of empty frames (beyond the 2 s fragment
+    gap), the walk again. The second pass is named (its frames), the first used alone; one
+    pass alone names none."""
+    spec = case("human_foot", 0)
+    walk = rv.read_frames(ks.write_openpose(ks.generate(spec), tmp_path / "walk"))
+    gap = [(0, {"version": 1.3, "people": []})] * round(3.0 * spec.fps)
+    twice = rv.renumber(walk + gap + walk)
+    raw = kp.read_openpose(rv.write_frames(twice, tmp_path / "twice"), fps=spec.fps)
+    second = len(walk) + len(gap)
+    with pytest.warns(UserWarning, match=rf"1 other walk\(s\) at other times left out "
+                      rf"\(frames {second}–"):
+        tracks = kp.track_walker(raw, kp.CleanParams())
+    assert tracks.frame[-1] < second
+    raw = kp.read_openpose(tmp_path / "walk", fps=spec.fps)
+    with warnings.catch_warnings():
+        warnings.filterwarnings("error", message=".*other walk")
+        kp.track_walker(raw, kp.CleanParams())
