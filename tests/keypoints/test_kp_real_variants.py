@@ -232,3 +232,27 @@ def test_other_walks_on_a_generated_walk(tmp_path: Path) -> None:
     with warnings.catch_warnings():
         warnings.filterwarnings("error", message=".*other walk")
         kp.track_walker(raw, kp.CleanParams())
+
+
+#: Known to fail (strict: a fix makes them pass and must drop the mark). Measured on main
+#: 8864528 (`bench_real_variants.py`): the foot +120 / +87 mm long at 25 / 24 fps claimed,
+#: +153 mm with 10 % of the files dropped (the trajectory stage's `leg_floor_m` −52 mm instead
+#: of 0: every ankle 52 mm higher), +149 mm and the first stance lost at 15 fps, −95 mm from a
+#: doubled 15 fps source: outside the trajectory stage's reach of this package's fixes.
+TIMING = pytest.mark.xfail(strict=True, reason="timing variants move the foot (issue 9 item 8)")
+
+
+@TIMING
+@pytest.mark.parametrize("name", ["claim25", "claim24", "drop10", "fps15", "dup_from15"])
+def test_timing_variants_keep_stances_and_foot(name: str, frames: list, original,
+                                               tmp_path: Path) -> None:
+    """Another frame rate, or files lost: the same stance count and the foot within one SD of
+    the original's bootstrap (its length: heel and toe SDs in quadrature; its height: the
+    heel's)."""
+    variant = {v.name: v for v in rv.VARIANTS}[name]
+    traj0, check0 = original
+    traj = _run(variant.make(frames), tmp_path, fps=variant.fps_hz)
+    assert len(traj.stances) == len(traj0.stances)
+    check = fit_foot_stances(traj.stances).plausibility
+    assert abs(check.foot_length_m - check0.foot_length_m) <= math.hypot(HEEL_SD_M, TOE_SD_M)
+    assert abs(check.ankle_height_m - check0.ankle_height_m) <= HEEL_SD_M
