@@ -20,16 +20,28 @@ subspace_multipliers`), so DG·V (k = n − n_structural propagated directions) 
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 
+from dynamics.analysis.deferred_jacobian import (
+    DeferredJacobian,
+    orbit_multipliers,
+    tangent_multipliers,
+)
 from dynamics.analysis.newton import FloatArray
 from dynamics.analysis.section import Section
 from dynamics.model.constraints import foot_arrays, residual_k, support4
 from dynamics.model.models import body_vector, is_rigid
 from dynamics.model.phases import DSP, rhs
 from dynamics.simulation.step import StepResult
+
+__all__ = ["CONSTRAINT_STEP", "FORWARD_TIGHTENING", "SENSITIVITY_TIGHTENING", "DeferredJacobian",
+           "completed_jacobian", "deferred_completion", "deferred_orbit_jacobian",
+           "image_constraints", "orbit_bases", "orbit_jacobian", "orbit_multipliers",
+           "restricted_jacobian", "split_basis", "step_jacobian", "tangent_basis",
+           "tangent_jacobian", "tangent_multipliers", "tangent_rtol", "tangent_step"]
 
 CONSTRAINT_STEP = 1e-6
 """Central-difference step of Dc, relative to :attr:`Section.scale`."""
@@ -227,3 +239,36 @@ def orbit_jacobian(section: Section, z1: FloatArray,
     if first is None:
         return None
     return restricted_jacobian(section, outs[1][1], bases[1][0]) @ first
+
+
+def deferred_completion(section: Section, z: FloatArray,
+                        taken: tuple[StepResult, tuple[FloatArray, FloatArray]], step: float
+                        ) -> DeferredJacobian:
+    """DG(z) of a :func:`tangent_step` taken, completed off T when first asked for.
+
+    :func:`step_jacobian`, or — when its difference steps fail — the full DG step
+    (:meth:`Section.with_jacobian`), as the eager route does.
+    """
+    return DeferredJacobian(section, functools.partial(_completed_dg, z, taken, step))
+
+
+def deferred_orbit_jacobian(section: Section, z1: FloatArray,
+                            pair: list[tuple[FloatArray, FloatArray]],
+                            bases: list[tuple[FloatArray, FloatArray]], step: float
+                            ) -> DeferredJacobian:
+    """D(G∘G)(z₁) of :func:`orbit_jacobian` from the orbit's two DG steps, when asked for."""
+    return DeferredJacobian(section, functools.partial(_orbit_dg, z1, pair, bases, step))
+
+
+def _completed_dg(z: FloatArray, taken: tuple[StepResult, tuple[FloatArray, FloatArray]],
+                  step: float, own: Section) -> FloatArray | None:
+    """Return the DG of :func:`deferred_completion` on the deferred object's own section."""
+    out = step_jacobian(own, z, taken, step) or own.with_jacobian(z)
+    return None if out is None else out[1]
+
+
+def _orbit_dg(z1: FloatArray, pair: list[tuple[FloatArray, FloatArray]],
+              bases: list[tuple[FloatArray, FloatArray]], step: float, own: Section
+              ) -> FloatArray | None:
+    """Return :func:`deferred_orbit_jacobian`'s D(G∘G) on the deferred object's section."""
+    return orbit_jacobian(own, z1, list(pair), bases, step)
