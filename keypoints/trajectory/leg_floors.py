@@ -27,6 +27,7 @@ _BIN_RAD = 0.05  # foot-angle bins of the ankle-height curve: h changes < 5 mm a
 _MIN_OVERLAP_RAD = 0.3  # the legs' common foot-angle range needed (a stance rolls ~1 rad)
 _MIN_PER_BIN = 3
 _ROLLING = "rigid_rolling"
+_FOOT_METHODS = (_ROLLING, "rigid_foot")
 
 
 def ankle_curve(fused: Sequence[FusedStance | None]) -> tuple[np.ndarray, np.ndarray]:
@@ -109,3 +110,39 @@ def rolling_line_m(fused: Sequence[FusedStance | None]) -> float:
     """
     found = [f.ground_m for f in fused if f is not None and f.method == _ROLLING]
     return float(np.median(found)) if found else float("nan")
+
+
+def rolling_confirmed(by_leg: dict[str, list[FusedStance | None]], *, tolerance_m: float
+                      ) -> bool:
+    """Whether the legs' rolling lines confirm each other (else no leg's is to be kept).
+
+    Both feet are one foot shape on one floor: each leg's rolling line lies below its own
+    ground line by the same sole depth, up to ±3 mm a leg for the rolling lines, ±1–2 mm for
+    the ground lines and ±6 mm of perspective (module docstring). A leg with foot points
+    whose rolling foot was rejected (its line too far from the ground line, or its misfit
+    too large), or two lines farther apart than ``tolerance_m``, say the rolling kinematics
+    (the ankle's advance per radian rolled) do not hold on this walk: a real clip's
+    foot angles, off by a few degrees at a stance's ends, move a line by centimetres, and
+    which leg's line passes the per-leg gate then turns on a frame more or less at the
+    events (a claimed frame rate, dropped files). A leg without foot points, or only one leg
+    with them, neither confirms nor contradicts.
+
+    Parameters
+    ----------
+    by_leg : dict of str to list of FusedStance or None
+        Each leg's (depth side's) fused stances.
+    tolerance_m : float
+        Largest difference between the legs' rolling lines (m).
+
+    Returns
+    -------
+    bool
+        True when fewer than two legs have foot points, when none of them rolled, or when
+        all of them rolled on lines within ``tolerance_m`` of each other.
+    """
+    feet = [v for v in by_leg.values()
+            if any(f is not None and f.method in _FOOT_METHODS for f in v)]
+    lines = np.array([rolling_line_m(v) for v in feet])
+    if lines.size < 2 or not np.isfinite(lines).any():
+        return True
+    return bool(np.isfinite(lines).all() and np.ptp(lines) <= tolerance_m)

@@ -22,7 +22,7 @@ from keypoints.trajectory.contact_time import ContactTimeParams, merged_cut, swi
 from keypoints.trajectory.events import median3, zeni_check
 from keypoints.trajectory.footfalls import SIDES, Footfall
 from keypoints.trajectory.ground import GroundLine, depth_side
-from keypoints.trajectory.leg_floors import leg_floors_m, rolling_line_m
+from keypoints.trajectory.leg_floors import leg_floors_m, rolling_confirmed, rolling_line_m
 from keypoints.trajectory.legs import PART_KEYS, LegPoints
 from keypoints.trajectory.local_ground import footfall_ground_m, lowered
 from keypoints.trajectory.planted import drop_unplanted
@@ -213,6 +213,21 @@ def _fuse_legs(prepared: list[_Prepared], fusion: FusionParams
     return fused
 
 
+def _fuse_confirmed(prepared: list[_Prepared], fusion: FusionParams
+                    ) -> dict[int, FusedStance | None]:
+    """`_fuse_legs`, again without rolling when the legs' rolling lines contradict each other.
+
+    `rolling_confirmed` with a tolerance of two ``ground_sd_m`` (the per-leg gate's distance
+    of a rolling line from its ground line): otherwise every leg keeps its free rigid fits
+    on its keypoints' ground line.
+    """
+    fused = _fuse_legs(prepared, fusion)
+    by_leg = {leg: [f for i, f in fused.items() if prepared[i].side == leg] for leg in SIDES}
+    if rolling_confirmed(by_leg, tolerance_m=2.0 * fusion.ground_sd_m):
+        return fused
+    return _fuse_legs(prepared, replace(fusion, rolling=False))
+
+
 def _event_row(p: _Prepared, fused: FusedStance, index: int, zeni: dict[str, int | None],
                tracks: KeypointTracks) -> dict[str, Any]:
     """One stance's row of ``trajectory.json`` ``stance_events``."""
@@ -269,7 +284,7 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
     ready = [_prepare(legs, f, d, ground=ground, tracks=tracks, params=params, pelvis=pelvis)
              for f, d in used]
     prepared = [p for p in ready if _seen(p)]
-    fused = _fuse_legs(prepared, FusionParams(frame_noise=tracks.info.filter == NO_FILTER))
+    fused = _fuse_confirmed(prepared, FusionParams(frame_noise=tracks.info.filter == NO_FILTER))
     stances: list[Stance] = []
     events: list[dict[str, Any]] = []
     by_leg = {leg: [f for i, f in fused.items() if prepared[i].side == leg] for leg in SIDES}

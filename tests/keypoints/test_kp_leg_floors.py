@@ -16,7 +16,7 @@ import pytest
 import keypoints as kp
 from keypoints.synthetic import case, generate, write_openpose
 from keypoints.synthetic.compare import compare
-from keypoints.trajectory.leg_floors import leg_floor_step_m
+from keypoints.trajectory.leg_floors import leg_floor_step_m, rolling_confirmed
 from keypoints.trajectory.rigid_foot import FusedStance
 from keypoints.trajectory.rigid_pose import level_gauge
 
@@ -53,6 +53,26 @@ def test_no_step_without_rolling_or_a_common_range() -> None:
     assert leg_floor_step_m(rolled, free) is None
     assert leg_floor_step_m(rolled, [None]) is None
     assert leg_floor_step_m(rolled, apart) is None
+
+
+def test_rolling_lines_confirmed_only_by_both_legs_agreeing() -> None:
+    """The legs' rolling lines must agree (one sole): 9 cm apart, or one leg's rolling
+    rejected while the other's rolled, they do not; a leg without foot points (ankle spline)
+    or no rolling at all leaves nothing to contradict."""
+    rng = np.random.default_rng(1)
+    gamma = np.linspace(-0.5, 0.6, 18)
+
+    def leg(ground_m: float, method: str = "rigid_rolling") -> list[FusedStance | None]:
+        return [_stance(gamma, 0.0, ground_m, 0.001, rng, method=method), None]
+
+    tol = 0.06
+    assert rolling_confirmed({"L": leg(-0.012), "R": leg(-0.018)}, tolerance_m=tol)
+    assert not rolling_confirmed({"L": leg(-0.052), "R": leg(0.041)}, tolerance_m=tol)
+    assert not rolling_confirmed({"L": leg(-0.05), "R": leg(0.0, "rigid_foot")}, tolerance_m=tol)
+    assert rolling_confirmed({"L": leg(0.0, "rigid_foot"), "R": leg(0.0, "rigid_foot")},
+                             tolerance_m=tol)
+    assert rolling_confirmed({"L": leg(-0.05), "R": leg(0.0, "ankle_spline")}, tolerance_m=tol)
+    assert rolling_confirmed({"L": leg(-0.05), "R": []}, tolerance_m=tol)
 
 
 def test_the_foot_angle_gauge_ignores_the_small_toe() -> None:

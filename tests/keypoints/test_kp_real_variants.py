@@ -234,16 +234,19 @@ def test_other_walks_on_a_generated_walk(tmp_path: Path) -> None:
         kp.track_walker(raw, kp.CleanParams())
 
 
-#: Known to fail (strict: a fix makes them pass and must drop the mark). Measured on main
-#: 8864528 (`bench_real_variants.py`): the foot +120 / +87 mm long at 25 / 24 fps claimed,
-#: +153 mm with 10 % of the files dropped (the trajectory stage's `leg_floor_m` −52 mm instead
-#: of 0: every ankle 52 mm higher), +149 mm and the first stance lost at 15 fps, −95 mm from a
-#: doubled 15 fps source: outside the trajectory stage's reach of this package's fixes.
+#: Known to fail (strict: a fix makes them pass and must drop the mark). Measured
+#: (`bench_real_variants.py`): at 15 fps the first left stance is lost and the first right one
+#: contaminated (the foot +149 mm long); a doubled 15 fps source gives a foot −95 mm short.
+#: The 25 / 24 fps claims and the 10 % dropped files were +120 / +87 / +153 mm (one leg's rolling
+#: line 52 mm below its ground line accepted while the other's contradicted it) until the legs'
+#: rolling lines had to confirm each other (`leg_floors.rolling_confirmed`): now +28 / +26 /
+#: +58 mm, within the band.
 TIMING = pytest.mark.xfail(strict=True, reason="timing variants move the foot (issue 9 item 8)")
 
 
-@TIMING
-@pytest.mark.parametrize("name", ["claim25", "claim24", "drop10", "fps15", "dup_from15"])
+@pytest.mark.parametrize("name", ["claim25", "claim24", "drop10",
+                                  pytest.param("fps15", marks=TIMING),
+                                  pytest.param("dup_from15", marks=TIMING)])
 def test_timing_variants_keep_stances_and_foot(name: str, frames: list, original,
                                                tmp_path: Path) -> None:
     """Another frame rate, or files lost: the same stance count and the foot within one SD of
