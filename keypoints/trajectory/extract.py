@@ -91,8 +91,8 @@ def _facing_px(legs: dict[str, LegPoints]) -> np.ndarray | None:
 
 
 def _whole(falls: list[Footfall]) -> list[Footfall]:
-    """Return the footfalls that are not cut short by the data's edge (`Footfall.border`)."""
-    return [f for f in falls if not f.border]
+    """Return the footfalls neither cut by the data's edge nor short (`Footfall`)."""
+    return [f for f in falls if not (f.border or f.short)]
 
 
 def _geometry(legs: dict[str, LegPoints], hip_speed: float, rate_hz: float,
@@ -174,8 +174,10 @@ def extract_trajectories(tracks: KeypointTracks, params: TrajectoryParams | None
         raise NoStanceError("no complete stance with the ankle and hip seen throughout")
     kinds = _unseen_kinds(falls, kinds, unseen)
     cut = [f for f in every if f.border]
+    short = [f for f in every if f.short]
     info = _info(tracks, ground=ground, scale=scale, stances=stances, events=events,
-                 excluded=excluded_rows(falls + cut, kinds + [("border", 0)] * len(cut), tracks))
+                 excluded=excluded_rows(falls + cut + short, kinds + [("border", 0)] * len(cut)
+                                        + [("short", 0)] * len(short), tracks))
     warn_stance_durations([float(s.t_s[-1] - s.t_s[0]) for s in stances], tracks.info.fps)
     return StanceTrajectories(stances=stances, mean=mean_trajectory(stances, params.n_phase),
                               info=info)

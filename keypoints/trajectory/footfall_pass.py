@@ -79,7 +79,8 @@ def clip_footfalls(legs: dict[str, LegPoints], ground: GroundLine, scale: Scale,
     loose = max(strict, k * ground_speed_noise_m_s(state, params.contact_height_m))
     return find_footfalls(state, contact_height_m=params.contact_height_m,
                           bridge_height_m=params.bridge_height_m, contact_speed_m_s=loose,
-                          min_stance_s=params.min_stance_s, strict_speed_m_s=strict)
+                          min_stance_s=params.min_stance_s, strict_speed_m_s=strict,
+                          report_short=True)
 
 
 def contact_speed_m_s(params: TrajectoryParams, walk_m_s: float) -> float:

@@ -56,6 +56,11 @@ class Footfall:
         Shorter than ``min_stance_s`` and cut by the edge of the seen data (a foot unseen
         within ``min_swing_s`` of it, or the recording's end): a footfall the picture's edge
         cut, reported and never used.
+    short : bool
+        Planted for under ``min_stance_s`` away from the data's edges, in 3 samples or more
+        (``report_short`` of `find_footfalls`): at a low frame rate a stance's few samples,
+        some too fast for the contact speed in the keypoints' noise, leave too short a
+        planted run; reported, never used, so that a lost stance is not lost silently.
     """
 
     start: int
@@ -65,6 +70,7 @@ class Footfall:
     x_m: float
     complete: bool
     border: bool = False
+    short: bool = False
 
 
 def _masks(state: FootState, contact_height_m: float, bridge_height_m: float,
@@ -205,7 +211,8 @@ def _refine(fall: Footfall, strict: np.ndarray, window: int) -> Footfall:
 
 def find_footfalls(state: FootState, *, contact_height_m: float, bridge_height_m: float,
                    contact_speed_m_s: float, min_stance_s: float, min_swing_s: float = 0.1,
-                   strict_speed_m_s: float | None = None) -> list[Footfall]:
+                   strict_speed_m_s: float | None = None, report_short: bool = False
+                   ) -> list[Footfall]:
     """Return every footfall at least ``min_stance_s`` long, in order of heel strike.
 
     And the shorter ones, of 3 samples or more, cut by the edge of the seen data (``border``:
@@ -223,6 +230,9 @@ def find_footfalls(state: FootState, *, contact_height_m: float, bridge_height_m
         Events refined within ±0.1 s to the first and last samples planted at this (lower)
         speed: the footfalls are found with the speed that real jitter needs, the events
         placed with the one clean data allow.
+    report_short : bool
+        Also return the shorter ones of 3 samples or more inside the seen data
+        (``short``), to be reported, not used.
 
     Returns
     -------
@@ -244,6 +254,8 @@ def find_footfalls(state: FootState, *, contact_height_m: float, bridge_height_m
                 out.append(replace(fall, border=False))
             elif fall.border and fall.stop - fall.start >= _BORDER_SAMPLES:
                 out.append(replace(fall, complete=False))
+            elif report_short and fall.stop - fall.start >= _BORDER_SAMPLES:
+                out.append(replace(fall, complete=False, short=True))
     return _merge_border(_distinct(out))
 
 

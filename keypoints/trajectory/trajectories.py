@@ -146,8 +146,8 @@ class TrajectoryInfo:
         Footfalls left out: ``leg``, ``kind`` (``backward``, ``standing``, ``shuffle``,
         ``incomplete``; ``unseen``: walking forward, but its ankle or hip seen in too few
         samples to fuse; ``border``: shorter than a stance and cut by the edge of the seen
-        data, the picture's or the recording's), ``first_frame``, ``last_frame``, in frame
-        order.
+        data, the picture's or the recording's; ``short``: planted, inside the seen data,
+        for under ``min_stance_s``), ``first_frame``, ``last_frame``, in frame order.
     scale_spread : float
         (max − min) / median of the stances' px per m.
     vertical_tilt_rad : float

@@ -81,6 +81,20 @@ def test_footfalls_whatever_the_labels() -> None:
     assert third.leg == "R" and (third.side[inside] == 0).all() and (third.side[~inside] == 1).all()
 
 
+def test_footfalls_too_short_are_reported_when_asked() -> None:
+    """Stances of 0.6 s against a 0.8 s minimum: none used; with ``report_short`` every inner
+    one comes back ``short`` and not complete, at its true heel strike (within the speed's
+    ±(k + 1) = 3 samples at 30 fps), so that a caller can name it."""
+    state, strikes = _walk()
+    kwargs = {"contact_height_m": 0.02, "bridge_height_m": 0.08, "contact_speed_m_s": 0.3,
+              "min_stance_s": 0.8}
+    assert not [f for f in find_footfalls(state, **kwargs) if not f.border]
+    short = [f for f in find_footfalls(state, **kwargs, report_short=True) if f.short]
+    assert len(short) >= len(strikes) - 2
+    assert all(not f.complete and not f.border for f in short)
+    assert all(min(abs(f.start - s) for s in strikes) <= 3 for f in short)
+
+
 def test_one_foot_seen_twice_is_one_footfall() -> None:
     state, strikes = _walk()
     x, c = state.ankle_x_m.copy(), state.contact_xy_m.copy()

@@ -234,6 +234,25 @@ def test_other_walks_on_a_generated_walk(tmp_path: Path) -> None:
         kp.track_walker(raw, kp.CleanParams())
 
 
+def _overlaps(rows: list[tuple[int, int]], first: float, last: float) -> bool:
+    return any(a <= last and first <= b for a, b in rows)
+
+
+@pytest.mark.parametrize(("name", "per_frame"), [("fps15", 0.5), ("dup_from15", 1.0),
+                                                 ("claim25", 1.0), ("drop10", 1.0)])
+def test_no_stance_is_lost_silently(name: str, per_frame: float, frames: list, original,
+                                    tmp_path: Path) -> None:
+    """Each of the original's stances, at its frames in the variant (×0.5 every other frame),
+    is used or named in ``excluded_stances`` (at 15 fps the first left stance is planted in
+    too few samples for ``min_stance_s``: reported ``short``)."""
+    variant = {v.name: v for v in rv.VARIANTS}[name]
+    info = _run(variant.make(frames), tmp_path, fps=variant.fps_hz).info
+    rows = [(e["heel_strike_frame"], e["toe_off_frame"]) for e in info.stance_events]
+    rows += [(r["first_frame"], r["last_frame"]) for r in info.excluded_stances]
+    for _, hs, to in _events(original[0]):
+        assert _overlaps(rows, per_frame * hs, per_frame * to), (hs, to, rows)
+
+
 #: Known to fail (strict: a fix makes them pass and must drop the mark). Measured
 #: (`bench_real_variants.py`): at 15 fps the first left stance is lost and the first right one
 #: contaminated (the foot +149 mm long); a doubled 15 fps source gives a foot −95 mm short.
