@@ -112,37 +112,43 @@ def rolling_line_m(fused: Sequence[FusedStance | None]) -> float:
     return float(np.median(found)) if found else float("nan")
 
 
-def rolling_confirmed(by_leg: dict[str, list[FusedStance | None]], *, tolerance_m: float
-                      ) -> bool:
+def rolling_confirmed(by_leg: dict[str, list[FusedStance | None]], *, tolerance_m: float,
+                      lone_m: float) -> bool:
     """Whether the legs' rolling lines confirm each other (else no leg's is to be kept).
 
     Both feet are one foot shape on one floor: each leg's rolling line lies below its own
     ground line by the same sole depth, up to ±3 mm a leg for the rolling lines, ±1–2 mm for
-    the ground lines and ±6 mm of perspective (module docstring). A leg with foot points
-    whose rolling foot was rejected (its line too far from the ground line, or its misfit
-    too large), or two lines farther apart than ``tolerance_m``, say the rolling kinematics
-    (the ankle's advance per radian rolled) do not hold on this walk: a real clip's
-    foot angles, off by a few degrees at a stance's ends, move a line by centimetres, and
-    which leg's line passes the per-leg gate then turns on a frame more or less at the
-    events (a claimed frame rate, dropped files). A leg without foot points, or only one leg
-    with them, neither confirms nor contradicts.
+    the ground lines and ±6 mm of perspective (module docstring). Two lines farther apart
+    than ``tolerance_m`` say the rolling kinematics (the ankle's advance per radian rolled)
+    do not hold on this walk: a real clip's foot angles, off by a few degrees at a stance's
+    ends, move a line by centimetres, and which side of the per-leg gate it falls on then
+    turns on a frame more or less at the events (a claimed frame rate, dropped files). When
+    one leg's rolling foot was rejected, the other's line has no check but the prior and must
+    lie within ``lone_m`` of its ground line. A leg without foot points, or only one leg with
+    them, neither confirms nor contradicts.
 
     Parameters
     ----------
     by_leg : dict of str to list of FusedStance or None
         Each leg's (depth side's) fused stances.
     tolerance_m : float
-        Largest difference between the legs' rolling lines (m).
+        Largest difference between two legs' rolling lines (m).
+    lone_m : float
+        Largest distance of a rolling line from its ground line (m) when another leg with
+        foot points did not roll.
 
     Returns
     -------
     bool
         True when fewer than two legs have foot points, when none of them rolled, or when
-        all of them rolled on lines within ``tolerance_m`` of each other.
+        the lines pass the checks above.
     """
     feet = [v for v in by_leg.values()
             if any(f is not None and f.method in _FOOT_METHODS for f in v)]
     lines = np.array([rolling_line_m(v) for v in feet])
-    if lines.size < 2 or not np.isfinite(lines).any():
+    rolled = lines[np.isfinite(lines)]
+    if lines.size < 2 or not rolled.size:
         return True
-    return bool(np.isfinite(lines).all() and np.ptp(lines) <= tolerance_m)
+    if rolled.size < lines.size:
+        return bool(np.all(np.abs(rolled) <= lone_m))
+    return bool(np.ptp(lines) <= tolerance_m)

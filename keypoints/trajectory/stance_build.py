@@ -217,13 +217,15 @@ def _fuse_confirmed(prepared: list[_Prepared], fusion: FusionParams
                     ) -> dict[int, FusedStance | None]:
     """`_fuse_legs`, again without rolling when the legs' rolling lines contradict each other.
 
-    `rolling_confirmed` with a tolerance of two ``ground_sd_m`` (the per-leg gate's distance
-    of a rolling line from its ground line): otherwise every leg keeps its free rigid fits
-    on its keypoints' ground line.
+    `rolling_confirmed` with a tolerance of two ``ground_sd_m`` between the legs' lines (the
+    per-leg gate's distance of a rolling line from its ground line) and one ``ground_sd_m``
+    for a leg rolling alone (the prior its only check): otherwise every leg keeps its free
+    rigid fits on its keypoints' ground line.
     """
     fused = _fuse_legs(prepared, fusion)
     by_leg = {leg: [f for i, f in fused.items() if prepared[i].side == leg] for leg in SIDES}
-    if rolling_confirmed(by_leg, tolerance_m=2.0 * fusion.ground_sd_m):
+    if rolling_confirmed(by_leg, tolerance_m=2.0 * fusion.ground_sd_m,
+                         lone_m=fusion.ground_sd_m):
         return fused
     return _fuse_legs(prepared, replace(fusion, rolling=False))
 

@@ -75,9 +75,12 @@ def _foot_row(run: Path) -> dict[str, object]:
         return {}
     info = json.loads(path.read_text())
     sd = info.get("uncertainty") or {}
+    def mm(key: str) -> float:  # a foot without a bootstrap has None there
+        value = sd.get(key)
+        return float("nan") if value is None else 1e3 * value
+
     return {"foot_mm": (1e3 * info["foot_length_m"], 1e3 * info["ankle_height_m"]),
-            "ends_sd_mm": (1e3 * sd.get("heel_sd_m", float("nan")),
-                           1e3 * sd.get("toe_sd_m", float("nan"))),
+            "ends_sd_mm": (mm("heel_sd_m"), mm("toe_sd_m")),
             "plausible": info["plausible"], "confidence": info.get("confidence"),
             "left_out_by_fit": len(info.get("stances_left_out", []))}
 

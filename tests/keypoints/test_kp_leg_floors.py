@@ -56,23 +56,27 @@ def test_no_step_without_rolling_or_a_common_range() -> None:
 
 
 def test_rolling_lines_confirmed_only_by_both_legs_agreeing() -> None:
-    """The legs' rolling lines must agree (one sole): 9 cm apart, or one leg's rolling
-    rejected while the other's rolled, they do not; a leg without foot points (ankle spline)
-    or no rolling at all leaves nothing to contradict."""
+    """The legs' rolling lines must agree (one sole): 9 cm apart they do not; a leg rolling
+    while the other's rolling was rejected must lie within ``lone_m`` of its ground line
+    (5 cm below: no; 1.5 cm: yes); a leg without foot points (ankle spline) or no rolling
+    at all leaves nothing to contradict."""
     rng = np.random.default_rng(1)
     gamma = np.linspace(-0.5, 0.6, 18)
 
     def leg(ground_m: float, method: str = "rigid_rolling") -> list[FusedStance | None]:
         return [_stance(gamma, 0.0, ground_m, 0.001, rng, method=method), None]
 
-    tol = 0.06
-    assert rolling_confirmed({"L": leg(-0.012), "R": leg(-0.018)}, tolerance_m=tol)
-    assert not rolling_confirmed({"L": leg(-0.052), "R": leg(0.041)}, tolerance_m=tol)
-    assert not rolling_confirmed({"L": leg(-0.05), "R": leg(0.0, "rigid_foot")}, tolerance_m=tol)
-    assert rolling_confirmed({"L": leg(0.0, "rigid_foot"), "R": leg(0.0, "rigid_foot")},
-                             tolerance_m=tol)
-    assert rolling_confirmed({"L": leg(-0.05), "R": leg(0.0, "ankle_spline")}, tolerance_m=tol)
-    assert rolling_confirmed({"L": leg(-0.05), "R": []}, tolerance_m=tol)
+    def check(by_leg: dict[str, list[FusedStance | None]]) -> bool:
+        return rolling_confirmed(by_leg, tolerance_m=0.06, lone_m=0.03)
+
+    free = leg(0.0, "rigid_foot")
+    assert check({"L": leg(-0.012), "R": leg(-0.018)})
+    assert not check({"L": leg(-0.052), "R": leg(0.041)})
+    assert not check({"L": leg(-0.05), "R": free})
+    assert check({"L": free, "R": leg(-0.015)})
+    assert check({"L": free, "R": leg(0.0, "rigid_foot")})
+    assert check({"L": leg(-0.05), "R": leg(0.0, "ankle_spline")})
+    assert check({"L": leg(-0.05), "R": []})
 
 
 def test_the_foot_angle_gauge_ignores_the_small_toe() -> None:
