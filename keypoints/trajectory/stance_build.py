@@ -14,7 +14,6 @@ from typing import Any
 
 import numpy as np
 
-from keypoints.errors import NoStanceError
 from keypoints.params import TrajectoryParams
 from keypoints.tracking.tracks import NO_FILTER, KeypointTracks
 from keypoints.trajectory.contact_ends import ContactEndParams, cut_stance, off_contact_ends
@@ -22,14 +21,15 @@ from keypoints.trajectory.contact_time import ContactTimeParams, merged_cut, swi
 from keypoints.trajectory.events import median3, zeni_check
 from keypoints.trajectory.footfalls import SIDES, Footfall
 from keypoints.trajectory.ground import GroundLine, depth_side
-from keypoints.trajectory.leg_floors import leg_floors_m, rolling_confirmed, rolling_line_m
+from keypoints.trajectory.leg_floors import leg_floors_m, rolling_line_m
 from keypoints.trajectory.legs import PART_KEYS, LegPoints
 from keypoints.trajectory.local_ground import footfall_ground_m, lowered
 from keypoints.trajectory.planted import drop_unplanted
 from keypoints.trajectory.reidentify import reidentify
 from keypoints.trajectory.rigid_consistency import drop_nonrigid
-from keypoints.trajectory.rigid_foot import FusedStance, FusionParams, StanceInput, fuse_stances
+from keypoints.trajectory.rigid_foot import FusedStance, FusionParams, StanceInput
 from keypoints.trajectory.scale import segment_length_px, stance_px_per_m
+from keypoints.trajectory.stance_fusion import fuse_confirmed
 from keypoints.trajectory.toe_rocker import toe_off
 from keypoints.trajectory.trajectories import Stance
 
@@ -186,50 +186,6 @@ def _seen(p: _Prepared) -> bool:
     return True
 
 
-def _fuse(group: list[_Prepared], fusion: FusionParams) -> list[FusedStance | None]:
-    """Fuse one leg's stances jointly (`fuse_stances`), or one by one if one of them fails."""
-    try:
-        return list(fuse_stances([p.stance for p in group], fusion))
-    except NoStanceError:
-        out: list[FusedStance | None] = []
-        for p in group:
-            try:
-                out.extend(fuse_stances([p.stance], fusion))
-            except NoStanceError:
-                out.append(None)  # the ankle or hip seen in too few samples: not usable
-        return out
-
-
-def _fuse_legs(prepared: list[_Prepared], fusion: FusionParams
-               ) -> dict[int, FusedStance | None]:
-    """Fuse each depth side's stances (`_fuse`), keyed by their position in ``prepared``.
-
-    A side's stances share one ground frame (`depth_side`: a leg's own while walking one way).
-    """
-    fused: dict[int, FusedStance | None] = {}
-    for leg in SIDES:
-        group = [i for i, p in enumerate(prepared) if p.side == leg]
-        fused.update(zip(group, _fuse([prepared[i] for i in group], fusion), strict=True))
-    return fused
-
-
-def _fuse_confirmed(prepared: list[_Prepared], fusion: FusionParams
-                    ) -> dict[int, FusedStance | None]:
-    """`_fuse_legs`, again without rolling when the legs' rolling lines contradict each other.
-
-    `rolling_confirmed` with a tolerance of two ``ground_sd_m`` between the legs' lines (the
-    per-leg gate's distance of a rolling line from its ground line) and one ``ground_sd_m``
-    for a leg rolling alone (the prior its only check): otherwise every leg keeps its free
-    rigid fits on its keypoints' ground line.
-    """
-    fused = _fuse_legs(prepared, fusion)
-    by_leg = {leg: [f for i, f in fused.items() if prepared[i].side == leg] for leg in SIDES}
-    if rolling_confirmed(by_leg, tolerance_m=2.0 * fusion.ground_sd_m,
-                         lone_m=fusion.ground_sd_m):
-        return fused
-    return _fuse_legs(prepared, replace(fusion, rolling=False))
-
-
 def _event_row(p: _Prepared, fused: FusedStance, index: int, zeni: dict[str, int | None],
                tracks: KeypointTracks) -> dict[str, Any]:
     """One stance's row of ``trajectory.json`` ``stance_events``."""
@@ -286,7 +242,7 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
     ready = [_prepare(legs, f, d, ground=ground, tracks=tracks, params=params, pelvis=pelvis)
              for f, d in used]
     prepared = [p for p in ready if _seen(p)]
-    fused = _fuse_confirmed(prepared, FusionParams(frame_noise=tracks.info.filter == NO_FILTER))
+    fused = fuse_confirmed(prepared, FusionParams(frame_noise=tracks.info.filter == NO_FILTER))
     stances: list[Stance] = []
     events: list[dict[str, Any]] = []
     by_leg = {leg: [f for i, f in fused.items() if prepared[i].side == leg] for leg in SIDES}
