@@ -56,8 +56,8 @@ def end_noise_floor_m(gamma_rad: FloatArray, keypoint_noise_m: float,
         return math.nan, math.nan
     centre, half = 0.5 * (g.max() + g.min()), 0.5 * float(np.ptp(g))
     u = (g - centre) / half
-    cov = np.linalg.inv(np.column_stack([np.ones_like(u), u, u * u]).T
-                        @ np.column_stack([np.ones_like(u), u, u * u]))
+    design = np.column_stack([np.ones_like(u), u, u * u])
+    cov = np.linalg.inv(design.T @ design)
     sigma = fused_noise_m(keypoint_noise_m, keypoints)
     out = []
     for end in (-1.0, 1.0):
