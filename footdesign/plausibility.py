@@ -16,6 +16,16 @@ The scale is what a wrong ``--leg-length-m`` gets wrong, and it moves length, he
 radius together; a person running in place rolls through a few degrees and gives a foot a few
 centimetres long. Each failed check is one warning line naming the value and its range.
 
+Length, height and radius are judged on the evidence (:mod:`footdesign.plausibility_measures`):
+each has an SD, the stance bootstrap's (edges chosen again in every replicate,
+:mod:`footdesign.fit.bootstrap`) raised to the keypoint-noise floor
+(:func:`footdesign.plausibility_noise.measure_noise_floor_m`); a value outside its range is
+implausible only when it is out by more than ``range_margin_sd`` (2) SDs, and within that a
+plausible foot with a warning that it is near the limit ("roll-over radius 136 ± 15 mm is near
+the human range's lower limit 147 mm (0.7 SD below it, ...)"), which also makes ``confidence``
+at best ``"uncertain"``. Without an SD (no bootstrap, no noise estimate) the range is applied
+as it is.
+
 Apart from the verdict, ``confidence`` (:mod:`footdesign.plausibility_confidence`) says how far
 the data pin the foot down against issue 9's accuracy targets: a plausible foot may still be
 ``"uncertain"`` (its ends or profile not fixed to 4 mm / 2 mm), an implausible one is ``"poor"``.
@@ -41,10 +51,16 @@ from footdesign.plausibility_ends import (
     inner_range_rad,
     pivot_spans_rad,
 )
-from footdesign.plausibility_noise import end_noise_floor_m
+from footdesign.plausibility_measures import (
+    MEASURES,
+    HumanRange,
+    check_range,
+    foot_measures_m,
+    measure_sd_m,
+)
+from footdesign.plausibility_noise import end_noise_floor_m, measure_noise_floor_m
 from footdesign.plausibility_records import FitEvidence, FloatArray, Plausibility
 from footdesign.profile import FootProfile
-from footdesign.rollover import rollover_radius_m
 
 __all__ = ["FitEvidence", "FloatArray", "Plausibility", "PlausibilityParams", "assess",
            "confidence"]
@@ -87,6 +103,11 @@ class PlausibilityParams:
     profile_sd_max_m : float
         A profile whose largest bootstrap SD of h(γ) exceeds this is ``"uncertain"`` (m; 2 mm,
         issue 9's profile accuracy).
+    range_margin_sd : float
+        A length, ankle height or roll-over radius outside its range is implausible only when
+        it is out by more than this many of its SDs; out by less, the foot is plausible with a
+        warning that it is near the limit (:func:`footdesign.plausibility_measures.
+        check_range`; 2: a value truly in range reads beyond it with probability ≤ 2.3 %).
     """
 
     reference_leg_length_m: float = 0.98
@@ -102,6 +123,7 @@ class PlausibilityParams:
     rmse_floor_m: float = 0.002
     end_sd_max_m: float = 0.004
     profile_sd_max_m: float = 0.002
+    range_margin_sd: float = 2.0
 
     def __post_init__(self) -> None:
         """Check that the ranges are positive and ordered."""
@@ -112,36 +134,52 @@ class PlausibilityParams:
             raise ValueError("PlausibilityParams: need L > 0 and 0 ≤ min < max for each range")
         if (min(self.side_agreement_z, self.rmse_noise_ratio, self.end_sd_max_m,
                 self.profile_sd_max_m) <= 0.0
-                or min(self.rmse_floor_m, self.side_systematic_sd_m) < 0.0):
+                or min(self.rmse_floor_m, self.side_systematic_sd_m, self.range_margin_sd) < 0.0):
             raise ValueError("PlausibilityParams: side_agreement_z, rmse_noise_ratio, "
-                             "end_sd_max_m and profile_sd_max_m must be > 0, rmse_floor_m and "
-                             "side_systematic_sd_m ≥ 0")
-
-
-def _range_warning(name: str, value_m: float, lo_l: float, hi_l: float, leg_m: float) -> list[str]:
-    """One line when ``value_m`` is outside [lo_l, hi_l] · L."""
-    lo, hi = lo_l * leg_m, hi_l * leg_m
-    if lo <= value_m <= hi:
-        return []
-    side = "below" if value_m < lo else "above"
-    return [f"{name} {value_m * 1e3:.0f} mm is {side} the human range {lo * 1e3:.0f}–"
-            f"{hi * 1e3:.0f} mm ({lo_l:g}–{hi_l:g} L, L = {leg_m:g} m)"]
+                             "end_sd_max_m and profile_sd_max_m must be > 0, rmse_floor_m, "
+                             "side_systematic_sd_m and range_margin_sd ≥ 0")
 
 
 def assess(profile: FootProfile, evidence: FitEvidence,
            params: PlausibilityParams | None = None) -> Plausibility:
     """Measure the foot and check it against the references (see the module notes)."""
     p = params or PlausibilityParams()
-    leg = p.reference_leg_length_m
     xy = profile.xy_m
-    length, height = float(np.ptp(xy[:, 0])), float(-xy[:, 1].min())
-    radius = rollover_radius_m(profile, evidence.gamma_rad)
+    values = foot_measures_m(profile.table, evidence.gamma_rad)
+    floors = measure_noise_floor_m(evidence.gamma_rad, evidence.keypoint_noise_m)
+    sds = (measure_sd_m(evidence.measure_sd_m[0], floors[0]),
+           measure_sd_m(evidence.measure_sd_m[1], floors[1]),
+           measure_sd_m(evidence.measure_sd_m[2], floors[2]))
     pivots = pivot_spans_rad(profile, evidence.gamma_rad)
-    lines, unfixed = _length_lines(profile, evidence, length, p)
-    lines += (_range_warning("ankle height", height, p.ankle_height_min_l,
-                              p.ankle_height_max_l, leg)
-             + _range_warning("roll-over radius", radius, p.rollover_radius_min_l,
-                              p.rollover_radius_max_l, leg))
+    lines, near, unfixed = _length_lines(profile, evidence, (values[0], sds[0]), p)
+    for k in (1, 2):
+        failed, close = check_range(MEASURES[k], values[k], sds[k], _human_range(p, k))
+        lines, near = lines + failed, near + close
+    lines += _fit_lines(evidence, p)
+    level = confidence(profile, evidence, tuple(lines), pivots, p, near=tuple(near))
+    return Plausibility(foot_length_m=values[0], ankle_height_m=values[1],
+                        rollover_radius_m=values[2],
+                        heel_xy_m=(float(xy[0, 0]), float(xy[0, 1])),
+                        toe_xy_m=(float(xy[-1, 0]), float(xy[-1, 1])),
+                        plausible=not lines,
+                        warnings=(tuple(lines) + tuple(near) + unfixed
+                                  + end_warnings(evidence, p.end_sd_max_m, pivots)),
+                        confidence=level.level, confidence_reasons=level.reasons,
+                        measure_sd_m=sds)
+
+
+def _human_range(p: PlausibilityParams, k: int) -> HumanRange:
+    """Return the range of measure ``k`` (:data:`MEASURES`) for the leg of ``p``."""
+    lo, hi = ((p.foot_length_min_l, p.foot_length_max_l),
+              (p.ankle_height_min_l, p.ankle_height_max_l),
+              (p.rollover_radius_min_l, p.rollover_radius_max_l))[k]
+    return HumanRange(lo_l=lo, hi_l=hi, leg_m=p.reference_leg_length_m,
+                      margin_sd=p.range_margin_sd)
+
+
+def _fit_lines(evidence: FitEvidence, p: PlausibilityParams) -> list[str]:
+    """Return the failed lines of the L/R agreement and fit RMS checks."""
+    lines = []
     if math.isfinite(evidence.side_gap_z) and evidence.side_gap_z > p.side_agreement_z:
         lines.append(f"left and right feet differ by {evidence.side_gap_z:.1f} SD in ankle "
                      f"height (more than {p.side_agreement_z:g})")
@@ -150,19 +188,12 @@ def assess(profile: FootProfile, evidence: FitEvidence,
         lines.append(f"fit RMS {evidence.rmse_m * 1e3:.1f} mm is {ratio:.1f} times the noise "
                      f"{evidence.free_noise_m * 1e3:.1f} mm (more than {p.rmse_noise_ratio:g}): "
                      "the stances do not roll one rigid foot")
-    level = confidence(profile, evidence, tuple(lines), pivots, p)
-    return Plausibility(foot_length_m=length, ankle_height_m=height, rollover_radius_m=radius,
-                        heel_xy_m=(float(xy[0, 0]), float(xy[0, 1])),
-                        toe_xy_m=(float(xy[-1, 0]), float(xy[-1, 1])),
-                        plausible=not lines,
-                        warnings=(tuple(lines) + unfixed
-                                  + end_warnings(evidence, p.end_sd_max_m, pivots)),
-                        confidence=level.level, confidence_reasons=level.reasons)
+    return lines
 
 
 def confidence(profile: FootProfile, evidence: FitEvidence, failed: tuple[str, ...],
                pivots: tuple[tuple[float, float], tuple[float, float]],
-               p: PlausibilityParams) -> Confidence:
+               p: PlausibilityParams, *, near: tuple[str, ...] = ()) -> Confidence:
     """Return the ``confidence`` level (:mod:`footdesign.plausibility_confidence`).
 
     The ends' evidence: the bootstrap SDs, the x extent beyond :func:`inner_range_rad` at each
@@ -170,6 +201,9 @@ def confidence(profile: FootProfile, evidence: FitEvidence, failed: tuple[str, .
     the keypoint-noise floor (:func:`end_noise_floor_m`, NaN without
     ``evidence.keypoint_noise_m``).
     The poor bounds are a quarter of the human ranges' widths (length, ankle height) × L.
+    A measure ``near`` a limit (out of its range within its uncertainty,
+    :func:`footdesign.plausibility_measures.check_range`) is a reason for ``"uncertain"``:
+    the data cannot say on which side of the limit the foot is.
     """
     xy = profile.xy_m
     ext = (math.nan, math.nan)
@@ -185,7 +219,8 @@ def confidence(profile: FootProfile, evidence: FitEvidence, failed: tuple[str, .
                                                     ("toe", evidence.toe_sd_m, ext[1]))))
     inputs = ConfidenceInputs(failed_checks=failed, ends=(ends[0], ends[1]),
                               profile_sd_max_m=evidence.profile_sd_max_m,
-                              legs=evidence.legs, data_notes=evidence.data_notes)
+                              legs=evidence.legs, data_notes=evidence.data_notes,
+                              near_limits=near)
     leg = p.reference_leg_length_m
     return judge_confidence(
         inputs, end_sd_max_m=p.end_sd_max_m, profile_sd_max_m=p.profile_sd_max_m,
@@ -193,26 +228,29 @@ def confidence(profile: FootProfile, evidence: FitEvidence, failed: tuple[str, .
         poor_profile_sd_m=0.25 * (p.ankle_height_max_l - p.ankle_height_min_l) * leg)
 
 
-def _length_lines(profile: FootProfile, evidence: FitEvidence, length_m: float,
-                  p: PlausibilityParams) -> tuple[list[str], tuple[str, ...]]:
-    """Return the length check's failed line, and a statement when the data cannot fix it.
+def _length_lines(profile: FootProfile, evidence: FitEvidence, length: tuple[float, float],
+                  p: PlausibilityParams) -> tuple[list[str], list[str], tuple[str, ...]]:
+    """Return the length check's failed and near lines, and a statement when the data cannot fix it.
 
-    A foot longer than the human range whose part fixed by the stances
-    (:func:`fixed_length_m`) is within it is not implausible: its ends are placed by the
-    stances' first and last samples alone, and that is stated instead ("length uncertain").
-    Too short is judged on the whole length (an uncertain end may only lie further out).
+    ``length``: the foot length and its SD (m). A foot longer than the human range is judged
+    on its part fixed by the stances (:func:`fixed_length_m`), with the whole length's SD (the
+    ends' spread is most of it): when that part is within the range or within its
+    uncertainty of it, the foot is not implausible: its ends are placed by the stances' first
+    and last samples alone, and that is stated instead ("length uncertain"). Too short is
+    judged on the whole length (an uncertain end may only lie further out).
     """
-    leg = p.reference_leg_length_m
-    fail = _range_warning("foot length", length_m, p.foot_length_min_l, p.foot_length_max_l, leg)
-    if not fail or length_m < p.foot_length_min_l * leg or evidence.stance is None \
+    rng = _human_range(p, 0)
+    fail, near = check_range(MEASURES[0], length[0], length[1], rng)
+    if length[0] <= rng.hi_l * rng.leg_m or evidence.stance is None \
             or evidence.gamma_rad.size == 0:
-        return fail, ()
+        return fail, near, ()
     fixed = fixed_length_m(profile, evidence.gamma_rad, evidence.stance)
-    if fixed > p.foot_length_max_l * leg:
-        return _range_warning("foot length fixed by the stances", fixed, p.foot_length_min_l,
-                              p.foot_length_max_l, leg), ()
+    fail, near = check_range("foot length fixed by the stances", fixed, length[1], rng)
+    if fail:
+        return fail, near, ()
     lo, hi = (math.degrees(a) for a in inner_range_rad(evidence.gamma_rad, evidence.stance))
-    return [], (f"foot length uncertain: {length_m * 1e3:.0f} mm, but beyond the foot angles "
-                f"every stance reaches between its first and last samples ({lo:.0f}° to "
-                f"{hi:.0f}°) only those samples place the ends; the part the stances fix, "
-                f"{fixed * 1e3:.0f} mm, is within the human range",)
+    return [], near, (f"foot length uncertain: {length[0] * 1e3:.0f} mm, but beyond the foot "
+                      f"angles every stance reaches between its first and last samples ({lo:.0f}° "
+                      f"to {hi:.0f}°) only those samples place the ends; the part the stances "
+                      f"fix, {fixed * 1e3:.0f} mm, is within the human range"
+                      + ("" if not near else " or within its uncertainty of it"),)

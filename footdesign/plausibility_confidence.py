@@ -7,8 +7,10 @@ and toe ends within 4 mm, the profile within 2 mm). Three levels, each with its 
 - ``"good"``: every stated 1-SD uncertainty is within those targets, on enough stances;
 - ``"uncertain"``: the foot is plausible, but an end's or the profile's 1-SD uncertainty is
   above its target, too few stances make the bootstrap's SDs themselves unsure, one side has a
-  single stance, or the input is suspect in a way that bends the foot's geometry (non-square
-  pixels); each reason names the quantity, its value and its bound;
+  single stance, a measure is out of its human range within its uncertainty (near a limit,
+  :func:`footdesign.plausibility_measures.check_range`), or the input is suspect in a way that
+  bends the foot's geometry (non-square pixels); each reason names the quantity, its value and
+  its bound;
 - ``"poor"``: the foot is implausible, or the data cannot place it even within the human range:
   the 2-SD interval of its length (or of its height h(γ)) is wider than the human range of
   foot lengths (ankle heights) itself, 0.153 L (0.071 L), so that the data cannot tell a short
@@ -143,6 +145,11 @@ class ConfidenceInputs:
         not counted).
     data_notes : tuple of str
         Statements about the input that bend the foot's geometry (non-square pixels).
+    near_limits : tuple of str
+        Measures out of their human range within their uncertainty (plausible, but the data
+        cannot say on which side of the limit the foot is,
+        :func:`footdesign.plausibility_measures.check_range`): each a reason for
+        ``"uncertain"``.
     """
 
     failed_checks: tuple[str, ...]
@@ -150,6 +157,7 @@ class ConfidenceInputs:
     profile_sd_max_m: float
     legs: tuple[str, ...]
     data_notes: tuple[str, ...] = ()
+    near_limits: tuple[str, ...] = ()
 
 
 def judge_confidence(inputs: ConfidenceInputs, *, end_sd_max_m: float,
@@ -171,7 +179,7 @@ def judge_confidence(inputs: ConfidenceInputs, *, end_sd_max_m: float,
     if math.isfinite(inputs.profile_sd_max_m) and inputs.profile_sd_max_m > profile_sd_max_m:
         lines.append(f"profile ±{_mm(inputs.profile_sd_max_m)} (1 SD, largest over the "
                      f"measured foot angles) is more than {_mm(profile_sd_max_m)}")
-    lines += inputs_said
+    lines += [*inputs.near_limits, *inputs_said]
     return Confidence(level="uncertain" if lines else "good", reasons=tuple(lines))
 
 

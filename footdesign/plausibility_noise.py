@@ -21,6 +21,7 @@ widen it — so an end's uncertainty below it is not one the data give.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -51,22 +52,66 @@ def end_noise_floor_m(gamma_rad: FloatArray, keypoint_noise_m: float,
         SD of x_C at the smallest and at the largest foot angle (m) under the module's
         quadratic model; NaN when the noise is unknown or fewer than 4 distinct angles.
     """
+    floors = _floors_m(gamma_rad, keypoint_noise_m, keypoints, lambda rows: rows[:2])
+    return floors[0], floors[1]
+
+
+def measure_noise_floor_m(gamma_rad: FloatArray, keypoint_noise_m: float,
+                          keypoints: int = FOOT_KEYPOINTS) -> tuple[float, float, float]:
+    """Return the least 1-SD error of the foot's length, ankle height and roll-over radius.
+
+    Under the module's quadratic model h = c0 + c1 u + c2 u², u = (γ − centre) / half over
+    the samples' foot angles: the length's row is the toe's x_C row less the heel's (the x
+    extent between the contacts at the extreme angles), the height's is h(0), and the
+    roll-over radius, the mean of ρ = h + h″ over the angles (:func:`footdesign.rollover.
+    rollover_radius_m`), has the row (1, 0, 1/3 + 2 / half²).
+
+    Parameters
+    ----------
+    gamma_rad : (n,) array
+        Every sample's foot angle, all stances pooled (rad).
+    keypoint_noise_m : float
+        The keypoints' noise SD per coordinate in the stances' metres (NaN: unknown).
+    keypoints : int
+        Foot keypoints per frame.
+
+    Returns
+    -------
+    (float, float, float)
+        SDs of the length, the ankle height and the roll-over radius (m); NaN as
+        :func:`end_noise_floor_m`.
+    """
+    floors = _floors_m(gamma_rad, keypoint_noise_m, keypoints, lambda rows: rows[2:])
+    return floors[0], floors[1], floors[2]
+
+
+def _floors_m(gamma_rad: FloatArray, keypoint_noise_m: float, keypoints: int,
+              pick: Callable[[list[FloatArray]], list[FloatArray]]) -> list[float]:
+    """σ √(r Σ rᵀ) for the rows ``pick`` keeps of :func:`_rows` (m; NaN as documented)."""
     g = np.asarray(gamma_rad, dtype=float)
     if not math.isfinite(keypoint_noise_m) or np.unique(g).size < 4:
-        return math.nan, math.nan
+        return [math.nan] * 3
     centre, half = 0.5 * (g.max() + g.min()), 0.5 * float(np.ptp(g))
     u = (g - centre) / half
     design = np.column_stack([np.ones_like(u), u, u * u])
     cov = np.linalg.inv(design.T @ design)
     sigma = fused_noise_m(keypoint_noise_m, keypoints)
-    out = []
+    return [sigma * math.sqrt(float(row @ cov @ row)) for row in pick(_rows(centre, half))]
+
+
+def _rows(centre: float, half: float) -> list[FloatArray]:
+    """d(measure) / d(c0, c1, c2): heel x_C, toe x_C, length, h(0), mean ρ.
+
+    x_C = h sin γ + h′ cos γ (h′ = dh/du / half): sin γ (1, u, u²) + cos γ (0, 1, 2u) / half.
+    """
+    ends = []
     for end in (-1.0, 1.0):
         gamma = centre + half * end
-        # d x_C / d(c0, c1, c2): sin γ (1, u, u²) + cos γ (0, 1, 2u) / half (h′ = dh/du / half)
-        row = np.array([math.sin(gamma), math.sin(gamma) * end + math.cos(gamma) / half,
-                        math.sin(gamma) + 2.0 * end * math.cos(gamma) / half])
-        out.append(sigma * math.sqrt(float(row @ cov @ row)))
-    return out[0], out[1]
+        ends.append(np.array([math.sin(gamma), math.sin(gamma) * end + math.cos(gamma) / half,
+                              math.sin(gamma) + 2.0 * end * math.cos(gamma) / half]))
+    u0 = -centre / half
+    return [ends[0], ends[1], ends[1] - ends[0], np.array([1.0, u0, u0 * u0]),
+            np.array([1.0, 0.0, 1.0 / 3.0 + 2.0 / half**2])]
 
 
 def fused_noise_m(keypoint_noise_m: float, keypoints: int = FOOT_KEYPOINTS) -> float:

@@ -19,6 +19,16 @@ from footdesign.plausibility_confidence import LEVELS
 
 FloatArray = NDArray[np.float64]
 
+#: ``fit.json`` keys of the SDs the verdict used (length, ankle height, roll-over radius).
+SD_KEYS = ("foot_length_sd_m", "ankle_height_sd_m", "rollover_radius_sd_m")
+
+
+def _sds(info: dict[str, Any]) -> tuple[float, float, float]:
+    """Return the SDs of the verdict read back (NaN: null, or a ``fit.json`` without them)."""
+    values = [info.get(key) for key in SD_KEYS]
+    out = [math.nan if v is None else float(v) for v in values]
+    return out[0], out[1], out[2]
+
 
 @dataclass(frozen=True, kw_only=True)
 class Plausibility:
@@ -31,16 +41,24 @@ class Plausibility:
     heel_xy_m, toe_xy_m : (float, float)
         Heel and toe points in CS-2 (m).
     plausible : bool
-        No check of the foot failed (the ends' uncertainty does not count).
+        No check of the foot failed (the ends' uncertainty does not count, nor a measure out
+        of its range within its uncertainty).
     warnings : tuple of str
-        One line per failed check, then one per end the data cannot place
-        (:func:`footdesign.plausibility_ends.end_warnings`).
+        One line per failed check, then one per measure near a limit of its range
+        (:func:`footdesign.plausibility_measures.check_range`), then the statements of what the
+        data cannot fix (the length; each end, :func:`footdesign.plausibility_ends.end_warnings`).
     confidence : str or None
         ``"good"``, ``"uncertain"`` or ``"poor"``: how far the data pin the foot down
         (:func:`footdesign.plausibility_confidence.judge_confidence`; None: a ``fit.json``
         written before it).
     confidence_reasons : tuple of str
         Why the level is below ``"good"``, one line each.
+    measure_sd_m : (float, float, float)
+        The 1-SD uncertainties of length, ankle height and roll-over radius the verdict used
+        (m; the stance bootstrap's raised to the keypoint-noise floor,
+        :func:`footdesign.plausibility_measures.measure_sd_m`; NaN: none, the ranges applied
+        as they are). ``fit.json``: ``foot_length_sd_m``, ``ankle_height_sd_m``,
+        ``rollover_radius_sd_m`` (null for NaN).
     """
 
     foot_length_m: float
@@ -52,6 +70,7 @@ class Plausibility:
     warnings: tuple[str, ...] = field(default=())
     confidence: str | None = None
     confidence_reasons: tuple[str, ...] = field(default=())
+    measure_sd_m: tuple[float, float, float] = (math.nan, math.nan, math.nan)
 
     def __post_init__(self) -> None:
         """Check the confidence level."""
@@ -64,7 +83,9 @@ class Plausibility:
                 "heel_xy_m": list(self.heel_xy_m), "toe_xy_m": list(self.toe_xy_m),
                 "rollover_radius_m": self.rollover_radius_m, "plausible": self.plausible,
                 "warnings": list(self.warnings), "confidence": self.confidence,
-                "confidence_reasons": list(self.confidence_reasons)}
+                "confidence_reasons": list(self.confidence_reasons)} | {
+                    key: (v if math.isfinite(v) else None)
+                    for key, v in zip(SD_KEYS, self.measure_sd_m, strict=True)}
 
     @classmethod
     def from_json(cls, info: dict[str, Any]) -> Plausibility | None:
@@ -76,7 +97,8 @@ class Plausibility:
                    heel_xy_m=tuple(info["heel_xy_m"]), toe_xy_m=tuple(info["toe_xy_m"]),
                    plausible=bool(info["plausible"]), warnings=tuple(info["warnings"]),
                    confidence=info.get("confidence"),
-                   confidence_reasons=tuple(info.get("confidence_reasons") or ()))
+                   confidence_reasons=tuple(info.get("confidence_reasons") or ()),
+                   measure_sd_m=_sds(info))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -108,7 +130,11 @@ class FitEvidence:
         The keypoints' noise SD per coordinate in the stances' metres (the trajectory
         stage's stance ``noise_sd_m``, :func:`footdesign.plausibility_noise.
         stance_keypoint_noise_m`; NaN: unknown, no floor): it sets the least SD of each end
-        (:func:`footdesign.plausibility_noise.end_noise_floor_m`).
+        (:func:`footdesign.plausibility_noise.end_noise_floor_m`) and of each measure
+        (:func:`footdesign.plausibility_noise.measure_noise_floor_m`).
+    measure_sd_m : (float, float, float)
+        The stance bootstrap's SDs of the foot length, ankle height and roll-over radius
+        (m; NaN: no bootstrap), :class:`footdesign.fit.uncertainty.FitUncertainty`'s.
     """
 
     gamma_rad: FloatArray
@@ -122,3 +148,4 @@ class FitEvidence:
     legs: tuple[str, ...] = ()
     data_notes: tuple[str, ...] = ()
     keypoint_noise_m: float = math.nan
+    measure_sd_m: tuple[float, float, float] = (math.nan, math.nan, math.nan)

@@ -16,6 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from footdesign.errors import FootError
 from footdesign.profile import FootProfile
+from footdesign.support_table import SupportTable
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -120,7 +121,7 @@ def rollover(profile: FootProfile, gamma_rad: ArrayLike) -> RolloverResult:
     )
 
 
-def rollover_radius_m(profile: FootProfile, gamma_rad: FloatArray) -> float:
+def rollover_radius_m(profile: FootProfile | SupportTable, gamma_rad: FloatArray) -> float:
     """Radius of the wheel that rolls the centre of pressure as the foot does (m).
 
     The roll-over shape is the centre of pressure in the leg's frame (Hansen, Childress and
@@ -128,10 +129,11 @@ def rollover_radius_m(profile: FootProfile, gamma_rad: FloatArray) -> float:
     its contact by R Δγ along its rim, so R = (contact arc length over the stance's foot
     angles) / (their range) = the mean radius of curvature ρ over the stance: heel and toe
     pivots count as ρ = 0 (the centre of pressure stays put while the leg turns). 0 when the
-    stance has no range.
+    stance has no range. ``profile`` may be the support table alone (a bootstrap replicate's).
     """
     lo, hi = float(np.min(gamma_rad)), float(np.max(gamma_rad))
     if hi - lo < 1e-9:
         return 0.0
-    arc = profile.table.arc_length(np.array([lo, hi]))
+    table = profile.table if isinstance(profile, FootProfile) else profile
+    arc = table.arc_length(np.array([lo, hi]))
     return float((arc[1] - arc[0]) / (hi - lo))

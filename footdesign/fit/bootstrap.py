@@ -20,6 +20,11 @@ end's replicates are not normal: a pivot chosen far off in one replicate of 30 u
 SD, and the real clip's heel gave ±66 mm read back from ``stances.csv`` against ±28 mm in memory
 (2e-16 rounding moving one choice); the robust SD gives 10–22 mm over four bootstrap seeds on either
 route, against 15–66 mm for the SD.
+
+The same replicates, edges chosen again, give the robust SDs of the plausibility check's
+measures (:func:`footdesign.plausibility_measures.foot_measures_m`: length, ankle height, and
+the roll-over radius over each replicate's own foot angles, as the full fit's is over its own),
+on which :func:`footdesign.plausibility.assess` decides a measure near its human range.
 """
 
 from __future__ import annotations
@@ -33,6 +38,7 @@ from footdesign.fit.joint import JointState, StanceData, support_range
 from footdesign.fit.params import FitParams
 from footdesign.fit.replicate import Designs, refit
 from footdesign.fit.uncertainty import FitUncertainty
+from footdesign.plausibility_measures import foot_measures_m
 from footdesign.support_table import SupportTable
 
 FloatArray = NDArray[np.float64]
@@ -87,7 +93,7 @@ def stance_bootstrap(data: StanceData, full: JointState, params: FitParams) -> F
         return FitUncertainty.none("bootstrap_replicates = 0")
     rng = np.random.default_rng(params.bootstrap_seed)
     grid = np.linspace(float(full.gamma_rad.min()), float(full.gamma_rad.max()), BAND_POINTS)
-    heights, ends = [], []
+    heights, ends, measures = [], [], []
     designs = Designs(full.gamma_rad, support_range(full.gamma_rad, data.stance, data.count,
                                                     params.support_stances, full.weights))
     for _ in range(params.bootstrap_replicates):
@@ -98,8 +104,12 @@ def stance_bootstrap(data: StanceData, full: JointState, params: FitParams) -> F
         state = refit(data, full, pick, params, designs=designs)  # the ends: edges chosen again
         assert state.table is not None
         ends.append(ends_of(state.table))
+        measures.append(foot_measures_m(state.table, state.gamma_rad))
     h_sd = np.std(np.array(heights), axis=0, ddof=1)
     end_sd = np.sqrt(np.sum(robust_sd(np.array(ends)) ** 2, axis=1))
+    length_sd, height_sd, radius_sd = (float(v) for v in robust_sd(np.array(measures)))
     return FitUncertainty(method=METHOD, replicates=params.bootstrap_replicates,
                           heel_sd_m=float(end_sd[0]), toe_sd_m=float(end_sd[1]),
-                          profile_sd_max_m=float(h_sd.max()), gamma_rad=grid, h_sd_m=h_sd)
+                          profile_sd_max_m=float(h_sd.max()), gamma_rad=grid, h_sd_m=h_sd,
+                          foot_length_sd_m=length_sd, ankle_height_sd_m=height_sd,
+                          rollover_radius_sd_m=radius_sd)

@@ -33,7 +33,8 @@ FloatArray = NDArray[np.float64]
 
 #: fit.json keys of the plausibility check (DESIGN §7; null for a foot without one).
 PLAUSIBILITY_KEYS = ("foot_length_m", "ankle_height_m", "heel_xy_m", "toe_xy_m",
-                     "rollover_radius_m", "plausible", "warnings")
+                     "rollover_radius_m", "plausible", "warnings", "foot_length_sd_m",
+                     "ankle_height_sd_m", "rollover_radius_sd_m")
 UNCERTAINTY_CSV = "uncertainty.csv"
 
 #: Angles of the full rotation (Fig. 5b) and of the stance ("partial rotation") curves.

@@ -26,6 +26,8 @@ from footdesign.path_noise import free_path_noise_m
 from footdesign.plausibility import FitEvidence, PlausibilityParams, assess
 from footdesign.profile import FootProfile
 
+#: What a line of a measure near a limit of its human range says (`plausibility_measures`).
+NEAR_LIMIT = " is near the human range's "
 #: Alternations of each side's refit (L, R) for the agreement check.
 SIDE_ITERATIONS = 8
 
@@ -95,7 +97,7 @@ def fit_foot_stances(stances: Sequence[Any], params: FitParams | None = None, *,
 def _judged(fit: FootFit, uncertainty: FitUncertainty, sides: tuple[float, tuple[str, ...]],
             inputs: tuple[Sequence[str], float], plausibility: PlausibilityParams | None
             ) -> FootFit:
-    """Return ``fit`` with its plausibility verdict, warning of its ``uncertain`` lines.
+    """Return ``fit`` with its plausibility verdict, warning of its ``uncertain`` and near lines.
 
     ``sides``: as :func:`_evidence`'s; ``inputs``: the data notes and the keypoint noise SD (m)
     of :func:`fit_foot_stances`, whose caller the warnings name (``stacklevel`` 3).
@@ -104,8 +106,8 @@ def _judged(fit: FootFit, uncertainty: FitUncertainty, sides: tuple[float, tuple
     evidence = replace(_evidence(fit, uncertainty, sides, data_notes),
                        keypoint_noise_m=keypoint_noise_m)
     verdict = assess(fit.profile, evidence, plausibility)
-    for line in verdict.warnings:
-        if " uncertain: " in line:  # said now: a plausible foot's summary shows no warnings
+    for line in verdict.warnings:  # said now: a plausible foot's summary shows no warnings
+        if " uncertain: " in line or NEAR_LIMIT in line:
             warnings.warn(f"foot fit: {line}", FitWarning, stacklevel=3)
     return replace(fit, plausibility=verdict)
 
@@ -120,7 +122,10 @@ def _evidence(fit: FootFit, uncertainty: FitUncertainty, sides: tuple[float, tup
                        heel_sd_m=_or_nan(uncertainty.heel_sd_m),
                        toe_sd_m=_or_nan(uncertainty.toe_sd_m), stance=fit.stance,
                        profile_sd_max_m=_or_nan(uncertainty.profile_sd_max_m),
-                       legs=legs, data_notes=tuple(data_notes))
+                       legs=legs, data_notes=tuple(data_notes),
+                       measure_sd_m=(_or_nan(uncertainty.foot_length_sd_m),
+                                     _or_nan(uncertainty.ankle_height_sd_m),
+                                     _or_nan(uncertainty.rollover_radius_sd_m)))
 
 
 def _or_nan(value: float | None) -> float:

@@ -31,6 +31,12 @@ class FitUncertainty:
         Largest SD of h(γ) over the measured foot angles (m).
     gamma_rad, h_sd_m : (k,) arrays
         The band: SD of h at those foot angles (rad, m); empty without a bootstrap.
+    foot_length_sd_m, ankle_height_sd_m, rollover_radius_sd_m : float or None
+        Robust SDs (`robust_sd`) of the plausibility check's measures over the replicates
+        (m, :func:`footdesign.plausibility_measures.foot_measures_m`; None: no bootstrap).
+        Not among ``uncertainty``'s keys (DESIGN §7 fixes them), so None once loaded: what
+        ``fit.json`` keeps is the verdict's SDs (``foot_length_sd_m``, ... at its top level,
+        :class:`footdesign.plausibility.Plausibility`), these raised to the noise floor.
     """
 
     method: str
@@ -40,6 +46,9 @@ class FitUncertainty:
     profile_sd_max_m: float | None
     gamma_rad: FloatArray
     h_sd_m: FloatArray
+    foot_length_sd_m: float | None = None
+    ankle_height_sd_m: float | None = None
+    rollover_radius_sd_m: float | None = None
 
     def __post_init__(self) -> None:
         """Check the band's shapes and freeze its arrays."""
