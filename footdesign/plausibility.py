@@ -108,6 +108,9 @@ class PlausibilityParams:
         it is out by more than this many of its SDs; out by less, the foot is plausible with a
         warning that it is near the limit (:func:`footdesign.plausibility_measures.
         check_range`; 2: a value truly in range reads beyond it with probability ≤ 2.3 %).
+    range_margin_frac : float
+        ... and only while it is out by at most this fraction of the limit: beyond it the foot
+        is implausible whatever its SD (0.1; the verdict is on the foot that is built).
     """
 
     reference_leg_length_m: float = 0.98
@@ -124,6 +127,7 @@ class PlausibilityParams:
     end_sd_max_m: float = 0.004
     profile_sd_max_m: float = 0.002
     range_margin_sd: float = 2.0
+    range_margin_frac: float = 0.1
 
     def __post_init__(self) -> None:
         """Check that the ranges are positive and ordered."""
@@ -134,10 +138,11 @@ class PlausibilityParams:
             raise ValueError("PlausibilityParams: need L > 0 and 0 ≤ min < max for each range")
         if (min(self.side_agreement_z, self.rmse_noise_ratio, self.end_sd_max_m,
                 self.profile_sd_max_m) <= 0.0
-                or min(self.rmse_floor_m, self.side_systematic_sd_m, self.range_margin_sd) < 0.0):
+                or min(self.rmse_floor_m, self.side_systematic_sd_m, self.range_margin_sd,
+                       self.range_margin_frac) < 0.0):
             raise ValueError("PlausibilityParams: side_agreement_z, rmse_noise_ratio, "
                              "end_sd_max_m and profile_sd_max_m must be > 0, rmse_floor_m, "
-                             "side_systematic_sd_m and range_margin_sd ≥ 0")
+                             "side_systematic_sd_m, range_margin_sd and range_margin_frac ≥ 0")
 
 
 def assess(profile: FootProfile, evidence: FitEvidence,
@@ -174,7 +179,7 @@ def _human_range(p: PlausibilityParams, k: int) -> HumanRange:
               (p.ankle_height_min_l, p.ankle_height_max_l),
               (p.rollover_radius_min_l, p.rollover_radius_max_l))[k]
     return HumanRange(lo_l=lo, hi_l=hi, leg_m=p.reference_leg_length_m,
-                      margin_sd=p.range_margin_sd)
+                      margin_sd=p.range_margin_sd, margin_frac=p.range_margin_frac)
 
 
 def _fit_lines(evidence: FitEvidence, p: PlausibilityParams) -> list[str]:

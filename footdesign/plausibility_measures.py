@@ -6,11 +6,18 @@ the full fit and every stance-bootstrap replicate (:mod:`footdesign.fit.bootstra
 alike. :func:`check_range` decides a measure against its range with its uncertainty:
 
 * inside the range: nothing to say;
-* outside it by more than ``margin_sd`` of its SDs: implausible (one line, how far out in SDs);
+* outside it by more than ``margin_sd`` of its SDs, or by more than ``margin_frac`` of the
+  limit: implausible (one line, how far out);
 * outside it by less: plausible, with a line that the value is near the limit. A value that is
   truly inside the range reads more than 2 SD outside it with probability ≤ 2.3 % (one-sided,
   a normal error): the verdict no longer flips on a change the data cannot tell apart, and the
   ranges themselves are not widened.
+
+The fraction caps what an uncertainty can excuse: the verdict is on the foot that is written
+out and built, so a 417 ± 64 mm foot for a 0.98 m leg (39 % beyond the 300 mm limit) is
+implausible however little the data pin its length, while the real clip rolled by 2° (a
+roll-over radius of 136 ± 36 mm against 147 mm, 7 % below) stays plausible and near. 10 % is
+about two SDs of adult foot length about its mean share of stature (a CV of ~5 %).
 
 The SD (:func:`measure_sd_m`) is the stance bootstrap's, raised to the least one the keypoints'
 noise allows when it is below it (:func:`footdesign.plausibility_noise.measure_noise_floor_m`):
@@ -67,12 +74,15 @@ class HumanRange:
         L (m).
     margin_sd : float
         SDs a value must be out by to fail (:func:`check_range`).
+    margin_frac : float
+        A value out by more than this fraction of the limit fails whatever its SD.
     """
 
     lo_l: float
     hi_l: float
     leg_m: float
     margin_sd: float
+    margin_frac: float = math.inf
 
     def text(self) -> str:
         """``"147–588 mm (0.15–0.6 L, L = 0.98 m)"``."""
@@ -105,11 +115,15 @@ def check_range(name: str, value_m: float, sd_m: float,
     if not math.isfinite(sd_m):
         return [f"{name} {value_m * 1e3:.0f} mm is {side} the human range {rng.text()}"], []
     z = abs(value_m - limit) / sd_m if sd_m > 0.0 else math.inf
+    frac = abs(value_m - limit) / limit if limit > 0.0 else math.inf
     digits = 0 if sd_m >= 0.0095 else 1  # "± 15 mm", "± 0.3 mm"
     stated = f"{name} {value_m * 1e3:.0f} ± {sd_m * 1e3:.{digits}f} mm"
     if z > rng.margin_sd:
         return [f"{stated} is {side} the human range {rng.text()}: {z:.1f} SD out, more than "
                 f"{rng.margin_sd:g}"], []
+    if frac > rng.margin_frac:
+        return [f"{stated} is {side} the human range {rng.text()}: {frac:.0%} beyond its "
+                f"limit, more than {rng.margin_frac:.0%} ({z:.1f} SD)"], []
     bound = "lower" if side == "below" else "upper"
     return [], [f"{stated} is near the human range's {bound} limit {limit * 1e3:.0f} mm "
                 f"({z:.1f} SD {side} it, within {rng.margin_sd:g} SD: plausible)"]

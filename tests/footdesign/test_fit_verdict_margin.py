@@ -132,3 +132,15 @@ def test_running_in_place_is_far_out_in_sds():
     assert info["plausible"] is False
     length = next(w for w in info["warnings"] if w.startswith("foot length"))
     assert sd_out(length) > 2.0  # a failed line, beyond the margin (measured 3.5 SD)
+
+
+def test_an_uncertainty_excuses_only_a_small_excursion():
+    """Beyond ``margin_frac`` of the limit a value fails however large its SD: fuzz draw 2's
+    417 ± 64 mm foot (39 % above 300 mm, 1.8 SD) is implausible; 136 ± 36 mm against 147 mm
+    (7 % below) stays near."""
+    rng = HumanRange(lo_l=0.153, hi_l=0.306, leg_m=LEG, margin_sd=2.0, margin_frac=0.1)
+    failed, near = check_range("foot length", 0.417, 0.064, rng)
+    assert near == [] and "39% beyond its limit, more than 10%" in failed[0]
+    radius = HumanRange(lo_l=0.15, hi_l=0.6, leg_m=LEG, margin_sd=2.0, margin_frac=0.1)
+    assert check_range("roll-over radius", 0.136, 0.036, radius)[0] == []
+    assert check_range("roll-over radius", 0.131, 0.036, radius)[0] != []  # 10.9 % below
