@@ -33,6 +33,7 @@ from footdesign.plausibility_confidence import (
     ConfidenceInputs,
     EndEvidence,
     judge_confidence,
+    side_noise_factor,
 )
 from footdesign.plausibility_ends import (
     end_ambiguity_m,
@@ -168,7 +169,8 @@ def confidence(profile: FootProfile, evidence: FitEvidence, failed: tuple[str, .
     The ends' evidence: the bootstrap SDs, the x extent beyond :func:`inner_range_rad` at each
     end (0 without ``evidence.stance``), the pivot/arc ambiguity (:func:`end_ambiguity_m`),
     the keypoint-noise floor (:func:`end_noise_floor_m`, NaN without
-    ``evidence.keypoint_noise_m``).
+    ``evidence.keypoint_noise_m``), the left and right feet's gap at each end
+    (``evidence.side_end_gap_m``).
     The poor bounds are a quarter of the human ranges' widths (length, ankle height) × L.
     """
     xy = profile.xy_m
@@ -180,7 +182,8 @@ def confidence(profile: FootProfile, evidence: FitEvidence, failed: tuple[str, .
     floors = end_noise_floor_m(evidence.gamma_rad, evidence.keypoint_noise_m)
     ends = tuple(EndEvidence(name=name, bootstrap_sd_m=sd, extrapolated_m=max(e, 0.0),
                              ambiguity_m=end_ambiguity_m(evidence.free_noise_m, pivots, k)[1],
-                             noise_floor_m=floors[k])
+                             noise_floor_m=floors[k], side_gap_m=evidence.side_end_gap_m[k],
+                             side_noise_factor=side_noise_factor(evidence.legs))
                  for k, (name, sd, e) in enumerate((("heel", evidence.heel_sd_m, ext[0]),
                                                     ("toe", evidence.toe_sd_m, ext[1]))))
     inputs = ConfidenceInputs(failed_checks=failed, ends=(ends[0], ends[1]),

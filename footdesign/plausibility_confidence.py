@@ -25,7 +25,17 @@ angles every stance reaches between its first and last samples
 (:func:`footdesign.plausibility_ends.inner_range_rad`; one sample per stance places it, and a
 bootstrap over stances resamples those same samples, so it is counted whole); and half the
 pivot/arc ambiguity (its reach bounds arcs within twice the path noise,
-:func:`footdesign.plausibility_ends.end_ambiguity_m`: half is the 1-SD equivalent).
+:func:`footdesign.plausibility_ends.end_ambiguity_m`: half is the 1-SD equivalent); and what
+the left and right feet, fitted apart, disagree by at the end beyond their own noise, halved
+(:meth:`EndEvidence.side_sd_m`). That last is an error each leg's stances share: the
+trajectory stage fits one rolling foot per leg (`keypoints.trajectory.rigid_rolling`) on that
+leg's own floor and perspective, so a bias of a leg's ankle-height path is in all of its
+stances and the bootstrap cannot see it; an ankle height off by 2–3 mm over 10° of foot angle
+moves the contact x = h sin γ + h′ cos γ by 10–40 mm (``no_heel`` seed 1: the legs' heels
+31 mm apart, the foot's 36 mm off, stated within 4 mm). Two independent per-leg errors of SD σ
+differ by SD σ√2 and their mean, the foot, is off by σ/√2: half the difference (its
+statistical part removed) is the foot's 1-SD share of them; it makes an end uncertain, not
+the foot poor (:func:`_poor_lines`). What both legs share (the method's own bias) stays unseen.
 None of the bounds comes from a test sequence: 4 mm and 2 mm are the issue's targets, the
 stance count is a χ² argument (:data:`MIN_STANCES`), the poor bounds the human references'.
 """
@@ -84,6 +94,12 @@ class EndEvidence:
     noise_floor_m : float
         The least SD of the end the keypoints' own noise allows
         (:func:`footdesign.plausibility_noise.end_noise_floor_m`; NaN: the noise unknown).
+    side_gap_m : float
+        Left foot's minus right foot's contact x at the end of the foot angles both reach,
+        each side fitted alone (NaN: not compared).
+    side_noise_factor : float
+        The gap's statistical SD over :meth:`statistical_sd_m`, √(S (1/S_L + 1/S_R)) for S
+        stances, S_L left and S_R right ones (:func:`side_noise_factor`; NaN: not compared).
     """
 
     name: str
@@ -91,6 +107,8 @@ class EndEvidence:
     extrapolated_m: float
     ambiguity_m: float
     noise_floor_m: float = math.nan
+    side_gap_m: float = math.nan
+    side_noise_factor: float = math.nan
 
     def statistical_sd_m(self) -> float:
         """Return the bootstrap SD, raised to the keypoint-noise floor when below it (m).
@@ -107,13 +125,27 @@ class EndEvidence:
         """Whether the keypoint-noise floor, not the bootstrap, sets :meth:`statistical_sd_m`."""
         return math.isfinite(self.noise_floor_m) and self.noise_floor_m > self.bootstrap_sd_m
 
-    def sd_m(self) -> float:
-        """Return the end's 1-SD uncertainty: √(stat² + extrapolated² + (ambiguity / 2)²) (m).
+    def side_sd_m(self) -> float:
+        """Return the end's 1-SD error that each leg's stances share: ½ √(D² − (k stat)²) (m).
 
-        stat is :meth:`statistical_sd_m`; NaN when the bootstrap SD is missing (a missing
-        extrapolation, ambiguity or floor counts 0).
+        D is :attr:`side_gap_m`, k :attr:`side_noise_factor`, stat :meth:`statistical_sd_m`
+        (k stat: what the two sides' own noise makes D; 0 when D is within it, NaN when the
+        sides were not compared). See the module notes.
         """
-        parts = (self.statistical_sd_m(), _or_zero(self.extrapolated_m),
+        if not (math.isfinite(self.side_gap_m) and math.isfinite(self.side_noise_factor)):
+            return math.nan
+        noise = _or_zero(self.statistical_sd_m()) * self.side_noise_factor
+        return 0.5 * math.sqrt(max(self.side_gap_m**2 - noise**2, 0.0))
+
+    def sd_m(self, *, shared: bool = True) -> float:
+        """Return the end's 1-SD uncertainty: √(stat² + side² + extrapolated² + (ambiguity / 2)²).
+
+        In m; stat is :meth:`statistical_sd_m`, side :meth:`side_sd_m` (left out when not
+        ``shared``); NaN when the bootstrap SD is missing (a missing side gap, extrapolation,
+        ambiguity or floor counts 0).
+        """
+        side = _or_zero(self.side_sd_m()) if shared else 0.0
+        parts = (self.statistical_sd_m(), side, _or_zero(self.extrapolated_m),
                  0.5 * _or_zero(self.ambiguity_m))
         return math.sqrt(sum(p * p for p in parts))
 
@@ -122,7 +154,9 @@ class EndEvidence:
         stat = (f"keypoint-noise floor {_mm(self.noise_floor_m)} (the stance bootstrap's "
                 f"{_mm(self.bootstrap_sd_m)} is below what the keypoints allow)"
                 if self.floor_rules() else f"bootstrap {_mm(self.bootstrap_sd_m)}")
-        return (f"{stat}, extrapolated {_mm(_or_zero(self.extrapolated_m))}, pivot/arc "
+        side = (f", left–right {_mm(self.side_sd_m())} (the feet fitted apart "
+                f"{_mm(abs(self.side_gap_m))} apart)" if self.side_sd_m() > 0.0 else "")
+        return (f"{stat}{side}, extrapolated {_mm(_or_zero(self.extrapolated_m))}, pivot/arc "
                 f"{_mm(0.5 * _or_zero(self.ambiguity_m))}")
 
 
@@ -176,8 +210,14 @@ def judge_confidence(inputs: ConfidenceInputs, *, end_sd_max_m: float,
 
 
 def _poor_lines(inputs: ConfidenceInputs, length_sd_m: float, profile_sd_m: float) -> list[str]:
-    """Return the lines saying the data cannot place the foot within the human range."""
-    heel, toe = (e.sd_m() for e in inputs.ends)
+    """Return the lines saying the data cannot place the foot within the human range.
+
+    The ends' SDs without their left–right share: one difference (one degree of freedom)
+    may say an end is not pinned to 4 mm, but is too unsure an SD to call the foot unplaceable
+    (P(χ²₁ > 4) = 4.6 %: it is over twice the true SD that often; ``mediapipe_no_small_toe``
+    seed 1: heels 80 mm apart, the foot's 11 mm off).
+    """
+    heel, toe = (e.sd_m(shared=False) for e in inputs.ends)
     length = math.hypot(heel, toe)
     lines = []
     if math.isfinite(length) and length > length_sd_m:
@@ -205,6 +245,19 @@ def _stance_lines(legs: Sequence[str]) -> list[str]:
             lines.append(f"{n} {side} stance{'' if n == 1 else 's'} (fewer than 2): the "
                          "left–right check rests on " + ("it alone" if n else "nothing"))
     return lines
+
+
+def side_noise_factor(legs: Sequence[str]) -> float:
+    """Return √(S (1/S_L + 1/S_R)): the L−R gap's noise SD over the foot's (NaN: a side empty).
+
+    A side fitted from S_side of the S stances has its end's statistical SD scaled by
+    √(S / S_side) (the bootstrap's, as the left–right check scales it); the two add in
+    quadrature in their difference.
+    """
+    left, right = legs.count("L"), legs.count("R")
+    if not left or not right:
+        return math.nan
+    return math.sqrt(len(legs) * (1.0 / left + 1.0 / right))
 
 
 def _or_zero(value: float) -> float:

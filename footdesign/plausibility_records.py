@@ -109,6 +109,10 @@ class FitEvidence:
         stage's stance ``noise_sd_m``, :func:`footdesign.plausibility_noise.
         stance_keypoint_noise_m`; NaN: unknown, no floor): it sets the least SD of each end
         (:func:`footdesign.plausibility_noise.end_noise_floor_m`).
+    side_end_gap_m : (float, float)
+        The left foot's minus the right foot's contact x (m), each side refitted alone, at the
+        first and the last foot angle both sides reach (NaN: not compared): for
+        ``confidence`` (:meth:`footdesign.plausibility_confidence.EndEvidence.side_sd_m`).
     """
 
     gamma_rad: FloatArray
@@ -122,3 +126,4 @@ class FitEvidence:
     legs: tuple[str, ...] = ()
     data_notes: tuple[str, ...] = ()
     keypoint_noise_m: float = math.nan
+    side_end_gap_m: tuple[float, float] = (math.nan, math.nan)

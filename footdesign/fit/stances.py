@@ -29,6 +29,9 @@ from footdesign.profile import FootProfile
 #: Alternations of each side's refit (L, R) for the agreement check.
 SIDE_ITERATIONS = 8
 
+#: The left/right comparison: gap in SDs, each stance's leg, L − R contact x at the ends (m).
+SideEvidence = tuple[float, tuple[str, ...], tuple[float, float]]
+
 
 def fit_foot_stances(stances: Sequence[Any], params: FitParams | None = None, *,
                      plausibility: PlausibilityParams | None = None,
@@ -82,17 +85,18 @@ def fit_foot_stances(stances: Sequence[Any], params: FitParams | None = None, *,
     with single_threaded_blas():
         state = joint.run_joint(data, params)
         uncertainty = stance_bootstrap(data, state, params)
-        gap = _side_gap(data, state, uncertainty, params, plausibility or PlausibilityParams())
+        gap, end_gaps = _side_gap(data, state, uncertainty, params,
+                                  plausibility or PlausibilityParams())
     if not state.converged:
         warnings.warn(f"foot fit: the foot angles did not settle in {state.iterations} "
                       "iterations (FitParams.max_iterations); the foot is the last iterate",
                       FitWarning, stacklevel=2)
     fit = _result(data, state, params, tuple(left_out), uncertainty)
-    return _judged(fit, uncertainty, (gap, tuple(data.legs)), (data_notes, keypoint_noise_m),
-                   plausibility)
+    return _judged(fit, uncertainty, (gap, tuple(data.legs), end_gaps),
+                   (data_notes, keypoint_noise_m), plausibility)
 
 
-def _judged(fit: FootFit, uncertainty: FitUncertainty, sides: tuple[float, tuple[str, ...]],
+def _judged(fit: FootFit, uncertainty: FitUncertainty, sides: SideEvidence,
             inputs: tuple[Sequence[str], float], plausibility: PlausibilityParams | None
             ) -> FootFit:
     """Return ``fit`` with its plausibility verdict, warning of its ``uncertain`` lines.
@@ -110,17 +114,20 @@ def _judged(fit: FootFit, uncertainty: FitUncertainty, sides: tuple[float, tuple
     return replace(fit, plausibility=verdict)
 
 
-def _evidence(fit: FootFit, uncertainty: FitUncertainty, sides: tuple[float, tuple[str, ...]],
+def _evidence(fit: FootFit, uncertainty: FitUncertainty, sides: SideEvidence,
               data_notes: Sequence[str]) -> FitEvidence:
-    """Return what the plausibility check reads of a fit (``sides``: L/R gap in SDs, legs)."""
+    """Return what the plausibility check reads of a fit.
+
+    ``sides``: the L/R gap in SDs, the legs, the L − R contact x at the common ends (m).
+    """
     assert fit.report is not None and fit.gamma_rad is not None
-    gap, legs = sides
+    gap, legs, end_gaps = sides
     return FitEvidence(gamma_rad=fit.gamma_rad, rmse_m=fit.report.rmse_m,
                        free_noise_m=fit.report.free_noise_m or math.nan, side_gap_z=gap,
                        heel_sd_m=_or_nan(uncertainty.heel_sd_m),
                        toe_sd_m=_or_nan(uncertainty.toe_sd_m), stance=fit.stance,
                        profile_sd_max_m=_or_nan(uncertainty.profile_sd_max_m),
-                       legs=legs, data_notes=tuple(data_notes))
+                       legs=legs, data_notes=tuple(data_notes), side_end_gap_m=end_gaps)
 
 
 def _or_nan(value: float | None) -> float:
@@ -153,18 +160,24 @@ def _result(data: joint.StanceData, state: joint.JointState, params: FitParams,
 
 
 def _side_gap(data: joint.StanceData, state: joint.JointState, uncertainty: FitUncertainty,
-              params: FitParams, plausibility: PlausibilityParams) -> float:
+              params: FitParams, plausibility: PlausibilityParams
+              ) -> tuple[float, tuple[float, float]]:
     """Largest |h_L − h_R| / √(sd_L² + sd_R² + 2 σ²) over the foot angles both sides reached.
+
+    And the left minus the right foot's contact x at the first and last of those angles (m;
+    the ends' evidence of an error each leg's stances share,
+    :meth:`footdesign.plausibility_confidence.EndEvidence.side_sd_m`).
 
     Each side is refitted alone from the full fit; its SD is the bootstrap's scaled to its
     stances, sd √(S / S_side), plus σ = ``plausibility.side_systematic_sd_m`` for each side:
     what a bootstrap over a side's stances cannot see because all its stances share it (the
     leg's floor, its perspective). NaN when a side has no stance or
-    there is no bootstrap band.
+    there is no bootstrap band (the end gaps NaN without a common range).
     """
+    none = (math.nan, (math.nan, math.nan))
     sides = {leg: [s for s in range(data.count) if data.legs[s] == leg] for leg in ("L", "R")}
     if not sides["L"] or not sides["R"] or uncertainty.h_sd_m.size == 0:
-        return math.nan
+        return none
     side_params = replace(params, bootstrap_iterations=SIDE_ITERATIONS)
     fits = {leg: replicate.refit(data, state, pick, side_params) for leg, pick in sides.items()}
     ranges = []
@@ -173,10 +186,13 @@ def _side_gap(data: joint.StanceData, state: joint.JointState, uncertainty: FitU
         ranges.append((float(g.min()), float(g.max())))
     lo, hi = max(r[0] for r in ranges), min(r[1] for r in ranges)
     if hi <= lo:
-        return math.nan
+        return none
+    x = {leg: f.table.contact_point(np.array([lo, hi]))[0] for leg, f in fits.items()
+         if f.table is not None}
+    ends = (float(x["L"][0] - x["R"][0]), float(x["L"][1] - x["R"][1]))
     grid = np.linspace(lo, hi, 61)
     h = {leg: f.table.support(grid)[0] for leg, f in fits.items() if f.table is not None}
     sd = uncertainty.sd_at(grid) * np.sqrt(data.count * (1.0 / len(sides["L"])
                                                          + 1.0 / len(sides["R"])))
     sd = np.sqrt(sd**2 + 2.0 * plausibility.side_systematic_sd_m**2)
-    return float(np.max(np.abs(h["L"] - h["R"]) / np.maximum(sd, 1e-9)))
+    return float(np.max(np.abs(h["L"] - h["R"]) / np.maximum(sd, 1e-9))), ends

@@ -8,7 +8,7 @@ ankle height: 17.4 mm). The round trips use the rocker foot of `footdesign.fit.s
 
 import math
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pytest
@@ -22,6 +22,7 @@ from footdesign.plausibility_confidence import (
     ConfidenceInputs,
     EndEvidence,
     judge_confidence,
+    side_noise_factor,
 )
 
 TRUTH = rocker_foot()
@@ -65,6 +66,66 @@ def test_an_end_adds_its_measures_in_quadrature():
     # 3 mm bootstrap, nothing extrapolated, an 8 mm pivot/arc reach (half: 1 SD): 5 mm.
     assert end("heel", 3.0, 0.0, 8.0).sd_m() == pytest.approx(0.005, rel=1e-12)
     assert end("toe", 1.0, 2.0, math.nan).sd_m() == pytest.approx(math.sqrt(5) / 1e3)
+
+
+def test_the_sides_gap_beyond_their_noise_is_halved():
+    # 12 mm apart, 2 mm statistical SD × √(6 (1/3 + 1/3)) = 4 mm of it noise: ½ √(144 − 16).
+    factor = side_noise_factor(("L", "R") * 3)
+    assert factor == pytest.approx(2.0, rel=1e-12)
+    heel = EndEvidence(name="heel", bootstrap_sd_m=0.002, extrapolated_m=0.0, ambiguity_m=0.0,
+                       side_gap_m=-0.012, side_noise_factor=factor)
+    assert heel.side_sd_m() == pytest.approx(0.5 * math.sqrt(128.0) / 1e3, rel=1e-12)
+    assert heel.sd_m() == pytest.approx(math.sqrt(4.0 + 32.0) / 1e3, rel=1e-12)
+    # Within the sides' own noise (3 mm < 4 mm): nothing shared is seen; not compared: NaN.
+    assert replace(heel, side_gap_m=0.003).side_sd_m() == 0.0
+    assert math.isnan(replace(heel, side_gap_m=math.nan).side_sd_m())
+    assert replace(heel, side_gap_m=math.nan).sd_m() == pytest.approx(0.002, rel=1e-12)
+    assert math.isnan(side_noise_factor(("L", "L", "?")))
+
+
+def test_a_sides_gap_makes_a_good_end_uncertain_and_says_so():
+    # no_heel seed 1: bootstrap 2.1 mm under a 2.6 mm floor, the feet fitted apart 31 mm
+    # apart at the heel: ±16 mm, where the stated ±3.8 mm left it good (true error 36 mm).
+    heel = EndEvidence(name="heel", bootstrap_sd_m=0.0021, extrapolated_m=0.0,
+                       ambiguity_m=0.0056, noise_floor_m=0.0026, side_gap_m=-0.031,
+                       side_noise_factor=side_noise_factor(("R", "L") * 3 + ("R",)))
+    inputs = ConfidenceInputs(failed_checks=(), ends=(heel, end("toe", 1.0)),
+                              profile_sd_max_m=0.0015, legs=("R", "L") * 3 + ("R",))
+    level = judge_confidence(inputs, **BOUNDS)
+    assert level.level == "uncertain"
+    assert len(level.reasons) == 1 and level.reasons[0].startswith("heel end ±16 mm")
+    assert "left–right 15 mm (the feet fitted apart 31 mm apart)" in level.reasons[0]
+    good = replace(heel, side_gap_m=math.nan)
+    assert judge_confidence(replace(inputs, ends=(good, end("toe", 1.0))),
+                            **BOUNDS).level == "good"
+    # Heels 80 mm apart (mediapipe_no_small_toe seed 1, the foot's heel 11 mm off): ±40 mm,
+    # over the 37.5 mm poor bound, but one difference is too unsure an SD to call it poor.
+    wide = replace(heel, side_gap_m=0.080)
+    assert wide.sd_m() > BOUNDS["poor_length_sd_m"]
+    assert judge_confidence(replace(inputs, ends=(wide, end("toe", 1.0))),
+                            **BOUNDS).level == "uncertain"
+
+
+def bent(path, depth_m):
+    """``path`` with its ankle heights lowered by ``depth_m`` (u²) toward both ends of its roll."""
+    angle = path.leg_angle_rad
+    u = (angle - 0.5 * (angle.max() + angle.min())) / (0.5 * np.ptp(angle))
+    return replace(path, y_m=path.y_m - depth_m * u**2)
+
+
+def test_one_legs_bent_heights_make_the_ends_uncertain():
+    # crossing seed 0: the stance heights 2–4 mm low toward both ends of the roll, a bias each
+    # leg's rolling fit gives all its stances, so the stance bootstrap does not see it. Here the
+    # right leg's heights bend 3 mm: the feet fitted apart disagree at the ends, the unbent
+    # set (the clean round trip's, one stance more) stays good.
+    paths = with_legs(stance_set(TRUTH, noise_m=0.0003, seed=0, stances=6), "LRLRLR")
+    clean = fit_quietly(paths)
+    assert (clean["confidence"], clean["confidence_reasons"]) == ("good", [])
+    info = fit_quietly([bent(p, 0.003) if p.leg == "R" else p for p in paths])
+    assert info["plausible"] is True
+    lines = [r for r in info["confidence_reasons"] if "left–right" in r]
+    assert info["confidence"] == "uncertain" and lines, info["confidence_reasons"]
+    assert all("is more than 4.0 mm" in r for r in lines)
 
 
 def test_all_within_the_targets_is_good():
