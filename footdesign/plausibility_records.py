@@ -135,6 +135,10 @@ class FitEvidence:
     measure_sd_m : (float, float, float)
         The stance bootstrap's SDs of the foot length, ankle height and roll-over radius
         (m; NaN: no bootstrap), :class:`footdesign.fit.uncertainty.FitUncertainty`'s.
+    side_end_gap_m : (float, float)
+        The left foot's minus the right foot's contact x (m), each side refitted alone, at the
+        first and the last foot angle both sides reach (NaN: not compared): for
+        ``confidence`` (:meth:`footdesign.plausibility_confidence.EndEvidence.side_sd_m`).
     """
 
     gamma_rad: FloatArray
@@ -149,3 +153,4 @@ class FitEvidence:
     data_notes: tuple[str, ...] = ()
     keypoint_noise_m: float = math.nan
     measure_sd_m: tuple[float, float, float] = (math.nan, math.nan, math.nan)
+    side_end_gap_m: tuple[float, float] = (math.nan, math.nan)
