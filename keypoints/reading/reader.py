@@ -84,8 +84,13 @@ class RawFrames:
 
     @property
     def frame_step(self) -> int:
-        """Greatest common divisor of the frame-index steps (OpenPose ``--frame_step``)."""
-        steps = np.diff(self.frame)
+        """Greatest common divisor of the frame-index steps (OpenPose ``--frame_step``).
+
+        Over the frames that hold a person: a file without one holds no sample (and repeats
+        nothing that `keypoints.reading.repeats` could see), so a 15 fps video up-sampled by
+        repeating its pictures, empty ones included, is sampled every second frame.
+        """
+        steps = np.diff(self.frame[np.unique(self.person_file)])
         return int(reduce(math.gcd, steps.tolist(), 0)) or 1
 
 

@@ -42,8 +42,10 @@ def running_median(values: np.ndarray, half: int) -> np.ndarray:
     values : ndarray, shape (n, ...)
         NaN where unseen; each trailing column is treated apart.
     half : int
-        Half-width in samples, ≥ 1.
+        Half-width in samples, ≥ 0 (0: the values unchanged, `median_half_width` at 15 fps).
     """
+    if half == 0:
+        return np.array(values, dtype=float)
     width = 2 * half + 1
     flat = values.reshape(len(values), -1).astype(float)
     out = flat.copy()
@@ -53,16 +55,6 @@ def running_median(values: np.ndarray, half: int) -> np.ndarray:
                 windows = np.lib.stride_tricks.sliding_window_view(flat[a:b, j], width)
                 out[a + half:b - half, j] = np.median(windows, axis=-1)
     return out.reshape(values.shape)
-
-
-def median_half_width(rate_hz: float) -> int:
-    """Return the half-width (samples) of a running median over ±1/30 s: 1 at 30 fps, 2 at 60.
-
-    A fixed duration, not a fixed sample count: at 60 fps a 3-sample median spans half the
-    time, keeps twice the noisy samples around an event, and the first one that passes a
-    threshold comes earlier (heel strikes 3 frames early at 3 px noise).
-    """
-    return max(int(round(rate_hz / 30.0)), 1)
 
 
 def white_speed_noise_m_s(state: FootState) -> float:

@@ -88,12 +88,28 @@ def one_foot(contacts_px: np.ndarray, ankles_px: np.ndarray, same_px: float) -> 
         return np.asarray(nanmedian(apart, axis=1) < same_px)
 
 
+def median_half_width(rate_hz: float) -> int:
+    """Return the half-width (samples) of a running median over ±1/30 s: 1 at 30 fps, 2 at 60.
+
+    A fixed duration, not a fixed sample count: at 60 fps a 3-sample median spans half the
+    time, keeps twice the noisy samples around an event, and the first one that passes a
+    threshold comes earlier (heel strikes 3 frames early at 3 px noise). The nearest whole
+    number of samples, a half rounded down: at 15 fps and below a neighbour lies 1/15 s
+    away, twice the span, and a 3-sample median there reached across a heel strike
+    (sports2d_demo4 at 15 fps: the stances' first and last samples lost, the foot +149 mm);
+    there it is 0, no median.
+    """
+    return int(np.ceil(rate_hz / 30.0 - 0.5))
+
+
 def tolerant_speed(x_m: np.ndarray, rate_hz: float) -> np.ndarray:
     """Return |dx/dt| (n, 2) of each foot, each end matched to the nearer foot.
 
     Over ±k samples, k = round(0.05 s × rate) ≥ 1, so keypoint noise is not taken for motion;
     a foot whose label is swapped at t ± k is compared with the other label there; the median
-    of this speed at t − 1, t, t + 1 ignores one outlying frame.
+    of this speed at t − 1, t, t + 1 ignores one outlying frame, where a frame lies within
+    the running medians' 1/30 s (`median_half_width` ≥ 1; not at 15 fps: the median reached
+    ±0.13 s there, and a foot that landed 0.1 s before was still moving).
     """
     n = len(x_m)
     k = max(int(round(SPEED_BASE_S * rate_hz)), 1)
@@ -106,6 +122,8 @@ def tolerant_speed(x_m: np.ndarray, rate_hz: float) -> np.ndarray:
         ahead = np.nanmin(np.abs(x_m[2 * k:, None, :] - centre[:, :, None]), axis=2)
         behind = np.nanmin(np.abs(centre[:, :, None] - x_m[:n - 2 * k, None, :]), axis=2)
     out[k:n - k] = (ahead + behind) * rate_hz / (2 * k)
+    if median_half_width(rate_hz) == 0:
+        return out
     shifted = np.stack([out, np.roll(out, 1, axis=0), np.roll(out, -1, axis=0)])
     shifted[1, 0], shifted[2, -1] = np.nan, np.nan
     with warnings.catch_warnings():

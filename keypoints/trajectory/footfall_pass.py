@@ -13,11 +13,10 @@ import numpy as np
 from keypoints.params import TrajectoryParams
 from keypoints.trajectory.events import (
     ground_speed_noise_m_s,
-    median_half_width,
     running_median,
     white_speed_noise_m_s,
 )
-from keypoints.trajectory.foot_state import one_foot
+from keypoints.trajectory.foot_state import median_half_width, one_foot
 from keypoints.trajectory.footfalls import SAME_FOOT_M, SIDES, Footfall, FootState, find_footfalls
 from keypoints.trajectory.ground import GroundLine, depth_side
 from keypoints.trajectory.legs import LegPoints

@@ -37,7 +37,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from keypoints.errors import ParameterError
-from keypoints.trajectory.events import ZeniCheck, median_half_width, running_median, zeni_check
+from keypoints.trajectory.events import ZeniCheck, running_median, zeni_check
+from keypoints.trajectory.foot_state import median_half_width
 from keypoints.trajectory.footfalls import SIDES, Footfall
 from keypoints.trajectory.ground import GroundLine, depth_side
 from keypoints.trajectory.legs import LegPoints

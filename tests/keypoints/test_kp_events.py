@@ -15,7 +15,7 @@ import keypoints as kp
 from keypoints.synthetic import case, generate, write_openpose
 from keypoints.synthetic.compare import compare
 from keypoints.trajectory.events import median3, white_speed_noise_m_s, zeni_check
-from keypoints.trajectory.foot_state import tolerant_speed
+from keypoints.trajectory.foot_state import median_half_width, tolerant_speed
 from keypoints.trajectory.footfalls import Footfall, FootState, find_footfalls
 from keypoints.trajectory.heading import FootfallMotion, classify
 from keypoints.trajectory.relabel import alternate_legs, swap_mask
@@ -101,6 +101,21 @@ def test_one_foot_seen_twice_is_one_footfall() -> None:
     x[36:54, 0], c[36:54, 0] = x[36:54, 1], c[36:54, 1]  # both labels on the R foot
     falls = _find(FootState(contact_xy_m=c, ankle_x_m=x, rate_hz=RATE))
     assert sum(f.start < 54 and f.stop > 36 and abs(f.x_m - 2.1) < 0.05 for f in falls) == 1
+
+
+def test_running_medians_span_a_fixed_time() -> None:
+    """±1/30 s in whole samples: none at 15 fps (a neighbour is 1/15 s away), 1 at 24–30,
+    2 at 50–60; the speed then reaches ±0.1 s at 30 fps and ±1/15 s at 15 fps: a sample
+    2/15 s away (a heel strike before) does not move the speed at 15 fps, 4/30 s at 30."""
+    assert [median_half_width(r) for r in (10.0, 15.0, 24.0, 25.0, 30.0, 50.0, 60.0)] == \
+        [0, 0, 1, 1, 1, 2, 2]
+    for rate, far in ((15.0, 2), (30.0, 4)):
+        x = np.tile(np.linspace(0.0, 0.3, 21)[:, None], (1, 2))
+        x[:, 1] += 1.0
+        moved = x.copy()
+        moved[10 + far, 0] += 0.1
+        moved[10 - far, 0] -= 0.1
+        assert tolerant_speed(moved, rate)[10, 0] == pytest.approx(tolerant_speed(x, rate)[10, 0])
 
 
 def test_labels_repaired_by_alternation() -> None:

@@ -38,6 +38,18 @@ def test_reads_files_in_frame_order_with_gaps_kept(tmp_path: Path) -> None:
     assert raw.fps == 25.0 and raw.fps_source == "argument"
 
 
+def test_the_frame_step_comes_from_the_frames_with_a_person(tmp_path: Path) -> None:
+    """Files 0–5 without a person, then one in every second file (a 15 fps clip up-sampled to
+    30 whose repeats were left out): the samples are 2 frames apart, not 1."""
+    for index in range(6):
+        _frame(tmp_path / f"clip_{index:012d}_keypoints.json", [])
+    for index in (6, 8, 10, 12):
+        _frame(tmp_path / f"clip_{index:012d}_keypoints.json", [_person(value=100.0 + index)])
+    raw = kp.read_openpose(tmp_path, fps=30.0, layout="BODY_25")
+    assert raw.frame.tolist() == [0, 1, 2, 3, 4, 5, 6, 8, 10, 12]
+    assert raw.frame_step == 2
+
+
 @pytest.mark.parametrize("key", ["pose_keypoints_2d", "pose_keypoints", "body_parts"])
 def test_all_keypoint_keys(tmp_path: Path, key: str) -> None:
     _frame(tmp_path / f"v_{0:012d}_keypoints.json", [_person()], key=key)

@@ -253,19 +253,16 @@ def test_no_stance_is_lost_silently(name: str, per_frame: float, frames: list, o
         assert _overlaps(rows, per_frame * hs, per_frame * to), (hs, to, rows)
 
 
-#: Known to fail (strict: a fix makes them pass and must drop the mark). Measured
-#: (`bench_real_variants.py`): at 15 fps the first left stance is lost and the first right one
-#: contaminated (the foot +149 mm long); a doubled 15 fps source gives a foot −95 mm short.
-#: The 25 / 24 fps claims and the 10 % dropped files were +120 / +87 / +153 mm (one leg's rolling
-#: line 52 mm below its ground line accepted while the other's contradicted it) until the legs'
-#: rolling lines had to confirm each other (`leg_floors.rolling_confirmed`): now +28 / +26 /
-#: +58 mm, within the band.
-TIMING = pytest.mark.xfail(strict=True, reason="timing variants move the foot (issue 9 item 8)")
-
-
-@pytest.mark.parametrize("name", ["claim25", "claim24", "drop10",
-                                  pytest.param("fps15", marks=TIMING),
-                                  pytest.param("dup_from15", marks=TIMING)])
+#: Measured (`bench_real_variants.py`): at 15 fps the first left stance was lost and the first
+#: right one contaminated (the foot +149 mm long), a doubled 15 fps source gave a foot −95 mm
+#: short, until the running medians of the footfalls' positions and speeds stopped reaching
+#: ±1/15 s at 15 fps (`median_half_width` 0 there: a heel strike 0.13 s before counted as
+#: motion, the stances' first and last samples were lost) and the repeats left a 15 fps grid
+#: (`RawFrames.frame_step` over the frames with a person: the same samples as fps15): now
+#: both −9 mm long, −6 mm high, the same stances. The 25 / 24 fps claims
+#: and the 10 % dropped files were +120 / +87 / +153 mm until the legs' rolling lines had to
+#: confirm each other (`leg_floors.rolling_confirmed`).
+@pytest.mark.parametrize("name", ["claim25", "claim24", "drop10", "fps15", "dup_from15"])
 def test_timing_variants_keep_stances_and_foot(name: str, frames: list, original,
                                                tmp_path: Path) -> None:
     """Another frame rate, or files lost: the same stance count and the foot within one SD of
