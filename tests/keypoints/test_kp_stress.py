@@ -73,7 +73,12 @@ MISSED = {  # measured at this commit (seed 0)
                               "foreshortened by cos 25° (9 %), which the picture cannot give "
                               "without the focal length (seeds 1-3: 8.5 / 9.6 / 4.7)",
     ("high_camera", "height"): "2.48 mm RMS (seeds 1-3: 4.1 / 3.8 / 5.0)",
-    ("fps_15", "height"): "2.05 mm RMS (seeds 1-3: 3.4 / 3.3 / 3.8): 1 px at 15 fps",
+    ("fps_15", "stances"): "one right stance more than the truth's: a real one (events "
+                           "+0.03 / -0.05 s off), its toe-off 0.08 s before the recording's "
+                           "end, inside the truth's 0.1 s margin; found since the speed's "
+                           "median stopped reaching ±0.13 s at 15 fps (seeds 1 and 3 found "
+                           "theirs before too, bench_stress.py)",
+    ("fps_15", "height"): "2.12 mm RMS (seeds 1-3: 3.4 / 3.3 / 3.8): 1 px at 15 fps",
     ("fps_15_doubled", "height"): "2.80 mm RMS (seeds 1-3: 1.8 / 2.1 / 2.7; 6.0-6.9 before "
                                   "the repeated pictures were left out)",
     ("stutter", "height"): "2.66 mm RMS (seeds 1-3: 1.4 / 2.0 / 1.9; 3.4 / 1.8 / 2.5 / 2.8 "
