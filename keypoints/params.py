@@ -94,10 +94,17 @@ class CleanParams(_FromDict):
         The walker's fragments separated by up to this long a loss are joined.
     min_travel_heights : float
         The walker must travel at least this many of its heights along the image x axis.
-    swap_prior_px2 : float
-        Cost (px²) of declaring one frame's leg labels swapped; breaks ties toward the labels.
-    partial_swap_prior_px2 : float
-        Cost (px²) of a frame with only the lower (or upper) legs swapped.
+    swap_prior : float
+        Cost of declaring one frame's leg labels swapped, nats (−ln of its prior probability;
+        the prediction costs are in units of the sequence's own residual scale,
+        `keypoints.tracking.swaps.residual_scale_px2`, so the decision is the same at any
+        picture size): a tie-breaker toward the labels as read.
+    partial_swap_prior : float
+        Cost of a frame with only the lower (or upper) legs swapped, nats (4: a prior
+        probability of 2 % per frame). On the shared real clip (σ² = 27 px²) the 100 px² it
+        replaces is 3.7 nats; converted from measurements with px² priors, the clip at ×2
+        keeps its stances from 2.6 nats up, the stress case ``close`` (σ² = 52–58 px²) its
+        foot up to 6.8.
     hampel_window_s : float
         Total width of the Hampel window.
     hampel_sigmas : float
@@ -132,8 +139,8 @@ class CleanParams(_FromDict):
     max_lost_s: float = 0.5
     merge_gap_s: float = 2.0
     min_travel_heights: float = 0.25
-    swap_prior_px2: float = 1.0
-    partial_swap_prior_px2: float = 100.0
+    swap_prior: float = 0.05
+    partial_swap_prior: float = 4.0
     hampel_window_s: float = 0.2
     hampel_sigmas: float = 3.0
     max_gap_s: float = 0.12
@@ -145,7 +152,7 @@ class CleanParams(_FromDict):
 
     def __post_init__(self) -> None:
         _positive(self, "gate_heights", "max_lost_s", "merge_gap_s", "min_travel_heights",
-                  "swap_prior_px2", "partial_swap_prior_px2", "hampel_window_s",
+                  "swap_prior", "partial_swap_prior", "hampel_window_s",
                   "hampel_sigmas", "max_gap_s", "max_held_s", "pixel_aspect",
                   "aspect_tolerance", "aspect_sigmas")
 

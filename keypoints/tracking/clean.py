@@ -150,8 +150,8 @@ def track_walker(raw: RawFrames, params: CleanParams | None = None) -> KeypointT
         interlopers(track_of, raw.person_file, sel.track)])
     chains = [raw.layout.leg_pairs(chain) for chain in SWAP_CHAINS]
     rate = raw.fps / raw.frame_step
-    points, swapped = correct_swaps(points, chains, params.swap_prior_px2,
-                                    params.partial_swap_prior_px2,
+    points, swapped = correct_swaps(points, chains, params.swap_prior,
+                                    params.partial_swap_prior,
                                     max_hole=max(params.max_gap_s * rate, 1.0))
     n_swaps = int(swapped.sum())
     shake_px = 0.0

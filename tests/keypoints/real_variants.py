@@ -224,6 +224,8 @@ def _variants() -> tuple[Variant, ...]:
           "no forward stance: exit 2 (or a clear statement), a message naming why"),
         v("scale2", lambda f: scale(f, factor=2.0), 30.0),
         v("scale05", lambda f: scale(f, factor=0.5), 30.0),
+        v("scale025", lambda f: scale(f, factor=0.25), 30.0),
+        v("scale4", lambda f: scale(f, factor=4.0), 30.0),
         v("roll2deg", lambda f: roll(f, angle_rad=math.radians(2.0),
                                      centre_px=(W_PX / 2, H_PX / 2)), 30.0),
         v("shift", lambda f: shift(f, dx_px=150.0, dy_px=-80.0), 30.0),

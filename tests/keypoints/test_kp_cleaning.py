@@ -10,7 +10,7 @@ import pytest
 import keypoints as kp
 from keypoints.synthetic import SequenceSpec, generate, write_openpose
 from keypoints.tracking.filtering import fill_gaps, grid_step, hampel, lowpass
-from keypoints.tracking.swaps import correct_swaps
+from keypoints.tracking.swaps import correct_swaps, residual_scale_px2
 from keypoints.tracking.tracking import assign_tracks
 
 
@@ -155,17 +155,46 @@ def test_walker_chosen_with_reason(tmp_path: Path) -> None:
     assert np.nanmax(hip_x) - np.nanmin(hip_x) > 400  # the walker, not the bystander
 
 
-def test_lower_leg_only_swaps_leave_the_upper_leg_alone() -> None:
-    truth = _legs(seed=2)  # 0, 1: ankles (lower chain); 2, 3: knees (upper chain)
-    rng = np.random.default_rng(3)
-    whole = rng.random(len(truth)) < 0.08
-    lower = ~whole & (rng.random(len(truth)) < 0.08)
+def _lower_and_whole_swaps(truth: np.ndarray, rate: float, seed: int = 3
+                           ) -> tuple[np.ndarray, np.ndarray]:
+    """`_legs` with whole-leg and ankle-only swaps in a fraction `rate` of frames each."""
+    rng = np.random.default_rng(seed)
+    whole = rng.random(len(truth)) < rate
+    lower = ~whole & (rng.random(len(truth)) < rate)
     data = truth.copy()
     data[whole] = truth[whole][:, [1, 0, 3, 2]]
     data[lower] = truth[lower][:, [1, 0, 2, 3]]
-    fixed, mask = correct_swaps(data, [[(2, 3)], [(0, 1)]], prior=1.0, partial_prior=100.0)
+    return data, whole | lower
+
+
+def test_lower_leg_only_swaps_leave_the_upper_leg_alone() -> None:
+    truth = _legs(seed=2)  # 0, 1: ankles (lower chain); 2, 3: knees (upper chain)
+    data, swapped = _lower_and_whole_swaps(truth, 0.08)
+    fixed, mask = correct_swaps(data, [[(2, 3)], [(0, 1)]], prior=0.05, partial_prior=4.0)
     assert np.allclose(fixed, truth)
-    assert np.array_equal(mask, whole | lower)
+    assert np.array_equal(mask, swapped)
+
+
+@pytest.mark.parametrize("rate", [0.0, 0.2])
+def test_the_residual_scale_is_the_noise_whatever_the_swaps(rate: float) -> None:
+    """1.5 px noise per coordinate: a second difference has variance 6 × 1.5² per coordinate,
+    27 px² in 2-D (the smooth motion adds < 1 px²). Tolerance 15 %: 3 SEs of the median of
+    ~960 exponential residuals (1 / (ln 2 √960) = 4.7 %). Isolated swaps in 20 % of the frames
+    leave it alone (with the labels as read: ×90)."""
+    data, _ = _lower_and_whole_swaps(_legs(seed=2), rate)
+    assert residual_scale_px2(data, [(2, 3), (0, 1)]) == pytest.approx(27.0, rel=0.15)
+
+
+@pytest.mark.parametrize("factor", [0.01, 100.0])
+def test_the_swap_correction_is_the_same_at_any_picture_size(factor: float) -> None:
+    """Costs over the sequence's own residual scale: the same frames corrected at ×0.01 and
+    ×100 (with the former px² priors, ×0.01 corrected 24 of the 37 swapped frames)."""
+    truth = _legs(seed=2)
+    data, swapped = _lower_and_whole_swaps(truth, 0.08)
+    fixed, mask = correct_swaps(factor * data, [[(2, 3)], [(0, 1)]], prior=0.05,
+                                partial_prior=4.0)
+    assert np.allclose(fixed, factor * truth)
+    assert np.array_equal(mask, swapped)
 
 
 def test_walker_lost_for_a_second_is_joined_again(tmp_path: Path) -> None:

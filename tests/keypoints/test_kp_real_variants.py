@@ -79,6 +79,8 @@ GEOMETRIC = {
     "mirror": (lambda f: rv.mirror(f, width_px=rv.W_PX), 1.0),
     "scale2": (lambda f: rv.scale(f, factor=2.0), 0.25),
     "scale05": (lambda f: rv.scale(f, factor=0.5), 0.25),
+    "scale025": (lambda f: rv.scale(f, factor=0.25), 0.25),
+    "scale4": (lambda f: rv.scale(f, factor=4.0), 0.25),
     "shift": (lambda f: rv.shift(f, dx_px=150.0, dy_px=-80.0), 0.25),
     "roll2deg": (lambda f: rv.roll(f, angle_rad=math.radians(2.0),
                                    centre_px=(rv.W_PX / 2, rv.H_PX / 2)), 1.0),
@@ -88,17 +90,7 @@ GEOMETRIC = {
 HEEL_SD_M, TOE_SD_M = 0.020, 0.058
 
 
-#: Known to fail: the swap priors (``CleanParams.swap_prior_px2``, ``partial_swap_prior_px2``)
-#: are fixed px² while the prediction costs grow with the walker's size²: at ×2 the partial
-#: prior is a quarter as strong, 9 more frames are swapped and the right stance 74–90 splits
-#: into two shuffles. Scaling the priors with the size² fixes it here but breaks the stress
-#: case "close" (fixed-px noise on an 890-px walker; measured: it needs the partial prior
-#: ≤ 4×, this clip ×2 needs ≥ 2.8×): the lead's to settle (see the report).
-SCALE_SWAPS = pytest.mark.xfail(strict=True, reason="px² swap priors (issue 9 item 8)")
-
-
-@pytest.mark.parametrize("name", [pytest.param(n, marks=SCALE_SWAPS) if n == "scale2" else n
-                                  for n in sorted(GEOMETRIC)])
+@pytest.mark.parametrize("name", sorted(GEOMETRIC))
 def test_geometric_variants_keep_stances_and_foot(name: str, frames: list, original,
                                                   tmp_path: Path) -> None:
     """The walk seen by another camera placement: the same stances, the same foot in metres.
@@ -119,15 +111,15 @@ def test_geometric_variants_keep_stances_and_foot(name: str, frames: list, origi
     assert abs(check.ankle_height_m - check0.ankle_height_m) <= fraction * HEEL_SD_M
 
 
-@SCALE_SWAPS
 def test_the_scale_does_not_change_the_swap_correction(frames: list, tmp_path: Path) -> None:
-    """The swap priors follow the walker's size: ×2 and ×0.5 correct the same frames."""
+    """The swap costs are in units of the clip's own residual scale: ×0.25 to ×4 (a 84- to
+    1343-px walker, 320p to 4K) correct the same frames, exactly (a pure rescale)."""
     counts = []
-    for i, factor in enumerate((0.5, 1.0, 2.0)):
+    for i, factor in enumerate((0.25, 0.5, 1.0, 2.0, 4.0)):
         raw = kp.read_openpose(rv.write_frames(rv.scale(frames, factor=factor),
                                                tmp_path / str(i)), fps=30.0)
         counts.append(kp.track_walker(raw, kp.CleanParams()).info.swaps_corrected)
-    assert counts[0] == counts[1] == counts[2], counts
+    assert len(set(counts)) == 1, counts
 
 
 @pytest.mark.parametrize("name", ["bystander", "truncated", "conf03"])
