@@ -39,6 +39,10 @@ from footdesign.support_table import SupportTable
 
 FloatArray = NDArray[np.float64]
 
+#: What every near-the-limit line holds (:func:`check_range`): how the fit's warnings and the
+#: summary's verdict row tell it apart.
+NEAR_LIMIT = " is near the human range's "
+
 #: The measures, in the order of every triple of this module.
 MEASURES = ("foot length", "ankle height", "roll-over radius")
 
@@ -125,5 +129,5 @@ def check_range(name: str, value_m: float, sd_m: float,
         return [f"{stated} is {side} the human range {rng.text()}: {frac:.0%} beyond its "
                 f"limit, more than {rng.margin_frac:.0%} ({z:.1f} SD)"], []
     bound = "lower" if side == "below" else "upper"
-    return [], [f"{stated} is near the human range's {bound} limit {limit * 1e3:.0f} mm "
+    return [], [f"{stated}{NEAR_LIMIT}{bound} limit {limit * 1e3:.0f} mm "
                 f"({z:.1f} SD {side} it, within {rng.margin_sd:g} SD: plausible)"]

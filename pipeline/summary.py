@@ -11,6 +11,7 @@ from collections import Counter
 from collections.abc import Callable, Mapping
 from typing import Any
 
+from footdesign.plausibility_measures import NEAR_LIMIT
 from pipeline.runner import RunResult
 
 Row = tuple[str, str]
@@ -26,6 +27,14 @@ def _mm(value_m: float | None) -> str:
     if value_m is None or not math.isfinite(value_m):
         return "n/a"
     return f"{1000.0 * value_m:.1f} mm"
+
+
+def _mm_sd(report: dict[str, Any], key: str) -> str:
+    """``report[key]`` in mm, with ``report[key[:-2] + "_sd_m"]`` as ``± SD`` when it is known."""
+    sd = report.get(key[:-2] + "_sd_m")
+    if sd is None or not math.isfinite(sd) or not math.isfinite(report[key]):
+        return _mm(report[key])
+    return f"{1000.0 * report[key]:.1f} ± {1000.0 * sd:.1f} mm"
 
 
 def keypoints_rows(tracks: Any) -> list[Row]:
@@ -126,8 +135,8 @@ def _shape_rows(report: dict[str, Any]) -> list[Row]:
     if report.get("plausible") is None:
         return []
     rows = [("foot length / ankle height",
-             f"{_mm(report['foot_length_m'])} / {_mm(report['ankle_height_m'])}"),
-            ("roll-over radius", _mm(report["rollover_radius_m"]))]
+             f"{_mm_sd(report, 'foot_length_m')} / {_mm_sd(report, 'ankle_height_m')}"),
+            ("roll-over radius", _mm_sd(report, "rollover_radius_m"))]
     unc = report.get("uncertainty") or {}
     if unc.get("replicates"):
         rows.append(("foot uncertainty",
@@ -136,7 +145,9 @@ def _shape_rows(report: dict[str, Any]) -> list[Row]:
                      f"{unc['replicates']} replicates)"))
     elif unc:
         rows.append(("foot uncertainty", str(unc.get("method"))))
-    verdict = "yes" if report["plausible"] else "no: " + "; ".join(report["warnings"])
+    near = [w for w in report.get("warnings") or () if NEAR_LIMIT in w]
+    verdict = ("yes" + "".join(f"; {w}" for w in near) if report["plausible"]
+               else "no: " + "; ".join(report["warnings"]))
     rows.append(("foot plausible", verdict))
     level = report.get("confidence")
     if level is not None:

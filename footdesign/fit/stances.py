@@ -24,10 +24,10 @@ from footdesign.fit.params import FitParams
 from footdesign.fit.result import FitReport, FootFit
 from footdesign.path_noise import free_path_noise_m
 from footdesign.plausibility import FitEvidence, PlausibilityParams, assess
+from footdesign.plausibility_measures import NEAR_LIMIT
 from footdesign.profile import FootProfile
 
 #: What a line of a measure near a limit of its human range says (`plausibility_measures`).
-NEAR_LIMIT = " is near the human range's "
 #: Alternations of each side's refit (L, R) for the agreement check.
 SIDE_ITERATIONS = 8
 

@@ -84,6 +84,25 @@ def test_an_unsettled_foot_fit_is_said_in_the_summary():
     assert dict(foot_rows(fit))["foot fit error"] == "RMS 0.4 mm, max 0.9 mm"
 
 
+def test_the_shape_rows_give_each_measure_its_sd_and_a_near_limit_line():
+    from pipeline.summary import foot_rows
+
+    near = ("roll-over radius 136 ± 36 mm is near the human range's lower limit 147 mm (0.3 SD "
+            "below it, within 2 SD: plausible)")
+    report = {"gamma_roll_start_rad": -0.1, "gamma_roll_end_rad": 0.5, "rmse_m": 0.01,
+              "max_error_m": 0.03, "rotation_rad": -0.4, "plausible": True,
+              "foot_length_m": 0.2768, "foot_length_sd_m": 0.0512, "ankle_height_m": 0.093,
+              "ankle_height_sd_m": float("nan"), "rollover_radius_m": 0.136,
+              "rollover_radius_sd_m": 0.036, "warnings": ["toe end uncertain: ±56 mm", near]}
+    rows = dict(foot_rows(SimpleNamespace(fit_json=lambda: report)))
+    assert rows["foot length / ankle height"] == "276.8 ± 51.2 mm / 93.0 mm"  # NaN SD: none
+    assert rows["roll-over radius"] == "136.0 ± 36.0 mm"
+    assert rows["foot plausible"] == "yes; " + near  # the end's line is not a verdict
+    del report["rollover_radius_sd_m"]  # a fit.json from before the SDs
+    assert dict(foot_rows(SimpleNamespace(fit_json=lambda: report)))["roll-over radius"] == \
+        "136.0 mm"
+
+
 def test_a_walk_there_and_back_names_both_ways_with_their_stances():
     from pipeline.summary import trajectory_rows
 
