@@ -57,9 +57,8 @@ def fit_foot_stances(stances: Sequence[Any], params: FitParams | None = None, *,
         Statements about the input that bend the foot's geometry (non-square pixels): each
         makes ``confidence`` at best ``"uncertain"`` (`footdesign.plausibility_confidence`).
     keypoint_noise_m : float
-        The keypoints' noise SD per coordinate in the stances' metres (the trajectory stage's
-        median stance ``noise_sd_m``; NaN: unknown): the least SD of the foot's ends
-        (`footdesign.plausibility_noise.end_noise_floor_m`) that ``confidence`` allows.
+        The keypoints' noise SD per coordinate in the stances' metres (median stance
+        ``noise_sd_m``; NaN: unknown): it floors the ends' SDs (`plausibility_noise`).
     **overrides
         Fields of :class:`FitParams` replacing those of ``params``.
 
