@@ -12,33 +12,18 @@ up to px round-off in the reader's thresholds).
 
 from __future__ import annotations
 
-import importlib.util
 import math
-import sys
 import warnings
 from pathlib import Path
-from types import ModuleType
 
 import numpy as np
 import pytest
+import real_variants as rv
 
 import keypoints as kp
 import keypoints.synthetic as ks
 from footdesign import fit_foot_stances
 from keypoints.synthetic.cases import case
-
-
-def _variants_module() -> ModuleType:
-    spec = importlib.util.spec_from_file_location(
-        "real_variants", Path(__file__).with_name("real_variants.py"))
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules.setdefault("real_variants", module)
-    spec.loader.exec_module(module)
-    return module
-
-
-rv = _variants_module()
 
 
 @pytest.fixture(scope="module")

@@ -12,31 +12,15 @@ the original's (the SDs of the two in quadrature).
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import math
-import sys
-from pathlib import Path
-from types import ModuleType
 
 import pytest
+import real_variants as rv
 from typer.testing import CliRunner
 
 from footdesign import PlausibilityParams
 from pipeline.cli import app
-
-
-def _variants_module() -> ModuleType:
-    path = Path(__file__).resolve().parents[1] / "keypoints" / "real_variants.py"
-    spec = importlib.util.spec_from_file_location("real_variants", path)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules.setdefault("real_variants", module)
-    spec.loader.exec_module(module)
-    return module
-
-
-rv = _variants_module()
 
 
 @pytest.fixture(scope="module")
