@@ -42,6 +42,20 @@ def hampel(values: np.ndarray, window_s: float, sigmas: float, rate_hz: float
         grid step (`grid_step`): keypoints on a coarse pixel grid (a 480p video) leave a
         still foot's coordinate constant over a window, MAD 0, and a 1-step wobble would be
         an outlier (`low_res`: 377 flagged, 71 off the grid).
+
+    Notes
+    -----
+    The window is a time, so its sample count follows the rate (5 samples at 15–27 fps, 7 at
+    30, 13 at 60), and so does the share flagged: a few samples' MAD is biased low (one of its
+    deviations, the median's own, is 0) and varies, so white noise passes 3 "SDs" in 6.9 % of
+    5-sample windows, 4.8 % of 7, 2.4 % of 13 (simulated). That, not motion, is why ``fps_15``
+    flags 1.17 % of the walker's coordinates against 0.63 % at 30 fps (seeds 0–3, 1 px noise:
+    the noise alone 6.5 % against 4.5 %, the noise-free motion 0.13 % against 0). A flagged
+    sample of plain noise is interpolated from its neighbours, which costs little. Raising
+    the threshold below 30 fps to flag the same share of white noise as there (3.74 robust SDs
+    at 5 samples; 0.79 % flagged at 15 fps) was measured and not kept: ``fps_15`` stance
+    heights 3.14 → 3.47 mm RMS (mean of seeds 0–3), one foot 333 → 427 mm; the real clip at
+    15 fps (``fps15``) 268 → 218 mm, implausible; 24/25 fps claimed: 301 → 295 mm.
     """
     half = max(int(round(window_s * rate_hz / 2)), 1)
     flags = np.zeros(values.shape, dtype=bool)

@@ -1,11 +1,12 @@
 """Gait-event helpers: light robust smoothing and the Zeni et al. (2008) cross-check.
 
-Events are found on lightly smoothed data only (a 3-sample running median per seen segment,
-which removes single-frame outliers and swaps but moves no edge), never on a filter across the
-events. The foot-contact events (`keypoints.trajectory.footfalls`) decide; Zeni's kinematic
-method — heel strike at the heel's largest forward excursion from the pelvis, toe-off at the
-toe's largest backward excursion — is the cross-check, and its disagreement (frames) is
-recorded per stance.
+Events are found on lightly smoothed data only (a running median over ±1/30 s per seen
+segment, `running_median` with `keypoints.trajectory.foot_state.median_half_width`: 3 samples
+at 30 fps, none at 15; it removes single-frame outliers and swaps but moves no edge), never on
+a filter across the events. The foot-contact events (`keypoints.trajectory.footfalls`)
+decide; Zeni's kinematic method — heel strike at the heel's largest forward excursion from
+the pelvis, toe-off at the toe's largest backward excursion — is the cross-check, and its
+disagreement (frames) is recorded per stance.
 """
 
 from __future__ import annotations
@@ -19,17 +20,6 @@ from keypoints.trajectory.foot_state import SPEED_BASE_S, FootState
 from keypoints.trajectory.footfalls import Footfall
 
 _WINDOW_FRACTION = 0.35
-
-
-def median3(values: np.ndarray) -> np.ndarray:
-    """Return a 3-sample running median along axis 0 within each fully seen segment.
-
-    Parameters
-    ----------
-    values : ndarray, shape (n, ...)
-        NaN where unseen; each trailing column is treated apart.
-    """
-    return running_median(values, 1)
 
 
 def running_median(values: np.ndarray, half: int) -> np.ndarray:
@@ -123,7 +113,7 @@ def zeni_check(fall: Footfall, heel_fx: np.ndarray, toe_fx: np.ndarray, pelvis_f
     fall : Footfall
     heel_fx, toe_fx, pelvis_fx : ndarray, shape (n,)
         Forward x (walking direction applied) of the footfall's labelled heel and toe, and of
-        the pelvis (mid-hip), over the whole clip, lightly smoothed (`median3`).
+        the pelvis (mid-hip), over the whole clip, lightly smoothed (`running_median` over ±1/30 s).
     """
     half = max(int(round(_WINDOW_FRACTION * (fall.stop - fall.start))), 2)
     hs = _extreme(heel_fx - pelvis_fx, fall.start, half, largest=True)

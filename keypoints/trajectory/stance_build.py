@@ -18,7 +18,8 @@ from keypoints.params import TrajectoryParams
 from keypoints.tracking.tracks import NO_FILTER, KeypointTracks
 from keypoints.trajectory.contact_ends import ContactEndParams, cut_stance, off_contact_ends
 from keypoints.trajectory.contact_time import ContactTimeParams, merged_cut, swing_side, time_cut
-from keypoints.trajectory.events import median3, zeni_check
+from keypoints.trajectory.events import running_median, zeni_check
+from keypoints.trajectory.foot_state import median_half_width
 from keypoints.trajectory.footfalls import SIDES, Footfall
 from keypoints.trajectory.ground import GroundLine, depth_side
 from keypoints.trajectory.leg_floors import leg_floors_m, rolling_line_m
@@ -93,14 +94,20 @@ def _lowest_part(points_m: dict[str, np.ndarray], row: int) -> str:
 
 
 def _zeni(legs: dict[str, LegPoints], fall: Footfall, pelvis: np.ndarray, ground: GroundLine,
-          *, px_per_m: float, direction: int) -> dict[str, int | None]:
-    """Zeni's offsets (frames) for one footfall, on its majority label's heel and toe."""
+          *, px_per_m: float, direction: int, rate_hz: float) -> dict[str, int | None]:
+    """Zeni's offsets (frames) for one footfall, on its majority label's heel and toe.
+
+    Lightly smoothed by a running median over ±1/30 s (`median_half_width`), as the toe
+    rocker's Zeni check: a 3-sample median spans ±67 ms at 15 fps, ±17 ms at 60.
+    """
+    half = median_half_width(rate_hz)
     names = legs[fall.leg].contact_names
     if "Heel" not in names or "BigToe" not in names:
         return {"zeni_heel_strike_offset_frames": None, "zeni_toe_off_offset_frames": None}
 
     def fx(xy: np.ndarray, leg: str | None) -> np.ndarray:
-        return np.asarray(median3(ground.to_ground(xy, leg)[:, 0] * direction / px_per_m))
+        return np.asarray(running_median(ground.to_ground(xy, leg)[:, 0] * direction / px_per_m,
+                                          half))
 
     contacts = legs[fall.leg].contacts
     side = depth_side(fall.leg, direction)
@@ -260,7 +267,7 @@ def build_stances(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]], 
             (lines[p.side] - floor if f.method == _ROLLING else -sole)
         stances.append(_stance(p, f, len(stances), lift))
         zeni = p.zeni or _zeni(legs, p.fall, pelvis, ground, px_per_m=p.px_per_m,
-                               direction=p.direction)
+                               direction=p.direction, rate_hz=tracks.rate_hz)
         row = _event_row(p, f, len(stances) - 1, zeni, tracks)
         events.append({**row, "rolling_line_m": f.ground_m, "sole_offset_m": sole,
                        "leg_floor_m": floor if f.method == _ROLLING else sole})

@@ -14,7 +14,7 @@ import pytest
 import keypoints as kp
 from keypoints.synthetic import case, generate, write_openpose
 from keypoints.synthetic.compare import compare
-from keypoints.trajectory.events import median3, white_speed_noise_m_s, zeni_check
+from keypoints.trajectory.events import running_median, white_speed_noise_m_s, zeni_check
 from keypoints.trajectory.foot_state import median_half_width, tolerant_speed
 from keypoints.trajectory.footfalls import Footfall, FootState, find_footfalls
 from keypoints.trajectory.heading import FootfallMotion, classify
@@ -163,11 +163,20 @@ def test_zeni_offsets_on_analytic_excursions() -> None:
     assert check.toe_off_frames == 2  # the toe's largest excursion back at 58, toe-off at 56
 
 
-def test_median3_removes_an_outlier_and_keeps_an_edge() -> None:
+def test_a_3_sample_median_removes_an_outlier_and_keeps_an_edge() -> None:
     v = np.r_[np.zeros(10), np.ones(10)]
     v[4] = 5.0
-    out = median3(v[:, None])[:, 0]
+    out = running_median(v[:, None], 1)[:, 0]
     assert out[4] == 0.0 and (out[:10] == 0).all() and (out[10:] == 1).all()
+
+
+def test_zenis_median_spans_a_time_not_a_sample_count() -> None:
+    # heel x with a one-frame outlier: ±1/30 s is one sample at 30 fps (the outlier removed),
+    # none at 15 fps (a neighbour lies 67 ms away: no median), two at 60
+    v = np.r_[np.zeros(10), np.ones(10)][:, None]
+    v[4] = 5.0
+    for rate, kept in ((15.0, 5.0), (30.0, 0.0), (60.0, 0.0)):
+        assert running_median(v, median_half_width(rate))[4, 0] == kept
 
 
 def test_white_speed_noise_matches_the_noise() -> None:
