@@ -151,7 +151,7 @@ def assess(profile: FootProfile, evidence: FitEvidence,
     """Measure the foot and check it against the references (see the module notes)."""
     p = params or PlausibilityParams()
     xy = profile.xy_m
-    values = foot_measures_m(profile.table, evidence.gamma_rad)
+    values = foot_measures_m(profile.table, evidence.gamma_rad, evidence.stance)
     floors = measure_noise_floor_m(evidence.gamma_rad, evidence.keypoint_noise_m)
     sds = (measure_sd_m(evidence.measure_sd_m[0], floors[0]),
            measure_sd_m(evidence.measure_sd_m[1], floors[1]),

@@ -47,17 +47,38 @@ NEAR_LIMIT = " is near the human range's "
 MEASURES = ("foot length", "ankle height", "roll-over radius")
 
 
-def foot_measures_m(table: SupportTable, gamma_rad: FloatArray) -> tuple[float, float, float]:
+def foot_measures_m(table: SupportTable, gamma_rad: FloatArray,
+                    stance: NDArray[np.intp] | None = None) -> tuple[float, float, float]:
     """Return the foot's length, ankle height and roll-over radius (m).
 
     Length h(−π/2) + h(π/2), the heel-to-toe x extent of the sole (h(±π/2) = ±x at the toe
     and heel); ankle height h(0), the ankle above the lowest point; the roll-over radius over
-    the foot angles ``gamma_rad`` (rad), :func:`footdesign.rollover.rollover_radius_m`. Equal to
-    the x extent and −min y of :meth:`footdesign.profile.FootProfile.from_table`'s points to
-    rounding.
+    the typical stance's foot angles (:func:`stance_range_rad` of ``gamma_rad``, rad, and
+    ``stance``), :func:`footdesign.rollover.rollover_radius_m`. Equal to the x extent and
+    −min y of :meth:`footdesign.profile.FootProfile.from_table`'s points to rounding.
     """
     h = table.support(np.array([-0.5 * math.pi, 0.0, 0.5 * math.pi]))[0]
-    return float(h[0] + h[2]), float(h[1]), rollover_radius_m(table, gamma_rad)
+    return float(h[0] + h[2]), float(h[1]), rollover_radius_m(
+        table, stance_range_rad(gamma_rad, stance))
+
+
+def stance_range_rad(gamma_rad: FloatArray, stance: NDArray[np.intp] | None = None
+                     ) -> FloatArray:
+    """Return the typical stance's first and last foot angles (2,), rad.
+
+    The medians over the stances of each one's first and last sample (samples of a stance in
+    time order); without ``stance``, the angles' least and greatest. Not the least and
+    greatest of all: the extremes of noisy angles lie beyond every stance's own range, where
+    the foot pivots (ρ = 0), and the radius over them came out 14 mm low on the 1.5 mm round
+    trip (251 against 265 mm for the true foot itself, seed 0); a stance's first sample is off
+    its true angle either way, and the median over the stances is not moved outward.
+    """
+    g = np.asarray(gamma_rad, dtype=float)
+    if stance is None:
+        return np.array([float(np.min(g)), float(np.max(g))])
+    ends = [(g[stance == s][0], g[stance == s][-1]) for s in np.unique(stance)]
+    first, last = np.median(np.array(ends), axis=0)
+    return np.array([float(first), float(max(last, first))])
 
 
 def measure_sd_m(bootstrap_sd_m: float, floor_m: float) -> float:

@@ -23,8 +23,22 @@ route, against 15–66 mm for the SD.
 
 The same replicates, edges chosen again, give the robust SDs of the plausibility check's
 measures (:func:`footdesign.plausibility_measures.foot_measures_m`: length, ankle height, and
-the roll-over radius over each replicate's own foot angles, as the full fit's is over its own),
-on which :func:`footdesign.plausibility.assess` decides a measure near its human range.
+the roll-over radius over each replicate's own typical stance range, as the full fit's is over
+its own), on which :func:`footdesign.plausibility.assess` decides a measure near its human
+range.
+
+Every SD is multiplied by :func:`small_sample_factor`, √(S / (S − 1)): a bootstrap over S
+stances spreads as the plug-in variance, (S − 1)/S of the unbiased one. Coverage over 20
+seeds of the 1.5 mm round trip (``rocker_foot``, 5 stances through −20°..30°), the truth within
+±1 / ±2 SD, plug-in → corrected (and the radius over the typical stance range,
+:func:`footdesign.plausibility_measures.stance_range_rad`): heel 50/80 → 55/85 %, toe
+15/50 → 20/55 %, length 55/65 → 55/75 %, ankle height 60/90 → 65/90 %, radius 40/75 →
+75/95 % (its bias −9.7 → +4.6 mm). The toe's error is a bias the bootstrap cannot see: the
+stances end at 30°, the true toe rocker at 40°, and the fitted toe lies 7 mm short and 5 mm
+low on average; on ``human_like_foot`` (pivots at −33° and 38°, 2 mm) the ends are 23–33 mm
+RMS off for SDs of 10–11 mm, its length 44 mm short: where the data stop, only the
+plausibility check's ``extrapolated`` and pivot/arc terms speak (radius there: 45/65 →
+65/90 %).
 """
 
 from __future__ import annotations
@@ -71,6 +85,18 @@ def robust_sd(samples: FloatArray) -> FloatArray:
     return np.asarray(0.5 * (hi - lo))
 
 
+def small_sample_factor(stances: int) -> float:
+    """Return √(S / (S − 1)), by which a bootstrap over S stances understates an SD.
+
+    The bootstrap draws from the S stances as they are: their spread is the plug-in one, with
+    divisor S, not the unbiased S − 1, so the bootstrap variance of a mean over stances is
+    (S − 1)/S of its unbiased estimate (Efron and Tibshirani 1993, §5.2; Hesterberg 2015,
+    "narrowness bias"): 10 % low in SD at five stances, 29 % at two. Every SD of
+    `stance_bootstrap` is multiplied by this factor.
+    """
+    return math.sqrt(stances / (stances - 1.0))
+
+
 def stance_bootstrap(data: StanceData, full: JointState, params: FitParams) -> FitUncertainty:
     """Resample the stances ``bootstrap_replicates`` times and refit (see the module notes).
 
@@ -104,10 +130,11 @@ def stance_bootstrap(data: StanceData, full: JointState, params: FitParams) -> F
         state = refit(data, full, pick, params, designs=designs)  # the ends: edges chosen again
         assert state.table is not None
         ends.append(ends_of(state.table))
-        measures.append(foot_measures_m(state.table, state.gamma_rad))
-    h_sd = np.std(np.array(heights), axis=0, ddof=1)
-    end_sd = np.sqrt(np.sum(robust_sd(np.array(ends)) ** 2, axis=1))
-    length_sd, height_sd, radius_sd = (float(v) for v in robust_sd(np.array(measures)))
+        measures.append(foot_measures_m(state.table, state.gamma_rad, data.subset(pick)[0].stance))
+    inflate = small_sample_factor(data.count)
+    h_sd = inflate * np.std(np.array(heights), axis=0, ddof=1)
+    end_sd = inflate * np.sqrt(np.sum(robust_sd(np.array(ends)) ** 2, axis=1))
+    length_sd, height_sd, radius_sd = (inflate * float(v) for v in robust_sd(np.array(measures)))
     return FitUncertainty(method=METHOD, replicates=params.bootstrap_replicates,
                           heel_sd_m=float(end_sd[0]), toe_sd_m=float(end_sd[1]),
                           profile_sd_max_m=float(h_sd.max()), gamma_rad=grid, h_sd_m=h_sd,

@@ -116,15 +116,18 @@ def bent(path, depth_m):
 def test_one_legs_bent_heights_make_the_ends_uncertain():
     # crossing seed 0: the stance heights 2–4 mm low toward both ends of the roll, a bias each
     # leg's rolling fit gives all its stances, so the stance bootstrap does not see it. Here the
-    # right leg's heights bend 3 mm: the feet fitted apart disagree at the ends, the unbent
-    # set (the clean round trip's, one stance more) stays good.
+    # right leg's heights bend 3 mm: the feet fitted apart disagree at the ends (toes 8.1 mm
+    # apart), the resampled stances mix the bent and the unbent and both ends' bootstrap SDs
+    # pass 4 mm (heel 10, toe 4.2 mm, √(6/5) × the plug-in ones). The toes' gap is then within
+    # the sides' own noise, 2 × 4.2 mm (before the small-sample factor, 2 × 3.9 mm: a 1.2 mm
+    # left–right share). The unbent set (the clean round trip's, one stance more) stays good.
     paths = with_legs(stance_set(TRUTH, noise_m=0.0003, seed=0, stances=6), "LRLRLR")
     clean = fit_quietly(paths)
     assert (clean["confidence"], clean["confidence_reasons"]) == ("good", [])
     info = fit_quietly([bent(p, 0.003) if p.leg == "R" else p for p in paths])
     assert info["plausible"] is True
-    lines = [r for r in info["confidence_reasons"] if "left–right" in r]
-    assert info["confidence"] == "uncertain" and lines, info["confidence_reasons"]
+    lines = [r for r in info["confidence_reasons"] if r.startswith(("heel end", "toe end"))]
+    assert info["confidence"] == "uncertain" and len(lines) == 2, info["confidence_reasons"]
     assert all("is more than 4.0 mm" in r for r in lines)
 
 

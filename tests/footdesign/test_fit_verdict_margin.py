@@ -17,10 +17,16 @@ import numpy as np
 import pytest
 
 from footdesign import PlausibilityParams, fit_foot_stances
+from footdesign.fit.bootstrap import small_sample_factor
 from footdesign.fit.params import MeasuredPath
 from footdesign.fit.synthetic import rocker_foot, stance_set
 from footdesign.plausibility import FitEvidence, assess
-from footdesign.plausibility_measures import HumanRange, check_range, foot_measures_m
+from footdesign.plausibility_measures import (
+    HumanRange,
+    check_range,
+    foot_measures_m,
+    stance_range_rad,
+)
 from footdesign.plausibility_noise import measure_noise_floor_m
 
 TRUTH = rocker_foot()
@@ -84,9 +90,10 @@ def test_a_foot_near_a_limit_is_plausible_with_a_warning(fitted):
     # of its own bootstrap SDs above its radius: near (plausible, said) and out (implausible).
     verdict = fitted.plausibility
     radius, sd = verdict.rollover_radius_m, verdict.measure_sd_m[2]
-    # measured 242 ± 5.2 mm; the truth's 265 mm is 4.4 SD away: the smoothed profile's bias,
-    # which a bootstrap over stances cannot see (one more reason for a margin, not a zero one)
+    # measured 260 ± 9.2 mm, the truth 265 mm (0.5 SD); it was 242 ± 5.2 (4.4 SD off) over
+    # the extremes of all the foot angles and with the plug-in bootstrap SD
     assert verdict.plausible and 0.001 < sd < 0.03
+    assert abs(radius - 0.265) < 2.0 * sd
     evidence = FitEvidence(gamma_rad=fitted.gamma_rad, rmse_m=fitted.report.rmse_m,
                            free_noise_m=fitted.report.free_noise_m, stance=fitted.stance,
                            measure_sd_m=verdict.measure_sd_m)
@@ -144,3 +151,24 @@ def test_an_uncertainty_excuses_only_a_small_excursion():
     radius = HumanRange(lo_l=0.15, hi_l=0.6, leg_m=LEG, margin_sd=2.0, margin_frac=0.1)
     assert check_range("roll-over radius", 0.136, 0.036, radius)[0] == []
     assert check_range("roll-over radius", 0.131, 0.036, radius)[0] != []  # 10.9 % below
+
+
+def test_the_radius_is_over_the_typical_stance_not_the_extreme_angles():
+    # five stances through −20°..30° ± 1°, their angles 1° noisy: the extremes of all reach
+    # beyond every stance's range, where the foot pivots (ρ = 0), and the true foot's radius
+    # over them is 251 mm, not its 265; over the medians of the stances' first and last
+    # samples it is the truth's to within the stances' own jitter
+    rng = np.random.default_rng(0)
+    stance = np.repeat(np.arange(5), 30)
+    ends = np.radians(np.array([-20.0, 30.0]) + rng.normal(0.0, 1.0, (5, 2)))
+    gamma = np.concatenate([np.linspace(a, b, 30) for a, b in ends])
+    gamma = gamma + np.radians(rng.normal(0.0, 1.0, gamma.size))
+    typical = stance_range_rad(gamma, stance)
+    assert np.degrees(typical) == pytest.approx([-20.0, 30.0], abs=1.5)  # 1°/√5 and noise
+    assert foot_measures_m(TRUTH.table, gamma, stance)[2] == pytest.approx(0.265, abs=4e-3)
+    assert foot_measures_m(TRUTH.table, gamma)[2] < 0.258  # over the extremes: low
+
+
+def test_the_bootstrap_sds_are_corrected_for_few_stances():
+    assert small_sample_factor(5) == pytest.approx(math.sqrt(1.25))  # 10 % at five stances
+    assert small_sample_factor(2) == pytest.approx(math.sqrt(2.0))
