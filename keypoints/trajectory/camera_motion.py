@@ -12,7 +12,11 @@ same and are refused the same way.
 
 The drift: per forward footfall, over its middle third (flat foot), each contact keypoint's
 Theil–Sen slope of x against time, the median over the keypoints; the median over the
-footfalls, in the walking direction (m/s).
+footfalls, in the walking direction (m/s). Only the samples read count: a sample interpolated
+across absent frames lies on the chord of its two neighbours, and every pair it makes with
+them has that one slope, which then outweighs the others in the median (the real clip with a
+quarter of its frames removed, seed 5, its stances kept: −0.18 m/s with them, a moving camera
+said; +0.07 without; +0.44 on all its frames).
 """
 
 from __future__ import annotations
@@ -39,6 +43,11 @@ def _slope(t_s: np.ndarray, x: np.ndarray) -> float:
     return float(np.median((v[j] - v[i]) / (t[j] - t[i])))
 
 
+def _observed(leg: LegPoints, t: int) -> np.ndarray:
+    """Return the leg's contacts (P, 2) at sample ``t``, NaN where none was read (filled)."""
+    return np.where(np.isfinite(leg.contacts_raw[t]), leg.contacts[t], np.nan)
+
+
 def planted_drift_m_s(legs: dict[str, LegPoints], used: list[tuple[Footfall, int]],
                       ground: GroundLine, px_per_m: float, rate_hz: float) -> float:
     """Return the planted feet's mid-stance x speed (m/s, + forward; NaN: none measured).
@@ -58,8 +67,8 @@ def planted_drift_m_s(legs: dict[str, LegPoints], used: list[tuple[Footfall, int
         n = fall.stop - fall.start
         a, b = fall.start + n // 3, fall.start + n - n // 3
         side = fall.side[a - fall.start:b - fall.start]
-        points = np.stack([legs[SIDES[s]].contacts[t] for s, t in zip(side, range(a, b),
-                                                                       strict=True)])
+        points = np.stack([_observed(legs[SIDES[s]], t) for s, t in zip(side, range(a, b),
+                                                                         strict=True)])
         x = ground.to_ground(points, fall.leg)[..., 0] / px_per_m * direction  # (m, P)
         t = np.arange(a, b) / rate_hz
         drifts.append(nanmedian(np.array([_slope(t, x[:, k]) for k in range(x.shape[1])])))

@@ -32,6 +32,12 @@ _REFINE_S = 0.035
 _SAME_M = 0.05
 SAME_FOOT_M = _SAME_M  # two labels' points closer than this are one foot (`one_foot`)
 _ANCHOR_M = 0.25
+#: Unseen samples tolerated next to a stance's events (`_swing_seen`): a quarter of the
+#: shortest walking stance (0.6 s at 1.7 m/s; min_stance_s is 0.2 s), so at most that much of
+#: the stance's end is unknown, and under half of any walking swing (`_BLIND_S`), so no step
+#: hides in it. Longer than `CleanParams.max_gap_s` (0.12 s, interpolated in the keypoints
+#: stage) by the sample an outlier next to a hole adds.
+_EVENT_GAP_S = 0.15
 _BORDER_SAMPLES = 3  # a short footfall cut by the data's edge is reported from 3 samples
 SIDES = ("L", "R")
 
@@ -155,9 +161,9 @@ def _footfall(members: list[tuple[int, int]], state: FootState, swing: int,
     before the data ended on both sides (the run ends before the data does, or after the
     toe-off the linked foot ended the data more than ``_SAME_M`` from where it left: it
     swings low, not rests), and both feet are seen for ``swing`` samples before heel strike
-    and after toe-off, every contact part of the foot seen near each event (within ``swing``
-    samples: toes outside the picture, heel inside, would make the heel lifting look like the
-    toe-off).
+    and after toe-off (`_swing_seen`: a short hole among them allowed), every contact part of
+    the foot seen near each event (within as many samples: toes outside the picture, heel
+    inside, would make the heel lifting look like the toe-off).
     """
     start, stop = members[0][0], members[-1][0] + 1
     side = np.zeros(stop - start, dtype=int)
@@ -171,15 +177,25 @@ def _footfall(members: list[tuple[int, int]], state: FootState, swing: int,
     first, last = linked[0][0], linked[-1][0]
     left = last < n - 1 or abs(state.ankle_x_m[linked[-1]] - state.ankle_x_m[members[-1]]) \
         > _SAME_M
-    inside = start >= swing and stop + swing <= n \
-        and bool(seen[start - swing:start].all()) and bool(seen[stop:stop + swing].all()) \
-        and _parts_seen(state, start, side[0], swing) and _parts_seen(state, stop - 1, side[-1],
-                                                                       swing)
+    gap = int(np.floor(_EVENT_GAP_S * state.rate_hz + 1e-9))
+    inside = _swing_seen(seen[:start][::-1], swing, gap) and _swing_seen(seen[stop:], swing, gap) \
+        and _parts_seen(state, start, side[0], swing + gap) \
+        and _parts_seen(state, stop - 1, side[-1], swing + gap)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # the ankle unseen throughout: NaN
         x_median = float(np.nanmedian(x))
     return Footfall(start=start, stop=stop, side=side, leg=leg, x_m=x_median,
                     complete=0 < first and left and inside, border=not inside)
+
+
+def _swing_seen(seen: np.ndarray, swing: int, gap: int) -> bool:
+    """Whether ``swing`` of the first ``swing + gap`` samples away from an event are seen.
+
+    ``seen`` (bool, from the event outward): both feet seen. Up to ``gap`` unseen samples
+    (`_EVENT_GAP_S`: absent frames, a rejected keypoint) only make the event's time that
+    uncertain; the data's edge (fewer samples left) or a longer hole leave the stance cut.
+    """
+    return int(seen[:swing + gap].sum()) >= swing
 
 
 def _parts_seen(state: FootState, at: int, side: int, swing: int) -> bool:

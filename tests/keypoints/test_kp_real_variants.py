@@ -216,7 +216,8 @@ def _overlaps(rows: list[tuple[int, int]], first: float, last: float) -> bool:
 
 
 @pytest.mark.parametrize(("name", "per_frame"), [("fps15", 0.5), ("dup_from15", 1.0),
-                                                 ("claim25", 1.0), ("drop10", 1.0)])
+                                                 ("claim25", 1.0), ("drop10", 1.0),
+                                                 ("drop25", 1.0)])
 def test_no_stance_is_lost_silently(name: str, per_frame: float, frames: list, original,
                                     tmp_path: Path) -> None:
     """Each of the original's stances, at its frames in the variant (×0.5 every other frame),
@@ -238,8 +239,11 @@ def test_no_stance_is_lost_silently(name: str, per_frame: float, frames: list, o
 #: (`RawFrames.frame_step` over the frames with a person: the same samples as fps15): now
 #: both −9 mm long, −6 mm high, the same stances. The 25 / 24 fps claims
 #: and the 10 % dropped files were +120 / +87 / +153 mm until the legs' rolling lines had to
-#: confirm each other (`leg_floors.rolling_confirmed`).
-@pytest.mark.parametrize("name", ["claim25", "claim24", "drop10", "fps15", "dup_from15"])
+#: confirm each other (`leg_floors.rolling_confirmed`). A quarter of the files lost (drop25)
+#: kept 3 of the 5 stances and gave a 223 mm foot until a short hole next to an event stopped
+#: making a stance incomplete (`footfalls._swing_seen`): now 5 stances, 225 / 101 mm.
+@pytest.mark.parametrize("name", ["claim25", "claim24", "drop10", "drop25", "fps15",
+                                  "dup_from15"])
 def test_timing_variants_keep_stances_and_foot(name: str, frames: list, original,
                                                tmp_path: Path) -> None:
     """Another frame rate, or files lost: the same stance count and the foot within one SD of
