@@ -13,10 +13,26 @@ EXAMPLE_FOOT_CSV = Path(__file__).parent / "data" / "foot_example_human.csv"
 
 
 @pytest.fixture(scope="session")
-def cycle():
+def cold_cycle():
+    """``cold_cycle(name)``: ``find_limit_cycle(CompliantBiped(), foot)`` without a guess on the
+    foot ``data/<name>.csv``, searched once per session (a pure function of the walker and the
+    foot: every module that reads the same cold search shares it; a LimitCycle is frozen)."""
+    found = {}
+
+    def get(name: str):
+        if name not in found:
+            foot = FootProfile.from_csv(EXAMPLE_FOOT_CSV.parent / f"{name}.csv")
+            found[name] = find_limit_cycle(CompliantBiped(), foot)
+        return found[name]
+
+    return get
+
+
+@pytest.fixture(scope="session")
+def cycle(cold_cycle):
     """The Table I biped's limit cycle at −3° on the bundled example's fitted foot (searched
     once for every module that continues it to a nearby slope)."""
-    lc = find_limit_cycle(CompliantBiped(), FootProfile.from_csv(EXAMPLE_FOOT_CSV))
+    lc = cold_cycle(EXAMPLE_FOOT_CSV.stem)
     assert lc.found, lc.reason
     return lc
 

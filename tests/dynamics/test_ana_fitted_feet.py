@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dynamics import CompliantBiped, find_limit_cycle
+from dynamics import CompliantBiped
 from dynamics.analysis.map_noise import noise_floor
 from dynamics.analysis.search import SearchLog, SearchSettings, morph_search, reference_circle
 from dynamics.analysis.section import Section
@@ -53,9 +53,9 @@ def _foot(name):
 
 
 @pytest.fixture(scope="module", params=sorted(EXPECTED))
-def fitted(request):
-    foot = _foot(request.param)
-    return request.param, foot, find_limit_cycle(BIPED, foot)
+def fitted(request, cold_cycle):
+    """(name, foot, its cold search): conftest's, shared with the modules that read it."""
+    return request.param, _foot(request.param), cold_cycle(request.param)
 
 
 def test_fitted_foot_gait_is_found_and_flip_unstable(fitted):

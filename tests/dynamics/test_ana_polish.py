@@ -99,8 +99,8 @@ def example_foot():
 
 
 @pytest.fixture(scope="module")
-def example_cycle(example_foot):
-    return find_limit_cycle(BIPED, example_foot)
+def example_cycle(cycle):
+    return cycle  # find_limit_cycle(BIPED, example_foot), shared (conftest)
 
 
 def test_a_cold_search_and_a_warm_start_give_one_fixed_point(example_foot, example_cycle):
@@ -130,11 +130,11 @@ def _human_case_foot():
 
 # measured (the default seeds; main before this change in brackets): 41 (56), 45 (48), 57 (58);
 # the budget for a gait found from the default seeds is 60
-@pytest.mark.parametrize("make", [lambda: FootProfile.from_csv(DATA / "foot_example_human.csv"),
-                                  _human_case_foot, lambda: FootProfile.circle(0.1)],
+@pytest.mark.parametrize("make", [None, _human_case_foot, lambda: FootProfile.circle(0.1)],
                          ids=["example", "human_case", "circle_0.1"])
-def test_the_cold_search_finds_the_gait_in_at_most_60_map_calls(make):
-    lc = find_limit_cycle(BIPED, make())
+def test_the_cold_search_finds_the_gait_in_at_most_60_map_calls(make, cycle):
+    # the example: conftest's cold search of foot_example_human.csv (the same call)
+    lc = cycle if make is None else find_limit_cycle(BIPED, make())
     assert lc.found and lc.strategy.startswith("direct search")
     assert lc.map_calls <= 60
     assert lc.jacobian_calls == 2  # the polish: DG at Newton's point and at the polished one

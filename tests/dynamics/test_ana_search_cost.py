@@ -28,17 +28,17 @@ def example_foot():
 
 
 @pytest.fixture(scope="module")
-def example_cycle(example_foot):
-    return find_limit_cycle(BIPED, example_foot)
+def example_cycle(cold_cycle):
+    return cold_cycle("foot_example")  # find_limit_cycle(BIPED, example_foot), shared
 
 
 # measured 60, 31, 41 (a growing trust radius for the seeds' Newton, stale Broyden directions
 # refreshed after 2 trials, the polish's last DG step as the plausibility record; before: 54, 31,
 # 49 with the walks ranked by their energy balance, 46, 27, 90 in the previous order)
-@pytest.mark.parametrize(("name", "budget"), [("foot_example.csv", 60), ("foot_hl12.csv", 60),
-                                               ("foot_example_human.csv", 60)])
-def test_default_search_finds_the_gait_within_its_map_call_budget(name, budget):
-    lc = find_limit_cycle(BIPED, FootProfile.from_csv(DATA / name))
+@pytest.mark.parametrize(("name", "budget"), [("foot_example", 60), ("foot_hl12", 60),
+                                               ("foot_example_human", 60)])
+def test_default_search_finds_the_gait_within_its_map_call_budget(name, budget, cold_cycle):
+    lc = cold_cycle(name)  # find_limit_cycle(BIPED, data/<name>.csv), shared (conftest)
     assert lc.found and lc.strategy.startswith("direct search")
     assert lc.map_calls <= budget
     # the polish: DG at Newton's point, one exact Newton step, DG there (the multipliers' DG)
@@ -101,10 +101,10 @@ def test_newton_gives_up_after_its_failure_budget():
     assert capped.map_calls < free.map_calls
 
 
-def test_the_walk_of_least_rate_change_is_newtons_first_start():
+def test_the_walk_of_least_rate_change_is_newtons_first_start(cycle):
     # the bundled example's foot: the longest walk (seed 4) ran into flight before, the walk
     # that keeps its rates over a step converges first time
-    lc = find_limit_cycle(BIPED, FootProfile.from_csv(DATA / "foot_example_human.csv"))
+    lc = cycle  # find_limit_cycle(BIPED, foot_example_human.csv), shared (conftest)
     newton = [line for line in lc.attempts if line.startswith("direct seed")]
     assert len(newton) == 1 and "converged" in newton[0]
 
@@ -138,9 +138,10 @@ def test_search_settings_reject_unknown_floquet_route():
 
 
 def test_a_warm_start_from_another_foots_gait_still_gives_this_foots_gait(example_foot,
-                                                                          example_cycle):
+                                                                          example_cycle,
+                                                                          cold_cycle):
     # an old cache: the gait (and DG) of another fitted foot, same walker and slope
-    other = find_limit_cycle(BIPED, FootProfile.from_csv(DATA / "foot_hl12.csv"))
+    other = cold_cycle("foot_hl12")  # find_limit_cycle(BIPED, foot_hl12.csv), shared
     assert other.found and np.max(np.abs(other.state - example_cycle.state)) > 1e-3
     warm = find_limit_cycle(BIPED, example_foot, other.state,
                             jacobian=other.multipliers.matrix)

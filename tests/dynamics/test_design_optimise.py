@@ -42,11 +42,11 @@ SETTINGS = DesignSettings(anchor_radii_m=(0.3,), anchor_centres_x_m=(-0.02, 0.0)
 
 
 @pytest.fixture(scope="module")
-def base():
+def base(cold_cycle):
     foot = FootProfile.from_csv(DATA / "foot_hl8.csv")
     lo, hi = foot.roll_range_rad
     ref = ReferencePath.of_foot(foot, np.linspace(lo - 0.15, hi + 0.35, 60))
-    cycle = find_limit_cycle(BIPED, foot)
+    cycle = cold_cycle("foot_hl8")  # find_limit_cycle(BIPED, foot), shared (conftest)
     assert cycle.found and not cycle.stable
     return foot, ref, cycle
 

@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 
 import dynamics.design.period_two_rows as rows_module
-from dynamics import CompliantBiped, SearchSettings, find_limit_cycle
+from dynamics import CompliantBiped, SearchSettings
 from dynamics.design import SlopeMapSettings, serial_map, slope_map
 from dynamics.design.branch_predictor import (
     BranchPoint,
@@ -168,8 +168,8 @@ def test_the_rows_do_not_depend_on_the_checks_timing(monkeypatch):
 
 
 @pytest.fixture(scope="module")
-def routes():
-    lc = find_limit_cycle(BIPED, FOOT)
+def routes(cycle):
+    lc = cycle  # find_limit_cycle(BIPED, FOOT), shared (conftest)
     assert lc.found, lc.reason
     settings = SlopeMapSettings(slope_range_deg=(-6.0, -3.0), points=13)
     now = slope_map(BIPED, FOOT, lc, settings=settings, map_fn=serial_map)

@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dynamics import CompliantBiped, SearchSettings, Section, find_limit_cycle
+from dynamics import CompliantBiped, SearchSettings, Section
 from dynamics.design import SlopeMapSettings, serial_map, slope_map
 from footdesign import FootProfile
 
@@ -35,8 +35,8 @@ GRID = {"slope_range_deg": (-4.0, -1.5), "points": 11}
 
 
 @pytest.fixture(scope="module")
-def maps():
-    cycle = find_limit_cycle(BIPED, FOOT)
+def maps(cycle):
+    # cycle: find_limit_cycle(BIPED, FOOT), shared (conftest)
     assert cycle.found, cycle.reason
     return {rtol: slope_map(BIPED, FOOT, cycle, map_fn=serial_map,
                             settings=SlopeMapSettings(**GRID, rtol=rtol))

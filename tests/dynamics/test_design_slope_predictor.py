@@ -116,7 +116,7 @@ def test_threads_give_the_serial_map_and_each_row_one_dg(start):
     assert serial.jacobian_calls == p1 + 2 * p2
 
 
-def test_the_branch_end_says_why():
+def test_the_branch_end_says_why(cycle):
     """The bundled example's fitted foot walks up to −0.5°; past it the gait's step grows too
     slow to be plausible (or the map fails): the event names the last, most halved attempt."""
     from pathlib import Path
@@ -125,8 +125,7 @@ def test_the_branch_end_says_why():
     from footdesign import FootProfile
 
     foot = FootProfile.from_csv(Path(__file__).parent / "data" / "foot_example_human.csv")
-    biped = CompliantBiped()
-    cycle = find_limit_cycle(biped, foot)
+    biped = CompliantBiped()  # cycle: find_limit_cycle(biped, foot), shared (conftest)
     assert cycle.found, cycle.reason
     smap = slope_map(biped, foot, cycle, settings=SlopeMapSettings(
         slope_range_deg=(-3.0, -0.25), points=12, period_two=False))

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dynamics import CompliantBiped, DynamicsError, SearchSettings, Section, find_limit_cycle
+from dynamics import CompliantBiped, DynamicsError, SearchSettings, Section
 from dynamics.analysis.floquet import floquet_multipliers, subspace_multipliers
 from dynamics.analysis.tangent import tangent_basis, tangent_rtol
 from dynamics.design import SlopeMapSettings
@@ -25,8 +25,8 @@ BIPED = CompliantBiped()
 
 
 @pytest.fixture(scope="module")
-def fixed_point():
-    lc = find_limit_cycle(BIPED, FOOT)
+def fixed_point(cycle):
+    lc = cycle  # find_limit_cycle(BIPED, FOOT), shared (conftest)
     assert lc.found, lc.reason
     section = Section(BIPED, FOOT)
     z = section.restrict(lc.state)

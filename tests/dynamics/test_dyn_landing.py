@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dynamics import CompliantBiped, Section, find_limit_cycle, gait_map
+from dynamics import CompliantBiped, Section, gait_map
 from dynamics.model.constraints import foot_arrays
 from dynamics.simulation.kinks import PLAIN_LANDED_RAD, node_fraction, predicted_landing
 from footdesign import FootProfile, SupportTable
@@ -68,10 +68,10 @@ def test_a_kink_just_past_the_end_counts_as_landed():
         assert (plain >= 1.0) == landed
 
 
-def test_plain_steps_on_a_fitted_foot_keep_their_accuracy_at_fewer_right_hand_sides():
+def test_plain_steps_on_a_fitted_foot_keep_their_accuracy_at_fewer_right_hand_sides(cycle):
     walker = CompliantBiped()
     section = Section(walker, FITTED)
-    z = section.restrict(find_limit_cycle(walker, FITTED).state)
+    z = section.restrict(cycle.state)  # find_limit_cycle(walker, FITTED), shared (conftest)
     rng = np.random.default_rng(0)
     for i in range(3):
         x = section.lift(z + (0.0 if i == 0 else 1e-3) * rng.standard_normal(z.size)

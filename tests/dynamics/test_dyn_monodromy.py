@@ -41,8 +41,10 @@ CASES = {
 
 
 @pytest.fixture(scope="module", params=sorted(CASES))
-def cycle(request):
+def cycle(request, cold_cycle):
     walker, foot = CASES[request.param]
+    if request.param == "fitted":  # the default search on foot_example.csv, shared (conftest)
+        return request.param, walker, foot, cold_cycle("foot_example")
     # the full search: on the 0.1 m circle the default (the first seeds' walks) lands on a
     # more unstable gait (|λ| 9.5), whose strongly curved map the FD reference resolves worse
     settings = SearchSettings(search_further=request.param == "circle")

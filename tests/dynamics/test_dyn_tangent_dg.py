@@ -22,8 +22,8 @@ BIPED = CompliantBiped()
 
 
 @pytest.fixture(scope="module")
-def searches():
-    full = find_limit_cycle(BIPED, FOOT)
+def searches(cycle):
+    full = cycle  # find_limit_cycle(BIPED, FOOT), shared (conftest)
     tangent = find_limit_cycle(BIPED, FOOT, settings=SearchSettings(floquet_directions="tangent"))
     assert full.found and tangent.found, (full.reason, tangent.reason)
     return full, tangent
