@@ -122,27 +122,32 @@ TINY_GAIT = ("[gait]\nsteps = 2\nperturbed_starts = 1\nforce_steps = 1\nperiod_t
              "slope_map_deg = [-3.5, -2.5]\nslope_map_points = 2\n")
 
 
-@pytest.mark.parametrize("layout", ["COCO_17", "COCO_133"])
-def test_coco_layouts_are_detected_and_run_end_to_end(tmp_path: Path, layout: str) -> None:
+@pytest.mark.parametrize(("layout", "until"), [("COCO_17", None), ("COCO_133", "foot")])
+def test_coco_layouts_are_detected_and_run_end_to_end(tmp_path: Path, layout: str,
+                                                      until: str | None) -> None:
     """HALPE_26 holds every COCO body and foot point; face and hands are left missing.
 
-    The whole study runs (a tiny gait study: the gait stage reads only the foot).
+    COCO_17 runs the whole study (a tiny gait study) and its report is read. The gait stage
+    reads only the foot, whatever the layout, and the report's rows are the summary table's
+    (`pipeline.summary`), so COCO_133 stops after the foot and its table is read.
     """
     sequence = _as_layout(generate(SequenceSpec(duration_s=3.0, layout="HALPE_26")), layout)
     folder = write_openpose(sequence, tmp_path / layout.lower())
     config = tmp_path / "tiny.toml"
     config.write_text(TINY_GAIT)
-    result = run(tmp_path, str(folder), "--fps", "30", "--config", str(config))
+    stop = [] if until is None else ["--until", until]
+    result = run(tmp_path, str(folder), "--fps", "30", "--config", str(config), *stop)
     assert result.exit_code == 0, result.output
     run_dir = tmp_path / "data" / layout.lower()
     assert json.loads((run_dir / "keypoints" / "tracks.json").read_text())["layout"] == layout
     fit = json.loads((run_dir / "foot" / "fit.json").read_text())
     assert fit["rmse_m"] < 3e-3
-    assert "found" in json.loads((run_dir / "gait" / "gait.json").read_text())
-    report = (run_dir / "report.md").read_text()
-    no_feet = "| foot keypoints | none in COCO_17: heel strike and toe-off estimated" in report
-    assert no_feet == (layout == "COCO_17")
+    no_feet = layout == "COCO_17"
     assert ("estimated from the ankle only" in table_text(result.stdout)) == no_feet
+    if until is None:
+        assert "found" in json.loads((run_dir / "gait" / "gait.json").read_text())
+        report = (run_dir / "report.md").read_text()
+        assert "| foot keypoints | none in COCO_17: heel strike and toe-off estimated" in report
 
 
 def test_suspect_values_are_in_the_summary(tmp_path: Path, example_copy: Path) -> None:
