@@ -10,11 +10,18 @@ table). Process start-up and imports are included: they are part of what a user 
 
 With pytest (``pytest tests/benchmarks/bench_pipeline_batch.py -p no:cacheprovider``) one cold
 batch of 4 trials per worker count is timed with pytest-benchmark.
+
+``--ankles`` instead runs test_pl_batch's sheet with all eight OpenPose seeds (0-7, 2.4 s; seed 3
+with a 0.9 m leg) and both TRC walkers, and prints each trial's fitted ankle height against the
+truth; ``test_ankle_heights_of_eight_seeds`` asserts them within test_pl_batch's 8 mm (that test
+keeps seeds 1, 3 and 5, the farthest: measured +1.5, +3.0, +2.5, +3.7, +4.8, +5.3, +4.0, +5.0 mm
+for seeds 0-7, +0.4 mm for the TRC walkers).
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import os
 import resource
 import shutil
@@ -73,6 +80,37 @@ def measure(trials: int, workers: list[int], until: str | None, config: str | No
         shutil.rmtree(root, ignore_errors=True)
 
 
+def _batch_test_module():
+    """tests/pipeline/test_pl_batch.py as a module (its trial writer)."""
+    spec = importlib.util.spec_from_file_location(
+        "pl_batch_trials", Path(__file__).parents[1] / "pipeline" / "test_pl_batch.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def ankle_errors(root: Path) -> dict[str, float]:
+    """Fitted minus true ankle height (m) of test_pl_batch's trials with seeds 0-7, serial."""
+    import pandas as pd
+
+    lines = _batch_test_module().write_batch_trials(root, tuple(range(8)))
+    (root / "trials.csv").write_text("\n".join(lines) + "\n")
+    run_batch(root / "trials.csv", root / "data", 1, "foot")
+    table = pd.read_csv(root / "data" / "batch.csv", keep_default_na=False)
+    good = table[table["error"] == ""]
+    truth = {"lab_a": 0.08, "lab_b": 0.08, "walk3": 0.1 * 0.9 / 0.98}
+    return {name: float(h) - truth.get(name, 0.1)
+            for name, h in zip(good["name"], good["ankle_height_m"], strict=True)}
+
+
+def test_ankle_heights_of_eight_seeds(tmp_path: Path) -> None:
+    """Every working trial's ankle within 8 mm of the truth (test_pl_batch's reasoning)."""
+    errors = ankle_errors(tmp_path)
+    assert len(errors) == 10
+    assert max(abs(e) for e in errors.values()) <= 8e-3, errors
+
+
 def main() -> None:
     """Print seconds and trials per minute per worker count."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -80,7 +118,13 @@ def main() -> None:
     parser.add_argument("--workers", type=int, nargs="+", default=[1, 2, 4])
     parser.add_argument("--until", default="foot", help="a stage, or 'none' for all")
     parser.add_argument("--config", default=None, help="a TOML config for every trial")
+    parser.add_argument("--ankles", action="store_true", help="the eight seeds' ankle heights")
     args = parser.parse_args()
+    if args.ankles:
+        with tempfile.TemporaryDirectory(prefix="bench-batch-") as root:
+            for name, error in ankle_errors(Path(root)).items():
+                print(f"{name}: ankle {1e3 * error:+.1f} mm from the truth")
+        return
     until = None if args.until == "none" else args.until
     for row in measure(args.trials, args.workers, until, args.config):
         print(f"{row['workers']} worker(s): {row['seconds']:.1f} s wall, {row['cpu_s']:.1f} s "

@@ -1,15 +1,23 @@
 """Many trials at once (issue 12 item 3): batch.csv, failures in their rows, workers, Dask.
 
-Twelve small trials (2.4 s OpenPose walkers, two TRC walkers, one folder without a readable
-frame and one truncated TRC) run ``--until foot``: the gait columns are read from
-``gait/gait.json`` like the others (checked on a hand-made run folder), and the gait stage
-costs ~20 s a trial.
+Six small trials run ``--until foot`` one after the other: three 2.4 s OpenPose walkers (seed
+1, whose foot angles do not settle in the fit's 50 iterations; seed 5, whose fitted ankle is
+the farthest from the truth, +5.3 mm, of the eight seeds bench_pipeline_batch.py ``--ankles``
+runs; seed 3 with its own 0.9 m leg), a TRC walker, a folder without a readable frame and a
+truncated TRC (the other seeds and the second, identical TRC walker: the benchmark's ``--ankles``
+sheet, asserted by its ``test_ankle_heights_of_eight_seeds``). The two-worker and Dask runs
+check that the table does not depend on where a trial runs: a sheet of three (an OpenPose
+walker, the TRC walker and a failing trial: each kind of row) gives the serial run's rows for
+those trials, byte for byte. The gait columns are read from ``gait/gait.json`` like the others
+(checked on a hand-made run folder, and on two trials through the whole study, whose first
+stages are the serial run's, copied: cached by content).
 """
 
 from __future__ import annotations
 
 import importlib.util
 import json
+import shutil
 from pathlib import Path
 
 import pandas as pd
@@ -27,18 +35,22 @@ walker = importlib.util.module_from_spec(_SPEC)
 _SPEC.loader.exec_module(walker)
 
 FAILING = ("empty", "cut")
+WALKERS = (1, 5, 3)  # seed 3: the 0.9 m leg
+SMALL = ("walk1", "lab_a", "cut")  # the two-worker and Dask sheet: one row of each kind
 
 
 def run(data_dir: Path, *args: str):
     return CliRunner().invoke(app, ["--data-dir", str(data_dir), *args])
 
 
-@pytest.fixture(scope="module")
-def trials(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The trial sheet of twelve trials: ten that work, two that fail."""
-    root = tmp_path_factory.mktemp("batch")
+def write_batch_trials(root: Path, seeds: tuple[int, ...]) -> list[str]:
+    """Write the OpenPose walkers ``seeds``, two TRC walkers and two failing trials in ``root``.
+
+    Returns the sheet's lines (header first) in that order: walkers, ``lab_a``, ``lab_b``,
+    ``empty``, ``cut``; walker 3 has a 0.9 m leg.
+    """
     lines = ["path,name,fps,leg_length_m"]
-    for seed in range(8):
+    for seed in seeds:
         write_openpose(generate(SequenceSpec(duration_s=2.4, seed=seed)), root / f"walk{seed}")
         lines.append(f"walk{seed},,30,{'0.9' if seed == 3 else ''}")
     sequence = walker.walker_sequence(duration_s=2.4)
@@ -49,8 +61,21 @@ def trials(tmp_path_factory: pytest.TempPathFactory) -> Path:
     (root / "empty" / f"x_{0:012d}_keypoints.json").write_text("{")
     cut = walker.write_marker_walker(root / "cut.trc", sequence)
     cut.write_bytes(cut.read_bytes()[:-3000])
-    lines += ["empty,empty,30,", "cut.trc,cut,,"]
+    return lines + ["empty,empty,30,", "cut.trc,cut,,"]
+
+
+def _named(lines: list[str], names: tuple[str, ...]) -> list[str]:
+    """The header and the sheet or table lines whose first field (path or name) is in ``names``."""
+    return lines[:1] + [line for line in lines[1:] if line.split(",")[0].split(".")[0] in names]
+
+
+@pytest.fixture(scope="module")
+def trials(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The sheet of six trials (four that work, two that fail); ``small.csv`` beside it."""
+    root = tmp_path_factory.mktemp("batch")
+    lines = [line for line in write_batch_trials(root, WALKERS) if not line.startswith("lab_b")]
     (root / "trials.csv").write_text("\n".join(lines) + "\n")
+    (root / "small.csv").write_text("\n".join(_named(lines, SMALL)) + "\n")
     return root / "trials.csv"
 
 
@@ -63,11 +88,19 @@ def serial(trials: Path) -> tuple[Path, object]:
     return data, result
 
 
+def _same_rows_as_serial(serial, other: Path) -> None:
+    """``other``'s batch.csv is the serial table's header and SMALL rows, byte for byte."""
+    data, _ = serial
+    mine = (other / "batch.csv").read_text().splitlines()
+    assert len(mine) == 1 + len(SMALL)
+    assert mine == _named((data / "batch.csv").read_text().splitlines(), SMALL)
+
+
 def test_batch_table_has_a_row_per_trial_and_the_errors(serial) -> None:
     data, result = serial
     table = pd.read_csv(data / "batch.csv", keep_default_na=False)
-    assert tuple(table.columns) == COLUMNS and len(table) == 12
-    assert table["name"].tolist()[:8] == [f"walk{i}" for i in range(8)]
+    assert tuple(table.columns) == COLUMNS and len(table) == len(WALKERS) + 3
+    assert table["name"].tolist()[:3] == [f"walk{i}" for i in WALKERS]
     failed = table[table["error"] != ""]
     assert failed["name"].tolist() == list(FAILING)
     assert "no person in any of 1 frames" in failed["error"].iloc[0]
@@ -80,35 +113,34 @@ def test_batch_table_has_a_row_per_trial_and_the_errors(serial) -> None:
     # instead of the robot's 0.98 m. 8 mm: 1.5 px (5 mm) keypoint noise at 300 px/m, and on
     # these circle walkers the fitted ankle sits 1-7 mm high (mean +4 mm; the stance fusion's
     # rolling line per leg scatters by about ±4 mm): a known bias, stated in the README
-    expected = {name: 0.1 for name in ankle} | {"lab_a": 0.08, "lab_b": 0.08,
-                                                 "walk3": 0.1 * 0.9 / 0.98}
+    expected = {name: 0.1 for name in ankle} | {"lab_a": 0.08, "walk3": 0.1 * 0.9 / 0.98}
     assert ankle == pytest.approx(expected, abs=8e-3)
     assert (good["gait_found"] == "").all()  # --until foot
     warned = [line for line in result.stderr.splitlines() if line.startswith("warning: ")]
     assert any(line.startswith("warning: trial cut failed:") for line in warned)
     markdown = (data / "batch.md").read_text()
-    assert "![feet and ankle paths](batch.png)" in markdown and markdown.count("\n| ") == 13
+    assert "![feet and ankle paths](batch.png)" in markdown
+    assert markdown.count("\n| ") == len(table) + 1
     assert (data / "batch.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_two_workers_give_the_same_table(trials: Path, serial) -> None:
-    data, _ = serial
     other = trials.parent / "two"
-    result = run(other, "--batch", str(trials), "--until", "foot", "--workers", "2")
+    result = run(other, "--batch", str(trials.parent / "small.csv"), "--until", "foot",
+                 "--workers", "2")
     assert result.exit_code == 0, result.output
-    assert (other / "batch.csv").read_bytes() == (data / "batch.csv").read_bytes()
+    _same_rows_as_serial(serial, other)
 
 
 def test_a_dask_cluster_gives_the_same_table(trials: Path, serial) -> None:
     distributed = pytest.importorskip("distributed")
-    data, _ = serial
     other = trials.parent / "dask"
     with distributed.LocalCluster(processes=False, n_workers=1, threads_per_worker=1,
                                   dashboard_address=None) as cluster:
-        result = run(other, "--batch", str(trials), "--until", "foot", "--scheduler",
-                     cluster.scheduler_address)
+        result = run(other, "--batch", str(trials.parent / "small.csv"), "--until", "foot",
+                     "--scheduler", cluster.scheduler_address)
     assert result.exit_code == 0, result.output
-    assert (other / "batch.csv").read_bytes() == (data / "batch.csv").read_bytes()
+    _same_rows_as_serial(serial, other)
 
 
 def test_a_rerun_recomputes_nothing(trials: Path, serial) -> None:
@@ -123,12 +155,12 @@ def test_a_rerun_recomputes_nothing(trials: Path, serial) -> None:
 
 
 def test_inputs_on_the_command_line_make_a_batch(trials: Path, tmp_path: Path) -> None:
-    folders = [str(trials.parent / "walk0"), str(trials.parent / "lab_a.trc")]
+    folders = [str(trials.parent / "walk1"), str(trials.parent / "lab_a.trc")]
     result = run(tmp_path, *folders, "--fps", "30", "--until", "trajectory")
     assert result.exit_code == 0, result.output
     table = pd.read_csv(tmp_path / "batch.csv", keep_default_na=False)
-    assert table["name"].tolist() == ["walk0", "lab_a"] and (table["error"] == "").all()
-    assert (tmp_path / "walk0" / "trajectory" / "manifest.json").is_file()
+    assert table["name"].tolist() == ["walk1", "lab_a"] and (table["error"] == "").all()
+    assert (tmp_path / "walk1" / "trajectory" / "manifest.json").is_file()
 
 
 def _one_line_error(result, fragment: str) -> None:
@@ -138,12 +170,12 @@ def _one_line_error(result, fragment: str) -> None:
 
 
 def test_batch_mistakes_are_one_line_errors(trials: Path, tmp_path: Path) -> None:
-    walk = str(trials.parent / "walk0")
-    _one_line_error(run(tmp_path, walk, walk), "several trials are named walk0")
-    _one_line_error(run(tmp_path, walk, str(trials.parent / "walk1"), "--name", "x"),
+    walk = str(trials.parent / "walk1")
+    _one_line_error(run(tmp_path, walk, walk), "several trials are named walk1")
+    _one_line_error(run(tmp_path, walk, str(trials.parent / "walk5"), "--name", "x"),
                     "--name names one run")
     sheet = tmp_path / "bad.csv"
-    sheet.write_text("folder,name\nwalk0,a\n")
+    sheet.write_text("folder,name\nwalk1,a\n")
     _one_line_error(run(tmp_path, "--batch", str(sheet)), "columns must be path")
     sheet.write_text(f"path,fps\n{walk},fast\n")
     _one_line_error(run(tmp_path, "--batch", str(sheet)), "line 2: fps 'fast' is not a number")
@@ -175,8 +207,14 @@ def test_trial_row_reads_every_column_from_the_run_files(tmp_path: Path) -> None
     assert trial_row(run_dir, "t")["foot_length_m"] == 0.27  # the fit's own value wins
 
 
-def test_gait_columns_of_a_full_batch(trials: Path, tmp_path: Path) -> None:
-    """Two trials through the whole study (a tiny gait study): the gait columns are gait.json's."""
+def test_gait_columns_of_a_full_batch(trials: Path, serial, tmp_path: Path) -> None:
+    """Two trials through the whole study (a tiny gait study): the gait columns are gait.json's.
+
+    Their keypoints, trajectory and foot stages are the serial run's (copied: the cache keys
+    are the inputs' contents and the parameters, which the [gait] table does not change).
+    """
+    for name in ("walk1", "lab_a"):
+        shutil.copytree(serial[0] / name, tmp_path / "data" / name)
     config = tmp_path / "tiny.toml"
     config.write_text("[gait]\nsteps = 2\nperturbed_starts = 1\nforce_steps = 1\n"
                       "period_two = false\nslope_map_deg = [-3.5, -2.5]\nslope_map_points = 2\n")
