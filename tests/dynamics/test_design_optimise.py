@@ -114,7 +114,7 @@ def test_bounds_that_exclude_stability_report_no_stable_foot(base):
     assert toe - heel <= 0.20
 
 
-def test_multipliers_agree_two_ways_on_the_example_design():
+def test_multipliers_agree_two_ways_on_the_example_design(cold_cycle):
     """The bundled example's fitted foot (foot_example.csv) and its design.
 
     The multipliers from the limit cycle's Jacobian, from a second one at 4× the step and from
@@ -126,7 +126,7 @@ def test_multipliers_agree_two_ways_on_the_example_design():
     foot = FootProfile.from_csv(DATA / "foot_example.csv")
     lo, hi = foot.roll_range_rad
     ref = ReferencePath.of_foot(foot, np.linspace(lo - 0.15, hi + 0.35, 60))
-    cycle = find_limit_cycle(BIPED, foot)
+    cycle = cold_cycle("foot_example")  # find_limit_cycle(BIPED, foot), shared (conftest)
     assert cycle.found
     settings = DesignSettings(anchor_radii_m=(0.3,), anchor_centres_x_m=(-0.02,))
     out = design_foot(BIPED, FootFamily(foot), ref, cycle, settings=settings)
