@@ -37,6 +37,7 @@ _SPEC.loader.exec_module(walker)
 FAILING = ("empty", "cut")
 WALKERS = (1, 5, 3)  # seed 3: the 0.9 m leg
 SMALL = ("walk1", "lab_a", "cut")  # the two-worker and Dask sheet: one row of each kind
+FULL = ("walk1", "lab_a")  # through the whole study
 
 
 def run(data_dir: Path, *args: str):
@@ -71,11 +72,12 @@ def _named(lines: list[str], names: tuple[str, ...]) -> list[str]:
 
 @pytest.fixture(scope="module")
 def trials(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The sheet of six trials (four that work, two that fail); ``small.csv`` beside it."""
+    """The sheet of six trials (four that work, two that fail); ``small.csv``, ``full.csv``."""
     root = tmp_path_factory.mktemp("batch")
     lines = [line for line in write_batch_trials(root, WALKERS) if not line.startswith("lab_b")]
     (root / "trials.csv").write_text("\n".join(lines) + "\n")
     (root / "small.csv").write_text("\n".join(_named(lines, SMALL)) + "\n")
+    (root / "full.csv").write_text("\n".join(_named(lines, FULL)) + "\n")
     return root / "trials.csv"
 
 
@@ -213,14 +215,18 @@ def test_gait_columns_of_a_full_batch(trials: Path, serial, tmp_path: Path) -> N
     Their keypoints, trajectory and foot stages are the serial run's (copied: the cache keys
     are the inputs' contents and the parameters, which the [gait] table does not change).
     """
-    for name in ("walk1", "lab_a"):
+    for name in FULL:
         shutil.copytree(serial[0] / name, tmp_path / "data" / name)
     config = tmp_path / "tiny.toml"
     config.write_text("[gait]\nsteps = 2\nperturbed_starts = 1\nforce_steps = 1\n"
                       "period_two = false\nslope_map_deg = [-3.5, -2.5]\nslope_map_points = 2\n")
-    inputs = [str(trials.parent / "walk1"), str(trials.parent / "lab_a.trc")]
-    result = run(tmp_path / "data", *inputs, "--config", str(config))  # walk1: 30 fps default
+    copied = {n: (tmp_path / "data" / n / "foot" / "manifest.json").read_text() for n in FULL}
+    # the serial run's fps (30, the sheet's) is in walk1's keys: --fps unset would not be
+    result = run(tmp_path / "data", "--batch", str(trials.parent / "full.csv"), "--config",
+                 str(config))
     assert result.exit_code == 0, result.output
+    assert {n: (tmp_path / "data" / n / "foot" / "manifest.json").read_text()
+            for n in FULL} == copied  # taken from the cache
     table = pd.read_csv(tmp_path / "data" / "batch.csv", keep_default_na=False)
     for name, row in zip(table["name"], table.to_dict("records"), strict=True):
         gait = json.loads((tmp_path / "data" / name / "gait" / "gait.json").read_text())
