@@ -215,10 +215,8 @@ def test_a_data_note_keeps_a_clean_fit_from_good():
     assert (info["confidence"], info["confidence_reasons"]) == ("uncertain", [f"input: {note}"])
 
 
-def test_the_level_survives_the_files(tmp_path):
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        fit = fit_foot_stances(stance_set(TRUTH, noise_m=0.0015, seed=0))
+def test_the_level_survives_the_files(tmp_path, rocker_fit):
+    fit = rocker_fit(0)
     fit.save(tmp_path)
     again = FootFit.load(tmp_path).plausibility
     assert again is not None and fit.plausibility is not None

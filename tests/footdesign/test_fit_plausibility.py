@@ -48,8 +48,8 @@ def test_the_truth_is_plausible():
     assert verdict.rollover_radius_m == pytest.approx(0.265, abs=2e-3)
 
 
-def test_a_fitted_human_foot_is_plausible():
-    fit = fit_foot_stances(stance_set(TRUTH, noise_m=0.0015, seed=0))
+def test_a_fitted_human_foot_is_plausible(rocker_fit):
+    fit = rocker_fit(0)
     info = fit.fit_json()
     assert info["plausible"] is True, info["warnings"]
     assert info["foot_length_m"] == pytest.approx(0.2385, abs=0.025)

@@ -39,9 +39,9 @@ def touched_errors(fit):
 
 
 @pytest.fixture(scope="module")
-def fits():
-    return {seed: fit_foot_stances(stance_set(TRUTH, noise_m=0.0015, seed=seed))
-            for seed in range(3)}
+def fits(rocker_fit):
+    """Seeds 0–2 of the 1.5 mm round trip (the shared `rocker_fit`, `conftest.py`)."""
+    return {seed: rocker_fit(seed) for seed in range(3)}
 
 
 @pytest.mark.parametrize("seed", range(3))

@@ -97,13 +97,11 @@ def test_clean_round_trips_state_no_uncertain_end(seed):
 
 
 @pytest.fixture(scope="module")
-def noisy_bootstrapped():
+def noisy_bootstrapped(rocker_fit):
     """The noisy round trips with their 30-replicate bootstrap, and their comparison."""
     out = {}
     for seed in range(3):
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", FitWarning)
-            fit = fit_foot_stances(stance_set(TRUTH, noise_m=0.0015, seed=seed))
+        fit = rocker_fit(seed)
         truth = SimpleNamespace(foot=TRUTH, theta_range_rad=tuple(np.radians((-20.0, 30.0))))
         out[seed] = fit, compare_foot(fit.profile, truth)
     return out

@@ -75,8 +75,9 @@ def test_the_noise_floor_of_the_measures():
 
 
 @pytest.fixture(scope="module")
-def fitted():
-    return fit_foot_stances(stance_set(TRUTH, noise_m=0.0015, seed=0))
+def fitted(rocker_fit):
+    """Seed 0 of the 1.5 mm round trip (the shared `rocker_fit`, `conftest.py`)."""
+    return rocker_fit(0)
 
 
 def test_a_foot_near_a_limit_is_plausible_with_a_warning(fitted):

@@ -19,8 +19,20 @@ import keypoints as kp
 from keypoints.synthetic import CameraSpec, SequenceSpec, case, generate, write_openpose
 from keypoints.synthetic.compare import compare
 
-CASES = [(fps, direction, seed) for fps in (30.0, 60.0) for direction in (1, -1)
-         for seed in (0, 1)]
+#: Each frame rate in each direction, on its hardest seed of 0 and 1: seed 1 in every cell
+#: (mean path 1.07 / 1.30 / 1.57 / 0.78 mm RMS against seed 0's 0.23 / 0.43 / 0.99 / 0.35 mm;
+#: every other number alike: 11 of 11 stances, angle ≤ 0.23°, scale ≤ 0.05 %). The whole
+#: 2 × 2 × 2 grid's numbers: ``python tests/benchmarks/bench_accuracy.py``.
+CASES = [(30.0, 1, 1), (30.0, -1, 1), (60.0, 1, 1), (60.0, -1, 1)]
+ALL_CASES = [(fps, direction, seed) for fps in (30.0, 60.0) for direction in (1, -1)
+             for seed in (0, 1)]
+
+
+def accuracy_spec(fps: float, direction: int, seed: int) -> SequenceSpec:
+    """The issue-3 accuracy walk: 7.2 s, 1.7° roll, dropouts, swaps and a bystander."""
+    return SequenceSpec(fps=fps, direction=direction, seed=seed, duration_s=7.2,
+                        camera=CameraSpec(roll_rad=0.03), dropout=0.03, frame_dropout=0.01,
+                        swap_rate=0.03, bystander=True)
 
 
 def _run(tmp_path: Path, spec: SequenceSpec, params: kp.TrajectoryParams | None = None):
@@ -32,10 +44,7 @@ def _run(tmp_path: Path, spec: SequenceSpec, params: kp.TrajectoryParams | None 
 
 @pytest.mark.parametrize(("fps", "direction", "seed"), CASES)
 def test_accuracy_targets(tmp_path: Path, fps: float, direction: int, seed: int) -> None:
-    spec = SequenceSpec(fps=fps, direction=direction, seed=seed, duration_s=7.2,
-                        camera=CameraSpec(roll_rad=0.03), dropout=0.03, frame_dropout=0.01,
-                        swap_rate=0.03, bystander=True)
-    seq, tracks, traj = _run(tmp_path, spec)
+    seq, tracks, traj = _run(tmp_path, accuracy_spec(fps, direction, seed))
     c = compare(traj, seq.truth, tolerance_s=0.1)
     assert c.n_true == 11
     assert c.n_found == c.n_true and c.n_matched == c.n_true

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import tarfile
 import warnings
+from collections.abc import Callable
 from dataclasses import replace
-from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -51,16 +51,39 @@ def test_noise_free_segments_give_the_aspect_exactly(aspect: float) -> None:
     assert est.spread_fitted < 1e-6 < est.spread_square or aspect == 1.0
 
 
-@pytest.mark.parametrize("aspect", [1.0, 4 / 3, 0.75])
-def test_noisy_segments_within_their_standard_error(aspect: float) -> None:
+@pytest.fixture(scope="module")
+def noisy_draws() -> list[AspectEstimate]:
+    """20 independent draws of 2 px noise on the 4:3-stretched legs (seeds 0–19)."""
+    return [estimate_pixel_aspect(_swinging_legs(4 / 3, noise_px=2.0, seed=s), NAMES)
+            for s in range(20)]
+
+
+def test_noisy_segments_within_their_standard_error(noisy_draws: list[AspectEstimate]
+                                                    ) -> None:
     """2 px noise on 115-px segments: a within 4 SE; the SE itself within a factor 2 of the
-    spread of 20 independent draws (the jackknife is a fair account of the noise)."""
-    draws = [estimate_pixel_aspect(_swinging_legs(aspect, noise_px=2.0, seed=s), NAMES)
-             for s in range(20)]
-    values = np.array([d.aspect for d in draws])
-    ses = np.array([d.se for d in draws])
-    assert np.all(np.abs(values - aspect) < 4 * ses)
+    spread of 20 independent draws (the jackknife is a fair account of the noise; measured
+    median SE / SD 1.32)."""
+    values = np.array([d.aspect for d in noisy_draws])
+    ses = np.array([d.se for d in noisy_draws])
+    assert np.all(np.abs(values - 4 / 3) < 4 * ses)
     assert 0.5 < np.median(ses) / values.std(ddof=1) < 2.0
+
+
+@pytest.mark.parametrize("aspect", [1.0, 0.75])
+def test_noisy_segments_scale_with_the_aspect(aspect: float,
+                                              noisy_draws: list[AspectEstimate]) -> None:
+    """The same noise stretched by another aspect (square, or squeezed): the estimate scales
+    with it, so its relative error and relative SE are the 4:3 draws' within 0.1 SE (the
+    stretch is a change of the fitted unknown, up to the solver's tolerance; measured: over
+    20 draws at 1, 4/3 and 0.75 the median SE / SD is 1.315 at all three). Two seeds here:
+    the 4:3 calibration above then holds at this aspect too (the 20 draws at each aspect:
+    ``python tests/benchmarks/bench_aspect.py``)."""
+    for seed in (0, 1):
+        est = estimate_pixel_aspect(_swinging_legs(aspect, noise_px=2.0, seed=seed), NAMES)
+        ref = noisy_draws[seed]
+        assert abs(np.log(est.aspect / aspect) - np.log(ref.aspect * 3 / 4)) < 0.1 * ref.se
+        assert est.se / est.aspect == pytest.approx(ref.se / ref.aspect, rel=0.1)
+        assert abs(est.aspect - aspect) < 4 * est.se
 
 
 def test_swaps_and_dropouts_do_not_move_it() -> None:
@@ -90,24 +113,32 @@ def test_decision_needs_both_the_tolerance_and_the_se() -> None:
         kp.CleanParams(pixel_aspect=0.0)
 
 
-@cache
-def _raw(name: str, aspect: float, folder: str) -> tuple[kp.RawFrames, ks.Sequence]:
-    """A generated case at a pixel aspect, written and read back."""
-    spec = case(name, 0)
-    spec = replace(spec, camera=replace(spec.camera, pixel_aspect=aspect))
-    sequence = ks.generate(spec)
-    ks.write_openpose(sequence, Path(folder))
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return kp.read_openpose(folder, fps=spec.fps), sequence
+@pytest.fixture(scope="module")
+def raw_of(tmp_path_factory: pytest.TempPathFactory
+           ) -> Callable[[str, float], tuple[kp.RawFrames, ks.Sequence]]:
+    """A generated case at a pixel aspect, written and read back (once per module)."""
+    done: dict[tuple[str, float], tuple[kp.RawFrames, ks.Sequence]] = {}
+
+    def raw(name: str, aspect: float) -> tuple[kp.RawFrames, ks.Sequence]:
+        if (name, aspect) not in done:
+            spec = case(name, 0)
+            spec = replace(spec, camera=replace(spec.camera, pixel_aspect=aspect))
+            sequence = ks.generate(spec)
+            folder = tmp_path_factory.mktemp(name)
+            ks.write_openpose(sequence, folder)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                done[name, aspect] = kp.read_openpose(folder, fps=spec.fps), sequence
+        return done[name, aspect]
+    return raw
 
 
 @pytest.mark.parametrize("name", ["human_foot", "knee_flexion", "noise_3", "fps_24"])
 @pytest.mark.parametrize("aspect", [1.0, 4 / 3, 0.75, 1.1])
-def test_generator_aspect_within_its_se(tmp_path: Path, name: str, aspect: float) -> None:
+def test_generator_aspect_within_its_se(raw_of, name: str, aspect: float) -> None:
     """The walker's track gives the camera's pixel aspect within 4 SE (measured: at most
     2.8 SE; 0.5 % bias at 1.5 px noise, SE 0.3 %; at 3 px SE 1.2 %)."""
-    raw, _ = _raw(name, aspect, str(tmp_path))
+    raw, _ = raw_of(name, aspect)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         tracks = kp.track_walker(raw)
@@ -119,10 +150,10 @@ def test_generator_aspect_within_its_se(tmp_path: Path, name: str, aspect: float
 
 @pytest.mark.parametrize("name", ["human_foot", "yaw", "approaching", "oblique_25",
                                   "high_camera", "everything"])
-def test_square_pixels_change_nothing(tmp_path: Path, name: str) -> None:
+def test_square_pixels_change_nothing(raw_of, name: str) -> None:
     """Square pixels (even a 25° yaw or a pitched camera, which squeeze one axis of the
     walker's plane by up to 13 %, within their SE): the very track `track_walker` gives."""
-    raw, _ = _raw(name, 1.0, str(tmp_path))
+    raw, _ = raw_of(name, 1.0)
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # no correction warning
         warnings.filterwarnings("ignore", message="(?!non-square)")
@@ -132,11 +163,11 @@ def test_square_pixels_change_nothing(tmp_path: Path, name: str) -> None:
         assert np.array_equal(getattr(square, field), getattr(plain, field), equal_nan=True)
 
 
-def test_anamorphic_pixels_corrected_with_a_note(tmp_path: Path) -> None:
+def test_anamorphic_pixels_corrected_with_a_note(raw_of) -> None:
     """4:3 shown 16:9: a warning and a ``source_notes`` line name the estimate; the corrected
     x is the true one within the estimate's SE (0.3 % of the walker's span)."""
-    raw, _ = _raw("human_foot", 4 / 3, str(tmp_path / "wide"))
-    square_raw, _ = _raw("human_foot", 1.0, str(tmp_path / "square"))
+    raw, _ = raw_of("human_foot", 4 / 3)
+    square_raw, _ = raw_of("human_foot", 1.0)
     with pytest.warns(UserWarning,
                       match=r"pixels estimated non-square: pixel aspect 1\.3\d+ \(estimat"):
         tracks = track_square_walker(raw)  # correct_aspect is the default
@@ -154,10 +185,10 @@ def test_anamorphic_pixels_corrected_with_a_note(tmp_path: Path) -> None:
     assert span > 500.0
 
 
-def test_an_estimated_aspect_is_only_warned_of_without_correct_aspect(tmp_path: Path) -> None:
+def test_an_estimated_aspect_is_only_warned_of_without_correct_aspect(raw_of) -> None:
     """``correct_aspect=False``: a significant estimate is said (a warning naming the value to
     give, a ``source_notes`` line) and x is left as read: `track_walker`'s keypoints."""
-    raw, _ = _raw("human_foot", 4 / 3, str(tmp_path))
+    raw, _ = raw_of("human_foot", 4 / 3)
     with pytest.warns(UserWarning, match=r"pixels look non-square: pixel aspect 1\.3\d+ .*"
                       r"set pixel_aspect = 1\.3\d+ under \[keypoints\]"):
         tracks = track_square_walker(raw, kp.CleanParams(correct_aspect=False))
@@ -169,9 +200,9 @@ def test_an_estimated_aspect_is_only_warned_of_without_correct_aspect(tmp_path: 
     assert "x left as read" in tracks.info.source_notes[-1]
 
 
-def test_given_aspect_is_used_and_one_switches_it_off(tmp_path: Path) -> None:
+def test_given_aspect_is_used_and_one_switches_it_off(raw_of) -> None:
     """``pixel_aspect`` given: that value, no estimate; 1: never corrected."""
-    raw, _ = _raw("human_foot", 4 / 3, str(tmp_path))
+    raw, _ = raw_of("human_foot", 4 / 3)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         off = track_square_walker(raw, kp.CleanParams(pixel_aspect=1.0))

@@ -14,6 +14,9 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Callable
+from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +25,7 @@ import real_variants as rv
 
 import keypoints as kp
 import keypoints.synthetic as ks
-from footdesign import fit_foot_stances
+from footdesign import Plausibility, fit_foot_stances
 from keypoints.synthetic.cases import case
 
 
@@ -34,9 +37,54 @@ def frames(tmp_path_factory: pytest.TempPathFactory) -> list:
     return rv.read_frames(rv.extract_clip(tmp_path_factory.mktemp("real"), archive))
 
 
-def _run(frames: list, folder: Path, fps: float = 30.0) -> kp.StanceTrajectories:
-    raw = kp.read_openpose(rv.write_frames(frames, folder), fps=fps)
-    return kp.extract_trajectories(kp.track_walker(raw, kp.CleanParams()))
+@dataclass
+class Run:
+    """One variant read and tracked, once per module (tests share it); its stances on demand."""
+
+    tracks: kp.KeypointTracks
+    warned: tuple[str, ...]
+
+    @cached_property
+    def traj(self) -> kp.StanceTrajectories:
+        """The variant's stances (`extract_trajectories` of its tracks)."""
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return kp.extract_trajectories(self.tracks)
+
+    def foot(self) -> Plausibility:
+        """The foot's measures (`foot_length_m`, `ankle_height_m`) without the bootstrap.
+
+        Both are the full fit's geometry (`footdesign.plausibility.assess`: from the profile
+        and its foot angles); the stance bootstrap only adds their SDs, so a fit without it
+        gives the same two numbers, bit for bit (checked on the original, the mirror and
+        fps15), in a fifth of the time.
+        """
+        return fit_foot_stances(self.traj.stances, bootstrap_replicates=0).plausibility
+
+
+def _run(frames: list, folder: Path, fps: float = 30.0) -> Run:
+    """Read and track `frames` (written to `folder`); the warnings said on the way."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        raw = kp.read_openpose(rv.write_frames(frames, folder), fps=fps)
+        tracks = kp.track_walker(raw, kp.CleanParams())
+    return Run(tracks, tuple(str(w.message) for w in caught))
+
+
+@pytest.fixture(scope="module")
+def runs(frames: list, tmp_path_factory: pytest.TempPathFactory
+         ) -> Callable[[str], Run]:
+    """The run of a named variant of `real_variants.VARIANTS`, computed once per module."""
+    variants = {v.name: v for v in rv.VARIANTS}
+    done: dict[str, Run] = {}
+
+    def run(name: str) -> Run:
+        if name not in done:
+            variant = variants[name]
+            done[name] = _run(variant.make(frames), tmp_path_factory.mktemp(name),
+                              fps=variant.fps_hz)
+        return done[name]
+    return run
 
 
 def _events(traj: kp.StanceTrajectories) -> list[tuple[str, int, int]]:
@@ -45,10 +93,9 @@ def _events(traj: kp.StanceTrajectories) -> list[tuple[str, int, int]]:
 
 
 @pytest.fixture(scope="module")
-def original(frames: list, tmp_path_factory: pytest.TempPathFactory
-             ) -> tuple[kp.StanceTrajectories, object]:
-    traj = _run(frames, tmp_path_factory.mktemp("original"))
-    return traj, fit_foot_stances(traj.stances).plausibility
+def original(runs: Callable[[str], Run]) -> tuple[kp.StanceTrajectories, Plausibility]:
+    run = runs("original")
+    return run.traj, run.foot()
 
 
 def _same_events(found: list, expected: list, *, swap_legs: bool = False) -> None:
@@ -60,60 +107,49 @@ def _same_events(found: list, expected: list, *, swap_legs: bool = False) -> Non
         assert abs(hs - hs0) <= 1 and abs(to - to0) <= 1, ((leg, hs, to), (leg0, hs0, to0))
 
 
-GEOMETRIC = {
-    "mirror": (lambda f: rv.mirror(f, width_px=rv.W_PX), 1.0),
-    "scale2": (lambda f: rv.scale(f, factor=2.0), 0.25),
-    "scale05": (lambda f: rv.scale(f, factor=0.5), 0.25),
-    "scale025": (lambda f: rv.scale(f, factor=0.25), 0.25),
-    "scale4": (lambda f: rv.scale(f, factor=4.0), 0.25),
-    "shift": (lambda f: rv.shift(f, dx_px=150.0, dy_px=-80.0), 0.25),
-    "roll2deg": (lambda f: rv.roll(f, angle_rad=math.radians(2.0),
-                                   centre_px=(rv.W_PX / 2, rv.H_PX / 2)), 1.0),
-}
+#: The camera-placement variants (`real_variants.VARIANTS`) and the fraction of the original's
+#: bootstrap SD their foot may move by. Of the uniform scales only the extremes, ×0.25 and ×4
+#: (a 84- and a 1343-px walker): ×0.5 and ×2 lie between them (their rows:
+#: ``python tests/benchmarks/bench_real_variants.py --variants scale05 scale2``); all five
+#: are tracked in `test_the_scale_does_not_change_the_swap_correction`.
+GEOMETRIC = {"mirror": 1.0, "scale025": 0.25, "scale4": 0.25, "shift": 0.25, "roll2deg": 1.0}
 #: The original's stance bootstrap SDs of the foot's heel and toe ends (m), measured by the
 #: foot stage (30 replicates): the band a transformation that keeps the walk may move them in.
 HEEL_SD_M, TOE_SD_M = 0.020, 0.058
 
 
 @pytest.mark.parametrize("name", sorted(GEOMETRIC))
-def test_geometric_variants_keep_stances_and_foot(name: str, frames: list, original,
-                                                  tmp_path: Path) -> None:
+def test_geometric_variants_keep_stances_and_foot(name: str, runs, original) -> None:
     """The walk seen by another camera placement: the same stances, the same foot in metres.
 
     Tolerance: `fraction` of the original's bootstrap SD of the heel and toe ends (1 for the
     mirror and the roll, which change the keypoints' noise against the image axes; 1/4 for
     the exact shift and scales).
     """
-    make, fraction = GEOMETRIC[name]
+    fraction = GEOMETRIC[name]
     traj0, check0 = original
-    traj = _run(make(frames), tmp_path)
-    _same_events(_events(traj), _events(traj0))
+    run = runs(name)
+    _same_events(_events(run.traj), _events(traj0))
     expected = "left_to_right" if name == "mirror" else "right_to_left"
-    assert traj.info.direction == expected
-    check = fit_foot_stances(traj.stances).plausibility
+    assert run.traj.info.direction == expected
+    check = run.foot()
     length_sd = math.hypot(HEEL_SD_M, TOE_SD_M)
     assert abs(check.foot_length_m - check0.foot_length_m) <= fraction * length_sd
     assert abs(check.ankle_height_m - check0.ankle_height_m) <= fraction * HEEL_SD_M
 
 
-def test_the_scale_does_not_change_the_swap_correction(frames: list, tmp_path: Path) -> None:
+def test_the_scale_does_not_change_the_swap_correction(runs) -> None:
     """The swap costs are in units of the clip's own residual scale: ×0.25 to ×4 (a 84- to
     1343-px walker, 320p to 4K) correct the same frames, exactly (a pure rescale)."""
-    counts = []
-    for i, factor in enumerate((0.25, 0.5, 1.0, 2.0, 4.0)):
-        raw = kp.read_openpose(rv.write_frames(rv.scale(frames, factor=factor),
-                                               tmp_path / str(i)), fps=30.0)
-        counts.append(kp.track_walker(raw, kp.CleanParams()).info.swaps_corrected)
+    counts = [runs(name).tracks.info.swaps_corrected
+              for name in ("scale025", "scale05", "original", "scale2", "scale4")]
     assert len(set(counts)) == 1, counts
 
 
 @pytest.mark.parametrize("name", ["bystander", "truncated", "conf03"])
-def test_detector_variants_keep_stances(name: str, frames: list, original,
-                                        tmp_path: Path) -> None:
+def test_detector_variants_keep_stances(name: str, runs, original) -> None:
     """A small far bystander, a corrupt frame, another detector's confidence scale."""
-    variants = {v.name: v for v in rv.VARIANTS}
-    traj = _run(variants[name].make(frames), tmp_path)
-    _same_events(_events(traj), _events(original[0]))
+    _same_events(_events(runs(name).traj), _events(original[0]))
 
 
 def test_a_truncated_person_is_skipped_and_named(frames: list, tmp_path: Path) -> None:
@@ -124,18 +160,17 @@ def test_a_truncated_person_is_skipped_and_named(frames: list, tmp_path: Path) -
         "variant_000000000100_keypoints.json"]
 
 
-def test_swapped_labels_swap_the_legs_only(frames: list, original, tmp_path: Path) -> None:
-    traj = _run(rv.swap_legs(frames), tmp_path)
-    _same_events(_events(traj), _events(original[0]), swap_legs=True)
+def test_swapped_labels_swap_the_legs_only(runs, original) -> None:
+    _same_events(_events(runs("swap_lr").traj), _events(original[0]), swap_legs=True)
 
 
-def test_time_reversed_uses_the_former_backward_walk(frames: list, tmp_path: Path) -> None:
+def test_time_reversed_uses_the_former_backward_walk(frames: list, runs) -> None:
     """Reversed, the backward walk (195–343) is walked forward (heel first, toe last) and the
     forward walk backward: the stances used must all come from the former, which the meta
     lists as 9 contacts (5 L, 4 R) by hand: each stance used must be one of them, i.e. overlap
     its leg's listed contact by more than half of both (the first one, out of the standing
     pause, ends 9 frames before the listed onset there)."""
-    traj = _run(rv.reverse_time(frames), tmp_path)
+    traj = runs("time_reversed").traj
     last = len(frames) - 1
     found = sorted((leg, last - to, last - hs) for leg, hs, to in _events(traj))
     meta = {"L": [(204, 217), (231, 247), (266, 278), (290, 310), (321, 342)],
@@ -151,14 +186,13 @@ def test_time_reversed_uses_the_former_backward_walk(frames: list, tmp_path: Pat
 
 def test_backward_only_is_refused_with_a_reason(frames: list, tmp_path: Path) -> None:
     with pytest.raises(kp.KeypointsError, match="walking forward.*backward"):
-        _run(rv.crop(frames, first=190, last=350), tmp_path)
+        _ = _run(rv.crop(frames, first=190, last=350), tmp_path).traj
 
 
-def test_forward_crop_keeps_the_stances(frames: list, original, tmp_path: Path) -> None:
+def test_forward_crop_keeps_the_stances(runs, original) -> None:
     """Only frames 30–160: the same five stances, each event within 2 frames (the crop ends
     move the ground line and the contact thresholds fitted to the walk)."""
-    traj = _run(rv.crop(frames, first=30, last=160), tmp_path)
-    found, expected = _events(traj), _events(original[0])
+    found, expected = _events(runs("crop_forward").traj), _events(original[0])
     assert len(found) == len(expected)
     for (leg, hs, to), (leg0, hs0, to0) in zip(found, expected, strict=True):
         assert leg == leg0 and abs(hs - hs0) <= 2 and abs(to - to0) <= 2
@@ -175,7 +209,8 @@ def test_generator_transformations_are_exact(frames: list) -> None:
     assert len(rv.drop_random(frames, fraction=0.25, seed=0)) == len(frames) - 100
 
 
-def test_a_second_pass_is_named_when_left_out(frames: list, original, tmp_path: Path) -> None:
+def test_a_second_pass_is_named_when_left_out(frames: list, runs, original,
+                                             tmp_path: Path) -> None:
     """The clip played twice: one run uses one walk (the first pass: the same five stances)
     and warns of the other, naming its frames; the original and the bystander warn of none."""
     folder = rv.write_frames(rv.concatenate(frames, times=2), tmp_path / "twice")
@@ -184,11 +219,8 @@ def test_a_second_pass_is_named_when_left_out(frames: list, original, tmp_path: 
                       r"4\d\d–7\d\d"):
         tracks = kp.track_walker(raw, kp.CleanParams())
     _same_events(_events(kp.extract_trajectories(tracks)), _events(original[0]))
-    for variant in (frames, rv.add_bystander(frames, factor=0.5, dx_px=320.0, dy_px=-100.0)):
-        raw = kp.read_openpose(rv.write_frames(variant, tmp_path / str(id(variant))), fps=30.0)
-        with warnings.catch_warnings():
-            warnings.filterwarnings("error", message=".*other walk")
-            kp.track_walker(raw, kp.CleanParams())
+    for name in ("original", "bystander"):
+        assert not [w for w in runs(name).warned if "other walk" in w], name
 
 
 def test_other_walks_on_a_generated_walk(tmp_path: Path) -> None:
@@ -217,13 +249,11 @@ def _overlaps(rows: list[tuple[int, int]], first: float, last: float) -> bool:
 
 @pytest.mark.parametrize(("name", "per_frame"), [("fps15", 0.5), ("dup_from15", 1.0),
                                                  ("claim25", 1.0), ("drop10", 1.0)])
-def test_no_stance_is_lost_silently(name: str, per_frame: float, frames: list, original,
-                                    tmp_path: Path) -> None:
+def test_no_stance_is_lost_silently(name: str, per_frame: float, runs, original) -> None:
     """Each of the original's stances, at its frames in the variant (×0.5 every other frame),
     is used or named in ``excluded_stances`` (at 15 fps the first left stance is planted in
     too few samples for ``min_stance_s``: reported ``short``)."""
-    variant = {v.name: v for v in rv.VARIANTS}[name]
-    info = _run(variant.make(frames), tmp_path, fps=variant.fps_hz).info
+    info = runs(name).traj.info
     rows = [(e["heel_strike_frame"], e["toe_off_frame"]) for e in info.stance_events]
     rows += [(r["first_frame"], r["last_frame"]) for r in info.excluded_stances]
     for _, hs, to in _events(original[0]):
@@ -240,15 +270,13 @@ def test_no_stance_is_lost_silently(name: str, per_frame: float, frames: list, o
 #: and the 10 % dropped files were +120 / +87 / +153 mm until the legs' rolling lines had to
 #: confirm each other (`leg_floors.rolling_confirmed`).
 @pytest.mark.parametrize("name", ["claim25", "claim24", "drop10", "fps15", "dup_from15"])
-def test_timing_variants_keep_stances_and_foot(name: str, frames: list, original,
-                                               tmp_path: Path) -> None:
+def test_timing_variants_keep_stances_and_foot(name: str, runs, original) -> None:
     """Another frame rate, or files lost: the same stance count and the foot within one SD of
     the original's bootstrap (its length: heel and toe SDs in quadrature; its height: the
     heel's)."""
-    variant = {v.name: v for v in rv.VARIANTS}[name]
     traj0, check0 = original
-    traj = _run(variant.make(frames), tmp_path, fps=variant.fps_hz)
-    assert len(traj.stances) == len(traj0.stances)
-    check = fit_foot_stances(traj.stances).plausibility
+    run = runs(name)
+    assert len(run.traj.stances) == len(traj0.stances)
+    check = run.foot()
     assert abs(check.foot_length_m - check0.foot_length_m) <= math.hypot(HEEL_SD_M, TOE_SD_M)
     assert abs(check.ankle_height_m - check0.ankle_height_m) <= HEEL_SD_M
