@@ -27,7 +27,6 @@ from footdesign.plausibility import FitEvidence, PlausibilityParams, assess
 from footdesign.plausibility_measures import NEAR_LIMIT
 from footdesign.profile import FootProfile
 
-#: What a line of a measure near a limit of its human range says (`plausibility_measures`).
 #: Alternations of each side's refit (L, R) for the agreement check.
 SIDE_ITERATIONS = 8
 
