@@ -23,7 +23,8 @@ from pipeline.stages import reference_path, run_design
 
 DATA = Path(__file__).parents[1] / "dynamics" / "data"
 STUDY = GaitParams(perturbed_starts=4, steps=100, period_two=False)
-DESIGN = DesignParams(enabled=True, anchor_radii_m=(0.3, 0.4), anchor_centres_x_m=(-0.02, -0.02),
+# two segments, one per worker: a pooled run that returned them out of order would differ
+DESIGN = DesignParams(enabled=True, anchor_radii_m=(0.3, 0.4), anchor_centres_x_m=(-0.02,),
                       segment_points=8)
 
 
