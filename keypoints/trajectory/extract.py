@@ -60,7 +60,8 @@ def _relabelled(legs: dict[str, LegPoints], pelvis: np.ndarray, hip_speed: float
     """First pass: labels repaired from footfalls found with one shared ground offset.
 
     The feet alternate along each run of footfalls walked one way (`alternate_legs`, with
-    each footfall's `walking_direction`): not across a stop or a turn.
+    each footfall's `walking_direction`): not across a stop or a turn; a foot found planted
+    twice in a row (the hip walked on, the ankle did not) counts once.
     """
     reverse = np.zeros(len(pelvis), dtype=bool)  # one offset: the sides do not matter
     ground = fit_ground(still_points(legs, hip_speed, rate_hz, params.still_speed_ratio,
@@ -74,7 +75,8 @@ def _relabelled(legs: dict[str, LegPoints], pelvis: np.ndarray, hip_speed: float
               for m in footfall_motion(legs, falls, pelvis, ground=ground, scale=scale,
                                        rate_hz=rate_hz)]
     n = len(legs["L"].ankle)
-    return swap_lower(legs, swap_mask(falls, alternate_legs(falls, rate_hz, travel), n))
+    hip_x_m = ground.to_ground(pelvis, None)[:, 0] / scale.px_per_m
+    return swap_lower(legs, swap_mask(falls, alternate_legs(falls, rate_hz, travel, hip_x_m), n))
 
 
 def _facing_px(legs: dict[str, LegPoints]) -> np.ndarray | None:

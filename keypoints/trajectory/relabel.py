@@ -10,6 +10,10 @@ the same foot down twice (a pivot, a foot that slides round with the body), so a
 whose hip does not walk, or walks the other way, ends the chain and a footfall without
 walking keeps the leg its labels vote for. A chain carried through a turn put the legs of
 every stance after it on the wrong side (the generator's ``turning``: heights 52 mm off).
+A stance found as two footfalls (its foot lost for a few samples: absent frames, or the link
+taken off by the swing foot passing low over it) is one step of the alternation, not two
+(`_steps`): counted twice, it flipped the legs of every footfall before it (the shared real
+clip with a quarter of its files lost, seed 3: the first three stances on the wrong leg).
 Inside each footfall the foot on the ground is known, so in every frame covered the knee,
 ankle and foot keypoints are swapped where the labels say otherwise (the hips are left: in a
 side view they nearly coincide, and estimators swap the lower legs).
@@ -21,6 +25,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from keypoints.nanstats import nanmedian
 from keypoints.trajectory.footfalls import SIDES, Footfall
 from keypoints.trajectory.legs import LegPoints
 
@@ -46,9 +51,47 @@ def _chains(falls: list[Footfall], rate_hz: float, travel: list[int]) -> list[li
     return chains
 
 
-def alternate_legs(falls: list[Footfall], rate_hz: float, travel: list[int] | None = None
-                   ) -> list[str]:
+def _same_foot(before: Footfall, after: Footfall, hip_step_m: float) -> bool:
+    """Whether `after` is `before`'s foot again: the hip walked on, the foot did not.
+
+    Two footfalls that follow each other in time (`after` starts once `before` has ended)
+    while the walker walks are either the next foot, one step on (its ankle as far from the
+    first as the hip travelled between them: each foot is planted under the hip at its
+    mid-stance), or the same foot still planted (its ankle where it was). The nearer
+    hypothesis decides: the ankles' offset below half the hip's travel (``hip_step_m``, m,
+    between the footfalls' median hip positions) is the same foot.
+    """
+    return bool(after.start >= before.stop
+                and abs(after.x_m - before.x_m) < 0.5 * abs(hip_step_m))
+
+
+def _steps(chain: list[int], falls: list[Footfall], hip_x_m: np.ndarray | None
+           ) -> list[list[int]]:
+    """Group a chain's footfalls into steps: a footfall of a foot planted already joins it.
+
+    ``hip_x_m`` (n,) is the hip's x per sample (m, the footfalls' ground frame); without it
+    every footfall is a step of its own.
+    """
+    steps: list[list[int]] = []
+    if hip_x_m is None:
+        return [[k] for k in chain]
+    hip = {k: float(nanmedian(hip_x_m[falls[k].start:falls[k].stop])) for k in chain}
+    for k in chain:
+        home = next((s for s in reversed(steps)
+                     if _same_foot(falls[s[-1]], falls[k], hip[k] - hip[s[-1]])), None)
+        if home is None:
+            steps.append([k])
+        else:
+            home.append(k)
+    return steps
+
+
+def alternate_legs(falls: list[Footfall], rate_hz: float, travel: list[int] | None = None,
+                   hip_x_m: np.ndarray | None = None) -> list[str]:
     """Return each footfall's leg: alternating along each chain, in the labels' best phase.
+
+    The steps of a chain alternate (`_steps`: a foot found planted twice in a row is one
+    step, its footfalls' votes summed).
 
     Parameters
     ----------
@@ -59,15 +102,22 @@ def alternate_legs(falls: list[Footfall], rate_hz: float, travel: list[int] | No
     travel : list of int, optional
         Per footfall the hip's walking direction along image x (±1) or 0 when it does not walk
         (see the module docstring); default: all one way.
+    hip_x_m : ndarray, shape (n,), optional
+        The hip's x per sample (m, in the footfalls' ``x_m`` frame): a footfall of a foot
+        still planted where an earlier one of its chain sat takes that one's leg
+        (`_same_foot`). Default: every footfall a step of its own.
     """
     legs = [f.leg for f in falls]
     for chain in _chains(falls, rate_hz, travel if travel is not None else [1] * len(falls)):
-        votes = [float(np.sum(falls[k].side == 1) - np.sum(falls[k].side == 0)) for k in chain]
+        steps = _steps(chain, falls, hip_x_m)
+        votes = [sum(float(np.sum(falls[k].side == 1) - np.sum(falls[k].side == 0))
+                     for k in step) for step in steps]
         # phase 0: even positions R; agreement = Σ ± votes
         score = sum(v if i % 2 == 0 else -v for i, v in enumerate(votes))
         first = 1 if score >= 0 else 0
-        for i, k in enumerate(chain):
-            legs[k] = SIDES[(first + i) % 2]
+        for i, step in enumerate(steps):
+            for k in step:
+                legs[k] = SIDES[(first + i) % 2]
     return legs
 
 

@@ -284,3 +284,24 @@ def test_timing_variants_keep_stances_and_foot(name: str, runs, original) -> Non
     check = run.foot()
     assert abs(check.foot_length_m - check0.foot_length_m) <= math.hypot(HEEL_SD_M, TOE_SD_M)
     assert abs(check.ankle_height_m - check0.ankle_height_m) <= HEEL_SD_M
+
+
+def test_a_quarter_of_the_files_lost_keeps_the_legs(frames: list, original,
+                                                    tmp_path: Path) -> None:
+    """Seed 3 of a quarter of the files lost (issue 9): every stance used is on the leg of
+    the original's stance it overlaps, each event within 2 frames of it (a lost file next to
+    an event). It put 63–75 and 76–91 both on R (a stance split in two at a crossing counted
+    as two steps of the alternation, `test_kp_label_holes`), a 345 mm foot. The original's
+    other stances are named in ``excluded_stances`` (holes at their events; the split stance
+    as two short pieces)."""
+    info = _run(rv.drop_random(frames, fraction=0.25, seed=3), tmp_path).traj.info
+    found = [(e["leg"], e["heel_strike_frame"], e["toe_off_frame"]) for e in info.stance_events]
+    expected = _events(original[0])
+    assert len(found) >= 2, found
+    for leg, hs, to in found:
+        match = max(expected, key=lambda o: min(to, o[2]) - max(hs, o[1]))
+        assert leg == match[0] and abs(hs - match[1]) <= 2 and abs(to - match[2]) <= 2, found
+    rows = [(hs, to) for _, hs, to in found]
+    rows += [(r["first_frame"], r["last_frame"]) for r in info.excluded_stances]
+    for _, hs, to in expected:
+        assert _overlaps(rows, hs, to), (hs, to, rows)
