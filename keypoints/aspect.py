@@ -36,6 +36,11 @@ _GRID_LOG = np.linspace(np.log(0.5), np.log(2.0), 281)  # 0.5 % steps
 _TREND_DEGREE = 3
 _BLOCKS = 10
 _MIN_SAMPLES = 40  # per segment
+# The grid search's screening (`_screen_spreads`): its spreads' error bound, the design's
+# largest condition number it is used on, and its chunk size (values of log length at once).
+_SCREEN_TOL = 1e-7
+_SCREEN_COND = 1e4
+_SCREEN_CELLS = 1 << 21
 
 
 @dataclass(frozen=True)
@@ -149,10 +154,43 @@ def _robust_sd(r: np.ndarray) -> float:
     return float(1.4826 * np.median(np.abs(r - np.median(r))))
 
 
-def _grid_start(s: _Samples, design: np.ndarray) -> float:
-    """Return the grid θ whose residuals have the smallest robust spread."""
-    spreads = [_robust_sd(_linear_residuals(s, design, th)) for th in _GRID_LOG]
-    return float(_GRID_LOG[int(np.argmin(spreads))])
+def _grid_start(s: _Samples, design: np.ndarray) -> tuple[float, float]:
+    """Return the grid θ whose residuals have the smallest robust spread, and that spread.
+
+    The spreads of `_linear_residuals` at every grid θ, found exactly as that loop would: the
+    grid's spreads are screened at once (`_screen_spreads`, within `_SCREEN_TOL` of the exact
+    ones), and only the θ within twice that of the least are computed exactly. The first θ of
+    least exact spread is among them, so the result is bit for bit the loop's.
+    """
+    approx = _screen_spreads(s, design)
+    near = (np.arange(len(_GRID_LOG)) if approx is None
+            else np.flatnonzero(approx <= approx.min() + 2.0 * _SCREEN_TOL))
+    exact = [_robust_sd(_linear_residuals(s, design, float(_GRID_LOG[i]))) for i in near]
+    best = int(np.argmin(exact))
+    return float(_GRID_LOG[near[best]]), exact[best]
+
+
+def _screen_spreads(s: _Samples, design: np.ndarray) -> np.ndarray | None:
+    """Return the robust spreads (G,) of the residuals at every grid θ, within `_SCREEN_TOL`.
+
+    One orthonormal basis of the design's columns projects all θ's log lengths (in chunks of
+    at most `_SCREEN_CELLS` values). Its residuals differ from `np.linalg.lstsq`'s by at most
+    about ε · cond · ‖y‖ (4e-9 for cond = `_SCREEN_COND` and 10⁵ samples of log length ≤ 10;
+    1e-14 measured on 100–1200 samples), and a median or a MAD moves by at most twice the
+    largest change: well within the tolerance. None when the design is worse conditioned
+    (rank-deficient, or τ over a sliver of the clip): then no screening.
+    """
+    u, sv, _ = np.linalg.svd(design, full_matrices=False)
+    if not sv[-1] > sv[0] / _SCREEN_COND:
+        return None
+    chunk = max(1, _SCREEN_CELLS // len(design))
+    out = []
+    for start in range(0, len(_GRID_LOG), chunk):
+        theta = _GRID_LOG[start:start + chunk]
+        y = 0.5 * np.log(s.dx[:, None] ** 2 * np.exp(-2.0 * theta) + s.dy[:, None] ** 2)
+        r = y - u @ (u.T @ y)
+        out.append(1.4826 * np.median(np.abs(r - np.median(r, axis=0)), axis=0))
+    return np.concatenate(out)
 
 
 def _fit_theta(s: _Samples, start: float, scale: float) -> float:
@@ -175,9 +213,10 @@ def _subset(s: _Samples, keep: np.ndarray) -> _Samples:
     return _Samples(s.dx[keep], s.dy[keep], s.j[keep], s.tau[keep], s.block[keep])
 
 
-def _jackknife(s: _Samples, scale: float) -> tuple[float, float]:
-    """Return θ and its delete-one-block jackknife SE, from the grid's best start."""
-    theta = _fit_theta(s, _grid_start(s, _design(s)), scale)
+def _jackknife(s: _Samples, scale: float, start: float | None = None) -> tuple[float, float]:
+    """Return θ and its delete-one-block jackknife SE, from ``start`` or the grid's best."""
+    start = _grid_start(s, _design(s))[0] if start is None else start
+    theta = _fit_theta(s, start, scale)
     blocks = np.unique(s.block)
     jack = np.array([_fit_theta(_subset(s, s.block != b), theta, scale) for b in blocks])
     m = len(blocks)
@@ -219,8 +258,9 @@ def estimate_pixel_aspect(xy_px: np.ndarray, names: tuple[str, ...],
     if len(s.dx) == 0:
         return AspectEstimate(np.nan, np.inf, 0, np.nan, np.nan)
     design = _design(s)
-    scale = max(_robust_sd(_linear_residuals(s, design, _grid_start(s, design))), 1e-4)
-    theta, se_theta = _jackknife(s, scale)
+    start, spread = _grid_start(s, design)
+    scale = max(spread, 1e-4)
+    theta, se_theta = _jackknife(s, scale, start)
     birge = _birge_ratio(s, theta, scale)
     aspect = float(np.exp(theta))
     return AspectEstimate(aspect, aspect * se_theta * max(birge, 1.0), len(s.dx),

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+import math
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -44,3 +45,16 @@ def nanmedian_last_axis(windows: np.ndarray) -> np.ndarray:
     hi = np.maximum(count // 2, 0)[..., None]
     med = 0.5 * (np.take_along_axis(ordered, lo, -1) + np.take_along_axis(ordered, hi, -1))
     return np.where(count > 0, med[..., 0], np.nan)
+
+
+def small_median(values: Sequence[float]) -> float:
+    """`numpy.median` of a few floats, bit for bit, without its per-call overhead.
+
+    The middle value of the sorted ones, or the two middle ones' sum halved, as numpy
+    computes it; NaN if any value is NaN (numpy's rule). For short lists in Python loops.
+    """
+    if any(math.isnan(v) for v in values):
+        return float("nan")
+    ordered = sorted(float(v) for v in values)
+    half = len(ordered) // 2
+    return ordered[half] if len(ordered) % 2 else (ordered[half - 1] + ordered[half]) / 2

@@ -22,6 +22,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from keypoints.nanstats import small_median
 from keypoints.trajectory.foot_state import FootState
 
 _CLOSE_S = 0.06
@@ -94,7 +95,7 @@ def _masks(state: FootState, contact_height_m: float, bridge_height_m: float,
 
 def _reference(members: list[tuple[int, int]], x_m: np.ndarray) -> float:
     """Return the median ankle x of a footfall's last five samples (robust to a glide)."""
-    return float(np.median([x_m[m] for m in members[-5:]]))
+    return small_median([x_m[m] for m in members[-5:]])
 
 
 def _link(planted: np.ndarray, near: np.ndarray, state: FootState, gap: int,
@@ -113,17 +114,19 @@ def _link(planted: np.ndarray, near: np.ndarray, state: FootState, gap: int,
     ``_BLIND_S`` it is bridged by the ordinary rules.
     """
     x_m, height = state.ankle_x_m, state.height_m
-    seen = state.two_feet_seen()  # two feet: the only sign of labels elsewhere
+    # two feet seen: the only sign of labels elsewhere; counted, so that any in a hole is O(1)
+    seen = np.concatenate([[0], np.cumsum(state.two_feet_seen())]).tolist()
     blind = max(int(round(_BLIND_S * state.rate_hz)), reappear)
     done: list[list[tuple[int, int]]] = []
     open_: list[list[tuple[int, int]]] = []
     for t in range(len(x_m)):
-        done += [c for c in open_ if not _alive(c, t, seen, reappear, blind)]
-        open_ = [c for c in open_ if _alive(c, t, seen, reappear, blind)]
+        alive = [_alive(c, t, seen, reappear, blind) for c in open_]
+        done += [c for c, a in zip(open_, alive, strict=True) if not a]
+        open_ = [c for c, a in zip(open_, alive, strict=True) if a]
         taken: set[int] = set()
         for c in sorted(open_, key=len, reverse=True):
-            ref, anchor = _reference(c, x_m), float(np.median([x_m[m] for m in c[:3]]))
-            bridged = t - c[-1][0] > gap + 1 and seen[c[-1][0] + 1:t].any()
+            ref, anchor = _reference(c, x_m), small_median([x_m[m] for m in c[:3]])
+            bridged = t - c[-1][0] > gap + 1 and _any_seen(seen, c[-1][0] + 1, t)
             free = [s for s in (0, 1) if s not in taken and near[t, s]
                     and abs(x_m[t, s] - ref) < _LINK_M and abs(x_m[t, s] - anchor) < _ANCHOR_M
                     and (not bridged or (planted[t, s] and abs(x_m[t, s] - ref) < _SAME_M))]
@@ -135,16 +138,24 @@ def _link(planted: np.ndarray, near: np.ndarray, state: FootState, gap: int,
     return sorted(done + open_, key=lambda c: c[0][0])
 
 
-def _alive(footfall: list[tuple[int, int]], t: int, seen: np.ndarray, reappear: int,
+def _alive(footfall: list[tuple[int, int]], t: int, seen: list[int], reappear: int,
            blind: int) -> bool:
     """Whether an open footfall may still continue at sample ``t``.
 
     Its hole (samples since its last member) at most ``reappear``, or at most ``blind`` with
-    no sample in it that shows both feet.
+    no sample in it that shows both feet (``seen``: their running count, `_any_seen`).
     """
     last = footfall[-1][0]
     hole = t - last - 1
-    return hole <= reappear or (hole <= blind and not seen[last + 1:t].any())
+    return hole <= reappear or (hole <= blind and not _any_seen(seen, last + 1, t))
+
+
+def _any_seen(count: list[int], start: int, stop: int) -> bool:
+    """Whether samples ``start``…``stop − 1`` hold one that shows both feet.
+
+    ``count[i]``: how many of the samples before ``i`` show both feet.
+    """
+    return stop > start and count[stop] > count[start]
 
 
 def _trim(members: list[tuple[int, int]], planted: np.ndarray) -> list[tuple[int, int]]:

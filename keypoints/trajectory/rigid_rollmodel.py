@@ -14,6 +14,8 @@ the prior keeps a hat that the data barely reach from taking metres).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
+from itertools import accumulate
 
 import numpy as np
 from scipy import sparse
@@ -67,15 +69,20 @@ class Layout:
         """Number of shared parameters."""
         return self.ground + 1
 
+    @cached_property
+    def _starts(self) -> tuple[int, ...]:
+        """Each stance block's first index, then the vector's length (summed once)."""
+        return tuple(accumulate((m + 2 for m in self.m), initial=self.n_shared))
+
     def stance_slice(self, s: int) -> slice:
         """Stance ``s``'s block: spline coefficients, x₀, e."""
-        start = self.n_shared + sum(m + 2 for m in self.m[:s])
+        start = self._starts[s]
         return slice(start, start + self.m[s] + 2)
 
     @property
     def size(self) -> int:
         """Length of the vector."""
-        return self.n_shared + sum(m + 2 for m in self.m)
+        return self._starts[-1]
 
     def shared(self, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Return (coef (nc,), shape (K, 2)) of a parameter vector."""
