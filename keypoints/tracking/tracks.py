@@ -16,7 +16,7 @@ from typing import Self
 import numpy as np
 import pandas as pd
 
-from keypoints.artifact_io import FLOAT_FORMAT, check_shape, read_csv, read_json, write_json
+from keypoints.artifact_io import check_shape, read_csv, read_json, write_csv, write_json
 from keypoints.errors import ArtifactError
 from keypoints.reading.layouts import get_layout
 
@@ -164,14 +164,13 @@ class KeypointTracks:
         """Write ``tracks.csv`` and ``tracks.json`` into ``directory``."""
         directory.mkdir(parents=True, exist_ok=True)
         n, k = len(self.frame), len(self.names)
-        table = pd.DataFrame({
+        write_csv(directory / CSV_NAME, {
             "frame": np.repeat(self.frame, k), "t_s": np.repeat(self.t_s, k),
             "track": self.info.track, "keypoint": np.tile(np.array(self.names), n),
             "x_px": self.xy_px[..., 0].ravel(), "y_px": self.xy_px[..., 1].ravel(),
             "confidence": self.confidence.ravel(), "x_raw_px": self.xy_raw_px[..., 0].ravel(),
             "y_raw_px": self.xy_raw_px[..., 1].ravel(), "filled": self.filled.ravel(),
         })
-        table.to_csv(directory / CSV_NAME, index=False, float_format=FLOAT_FORMAT)
         write_json(directory / JSON_NAME, {**asdict(self.info), "keypoints": list(self.names)})
 
     @classmethod

@@ -191,16 +191,25 @@ def sparse_jacobian(v: np.ndarray, probs: tuple[RollingProblem, ...], basis: obj
     """`jacobian` as a CSR matrix, built stance by stance (linear in the stance count).
 
     Each stance's rows touch only the shared parameters and that stance's block; the values
-    are those of `jacobian`.
+    are those of `jacobian`. The nonzeros of all blocks, row by row, make one matrix at once
+    (the arrays that stacking one CSR matrix per stance gave, without its per-block cost).
     """
-    blocks = []
+    rows, cols, values, top = [], [], [], 0
     for s, prob in enumerate(probs):
-        v_loc, lay_loc, cols = _local(v, lay, s)
+        v_loc, lay_loc, where = _local(v, lay, s)
         dense = jacobian(v_loc, (prob,), basis, lay_loc, priors)[:-(lay.nc - 1)]
-        coo = sparse.coo_matrix(dense)
-        blocks.append(sparse.csr_matrix((coo.data, (coo.row, cols[coo.col])),
-                                        shape=(dense.shape[0], lay.size)))
+        r, c = dense.nonzero()
+        rows.append(r + top)
+        cols.append(where[c])
+        values.append(dense[r, c])
+        top += dense.shape[0]
     last = np.zeros((1 + lay.nc - 2, lay.size))
     last[0, lay.ground] = 1.0 / priors.ground_sd_m
     last[1:, 2:lay.nc] = np.eye(lay.nc - 2) / priors.rho_sd_m
-    return sparse.vstack([*blocks, sparse.csr_matrix(last)], format="csr")
+    r, c = last.nonzero()
+    rows.append(r + top)
+    cols.append(c)
+    values.append(last[r, c])
+    return sparse.csr_matrix((np.concatenate(values), (np.concatenate(rows),
+                                                       np.concatenate(cols))),
+                             shape=(top + len(last), lay.size))

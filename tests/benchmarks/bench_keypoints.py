@@ -16,6 +16,7 @@ Nothing here asserts a time.
 
 from __future__ import annotations
 
+import math
 import tracemalloc
 from collections.abc import Callable
 from pathlib import Path
@@ -25,6 +26,8 @@ import pytest
 
 import keypoints as kp
 from footdesign import fit_foot_stances
+from footdesign.plausibility_noise import stance_keypoint_noise_m
+from keypoints.stage import track_square_walker
 from keypoints.synthetic import CameraSpec, SequenceSpec, generate, write_openpose
 from keypoints.synthetic.foot import human_foot
 
@@ -111,10 +114,17 @@ def human_folders(tmp_path_factory: pytest.TempPathFactory) -> dict[int, Path]:
 
 
 def _chain(folder: Path) -> Any:
-    """Stages keypoints, trajectory and foot as the pipeline runs them (no disk cache)."""
-    tracks = kp.track_walker(kp.read_openpose(folder, fps=FPS), kp.CleanParams())
-    traj = kp.extract_trajectories(kp.smooth_tracks(tracks, kp.FilterParams()))
-    return fit_foot_stances(traj.stances)
+    """Stages keypoints, trajectory and foot as the pipeline runs them (no disk cache).
+
+    `pipeline.stages`: the keypoints stage tracks with the pixel aspect's check
+    (`track_square_walker`), the trajectory stage fuses the stances from the track that is not
+    low-passed, the foot stage gets the stances' keypoint noise.
+    """
+    tracks = track_square_walker(kp.read_input(folder, kp.ReadParams(fps=FPS)))
+    traj = kp.extract_trajectories(tracks)
+    noise = stance_keypoint_noise_m([float(e.get("noise_sd_m", math.nan))
+                                     for e in traj.info.stance_events])
+    return fit_foot_stances(traj.stances, keypoint_noise_m=noise)
 
 
 @pytest.mark.parametrize("frames", CHAIN_SIZES)

@@ -7,12 +7,18 @@ docs/ARCHITECTURE.md, "Exact speed-ups").
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
+import pandas as pd
 import pytest
+from scipy import sparse
 
 from keypoints import aspect
+from keypoints.artifact_io import FLOAT_FORMAT, write_csv
 from keypoints.nanstats import small_median
-from keypoints.trajectory.rigid_rollmodel import Layout
+from keypoints.trajectory.rigid_rollmodel import Layout, _local, jacobian, sparse_jacobian
+from tests.keypoints.test_kp_rolling_sparse import _captured
 
 
 def _loop_grid_start(s: aspect._Samples, design: np.ndarray) -> tuple[float, float]:
@@ -78,3 +84,47 @@ def test_layout_slices_are_the_summed_ones() -> None:
         start = lay.n_shared + sum(m + 2 for m in lay.m[:s])
         assert lay.stance_slice(s) == slice(start, start + lay.m[s] + 2)
     assert lay.size == lay.n_shared + sum(m + 2 for m in lay.m)
+
+
+def test_write_csv_is_pandas_bytes(tmp_path: Path) -> None:
+    """`write_csv` writes the bytes pandas' ``float_format`` writes: NaN, ±inf, −0.0, huge and
+    tiny floats, ints, bools, strings and a repeated scalar."""
+    rng = np.random.default_rng(0)
+    x = rng.normal(0.0, 1e3, 500)
+    x[::7], x[1::11], x[2::13], x[3] = np.nan, np.inf, -0.0, 1e300
+    x[4], x[5], x[6] = -np.inf, 5e-7, -4.9999999e-7
+    columns = {"frame": np.arange(500), "track": 3,
+               "name": np.tile(np.array(["LHip", "RToe"]), 250), "x": x,
+               "y": rng.uniform(-1.0, 1.0, 500), "filled": x > 0}
+    write_csv(tmp_path / "fast.csv", columns)
+    pd.DataFrame(columns).to_csv(tmp_path / "pandas.csv", index=False, float_format=FLOAT_FORMAT)
+    assert (tmp_path / "fast.csv").read_bytes() == (tmp_path / "pandas.csv").read_bytes()
+
+
+def _stacked_jacobian(v: np.ndarray, probs: tuple, basis: object, lay: Layout,
+                      priors: object) -> sparse.csr_matrix:
+    """`sparse_jacobian` as it was: one CSR matrix per stance, stacked."""
+    blocks = []
+    for s, prob in enumerate(probs):
+        v_loc, lay_loc, cols = _local(v, lay, s)
+        dense = jacobian(v_loc, (prob,), basis, lay_loc, priors)[:-(lay.nc - 1)]
+        coo = sparse.coo_matrix(dense)
+        blocks.append(sparse.csr_matrix((coo.data, (coo.row, cols[coo.col])),
+                                        shape=(dense.shape[0], lay.size)))
+    last = np.zeros((1 + lay.nc - 2, lay.size))
+    last[0, lay.ground] = 1.0 / priors.ground_sd_m  # type: ignore[attr-defined]
+    last[1:, 2:lay.nc] = np.eye(lay.nc - 2) / priors.rho_sd_m  # type: ignore[attr-defined]
+    return sparse.vstack([*blocks, sparse.csr_matrix(last)], format="csr")
+
+
+def test_sparse_jacobian_arrays_are_the_stacked_ones(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The one-go CSR matrix has the stacked one's indptr, indices and data, so LSMR's
+    products (and the solution) are the same bit for bit."""
+    seen = _captured(monkeypatch)
+    assert seen
+    for x0, args in seen:
+        fast, slow = sparse_jacobian(x0, *args), _stacked_jacobian(x0, *args)
+        assert fast.shape == slow.shape
+        for name in ("indptr", "indices", "data"):
+            a, b = getattr(fast, name), getattr(slow, name)
+            assert a.dtype == b.dtype and np.array_equal(a, b)
