@@ -5,7 +5,12 @@ joint foot fit with its stance bootstrap) on 300 and 3,000 frames of a walker wi
 human-like foot (``test_bench_keypoints_trajectory_foot``).
 Measured on the shared 2-core machine: 1.2–1.6 s at 300 frames (unchanged); at 3,000 frames
 106 s before the rolling fit's block-sparse long-clip path, 12 s after (the dense SVD trust-region
-step, cubic in the leg's stance count, was 70 s of it).
+step, cubic in the leg's stance count, was 70 s of it). Those were of a chain without the pixel
+aspect's check and on the low-passed track; the chain now runs the stages' own calls. Its CPU
+seconds per stage through the pipeline (keypoints / trajectory / foot, load 5–8 on the 2 cores,
+±30 %), before → after the exact speed-ups (docs/ARCHITECTURE.md, "Exact speed-ups"): 300 frames
+1.1–1.4 / 2.1–2.3 / 9.7 → 0.8 / 2.0 / 8.8; 3,000 frames (one BLAS thread) 6.3–7.3 / 25.6–26.5
+→ 6.1–8.8 / 16.1–22.1, foot 69 → 62 (threaded; the foot stage unchanged).
 
 Run with ``pytest tests/benchmarks/bench_keypoints.py`` (a path given explicitly is collected
 although the default options ignore tests/benchmarks). The numbers go to ``extra_info``:
