@@ -14,6 +14,8 @@ the prior keeps a hat that the data barely reach from taking metres).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
+from itertools import accumulate
 
 import numpy as np
 from scipy import sparse
@@ -67,15 +69,20 @@ class Layout:
         """Number of shared parameters."""
         return self.ground + 1
 
+    @cached_property
+    def _starts(self) -> tuple[int, ...]:
+        """Each stance block's first index, then the vector's length (summed once)."""
+        return tuple(accumulate((m + 2 for m in self.m), initial=self.n_shared))
+
     def stance_slice(self, s: int) -> slice:
         """Stance ``s``'s block: spline coefficients, x₀, e."""
-        start = self.n_shared + sum(m + 2 for m in self.m[:s])
+        start = self._starts[s]
         return slice(start, start + self.m[s] + 2)
 
     @property
     def size(self) -> int:
         """Length of the vector."""
-        return self.n_shared + sum(m + 2 for m in self.m)
+        return self._starts[-1]
 
     def shared(self, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Return (coef (nc,), shape (K, 2)) of a parameter vector."""
@@ -184,16 +191,25 @@ def sparse_jacobian(v: np.ndarray, probs: tuple[RollingProblem, ...], basis: obj
     """`jacobian` as a CSR matrix, built stance by stance (linear in the stance count).
 
     Each stance's rows touch only the shared parameters and that stance's block; the values
-    are those of `jacobian`.
+    are those of `jacobian`. The nonzeros of all blocks, row by row, make one matrix at once
+    (the arrays that stacking one CSR matrix per stance gave, without its per-block cost).
     """
-    blocks = []
+    rows, cols, values, top = [], [], [], 0
     for s, prob in enumerate(probs):
-        v_loc, lay_loc, cols = _local(v, lay, s)
+        v_loc, lay_loc, where = _local(v, lay, s)
         dense = jacobian(v_loc, (prob,), basis, lay_loc, priors)[:-(lay.nc - 1)]
-        coo = sparse.coo_matrix(dense)
-        blocks.append(sparse.csr_matrix((coo.data, (coo.row, cols[coo.col])),
-                                        shape=(dense.shape[0], lay.size)))
+        r, c = dense.nonzero()
+        rows.append(r + top)
+        cols.append(where[c])
+        values.append(dense[r, c])
+        top += dense.shape[0]
     last = np.zeros((1 + lay.nc - 2, lay.size))
     last[0, lay.ground] = 1.0 / priors.ground_sd_m
     last[1:, 2:lay.nc] = np.eye(lay.nc - 2) / priors.rho_sd_m
-    return sparse.vstack([*blocks, sparse.csr_matrix(last)], format="csr")
+    r, c = last.nonzero()
+    rows.append(r + top)
+    cols.append(c)
+    values.append(last[r, c])
+    return sparse.csr_matrix((np.concatenate(values), (np.concatenate(rows),
+                                                       np.concatenate(cols))),
+                             shape=(top + len(last), lay.size))

@@ -5,7 +5,12 @@ joint foot fit with its stance bootstrap) on 300 and 3,000 frames of a walker wi
 human-like foot (``test_bench_keypoints_trajectory_foot``).
 Measured on the shared 2-core machine: 1.2–1.6 s at 300 frames (unchanged); at 3,000 frames
 106 s before the rolling fit's block-sparse long-clip path, 12 s after (the dense SVD trust-region
-step, cubic in the leg's stance count, was 70 s of it).
+step, cubic in the leg's stance count, was 70 s of it). Those were of a chain without the pixel
+aspect's check and on the low-passed track; the chain now runs the stages' own calls. Its CPU
+seconds per stage through the pipeline (keypoints / trajectory / foot, load 5–8 on the 2 cores,
+±30 %), before → after the exact speed-ups (docs/ARCHITECTURE.md, "Exact speed-ups"): 300 frames
+1.1–1.4 / 2.1–2.3 / 9.7 → 0.8 / 2.0 / 8.8; 3,000 frames (one BLAS thread) 6.3–7.3 / 25.6–26.5
+→ 6.1–8.8 / 16.1–22.1, foot 69 → 62 (threaded; the foot stage unchanged).
 
 Run with ``pytest tests/benchmarks/bench_keypoints.py`` (a path given explicitly is collected
 although the default options ignore tests/benchmarks). The numbers go to ``extra_info``:
@@ -16,6 +21,7 @@ Nothing here asserts a time.
 
 from __future__ import annotations
 
+import math
 import tracemalloc
 from collections.abc import Callable
 from pathlib import Path
@@ -25,6 +31,8 @@ import pytest
 
 import keypoints as kp
 from footdesign import fit_foot_stances
+from footdesign.plausibility_noise import stance_keypoint_noise_m
+from keypoints.stage import track_square_walker
 from keypoints.synthetic import CameraSpec, SequenceSpec, generate, write_openpose
 from keypoints.synthetic.foot import human_foot
 
@@ -111,10 +119,17 @@ def human_folders(tmp_path_factory: pytest.TempPathFactory) -> dict[int, Path]:
 
 
 def _chain(folder: Path) -> Any:
-    """Stages keypoints, trajectory and foot as the pipeline runs them (no disk cache)."""
-    tracks = kp.track_walker(kp.read_openpose(folder, fps=FPS), kp.CleanParams())
-    traj = kp.extract_trajectories(kp.smooth_tracks(tracks, kp.FilterParams()))
-    return fit_foot_stances(traj.stances)
+    """Stages keypoints, trajectory and foot as the pipeline runs them (no disk cache).
+
+    `pipeline.stages`: the keypoints stage tracks with the pixel aspect's check
+    (`track_square_walker`), the trajectory stage fuses the stances from the track that is not
+    low-passed, the foot stage gets the stances' keypoint noise.
+    """
+    tracks = track_square_walker(kp.read_input(folder, kp.ReadParams(fps=FPS)))
+    traj = kp.extract_trajectories(tracks)
+    noise = stance_keypoint_noise_m([float(e.get("noise_sd_m", math.nan))
+                                     for e in traj.info.stance_events])
+    return fit_foot_stances(traj.stances, keypoint_noise_m=noise)
 
 
 @pytest.mark.parametrize("frames", CHAIN_SIZES)
