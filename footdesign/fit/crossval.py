@@ -138,9 +138,10 @@ def _fixed_score(problem: Problem, pen: FloatArray, folds: list[list[int]], weig
         held = np.sort(np.concatenate([problem.rows_of[s] for s in fold]))
         a_h, b_h = a[held], b[held]
         m = gram - a_h.T @ a_h
-        m[np.diag_indices_from(m)] += smoothing.RIDGE * np.trace(m) / m.shape[0]
-        try:
-            theta = cho_solve(cho_factor(m + rough), rhs - a_h.T @ b_h)
+        m.flat[::m.shape[0] + 1] += smoothing.RIDGE * np.trace(m) / m.shape[0]
+        try:  # finite by construction: the checks are the solve's own cost again
+            theta = cho_solve(cho_factor(m + rough, check_finite=False), rhs - a_h.T @ b_h,
+                              check_finite=False)
         except LinAlgError:  # the downdate lost definiteness: solve the kept rows themselves
             kept = np.ones(b.shape[0], dtype=bool)
             kept[held] = False

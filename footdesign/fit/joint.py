@@ -238,7 +238,9 @@ def _solve(state: JointState, problem: stacked.Problem, data: StanceData,
         state.choice = _choose(problem, pen, tangents(state, data), data.stance.size)
     ends = stacked.end_rows(state.knots, lay)
     state.theta = lsq.below_ankle(problem.a, problem.b, pen, state.choice.weight, ends, m=m,
-                                  rho_max_m=params.max_radius_m)
+                                  rho_max_m=params.max_radius_m,
+                                  rho_guess_m=None if state.table is None
+                                  else state.table.rho_m[state.knots.index])
     state.layout = lay
     state.offsets_m = problem.offsets(state.theta)
     state.table = basis.table_from(state.knots, stacked.foot_theta(state.theta, lay))

@@ -14,9 +14,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 from scipy.linalg import cholesky, qr, solve_triangular
-from scipy.optimize import lsq_linear, nnls
+from scipy.optimize import nnls
 
 from footdesign.fit import basis, smoothing
+from footdesign.fit.bvls import bounded_lstsq, partition
 from footdesign.fit.noise import Smoothing
 
 FloatArray = NDArray[np.float64]
@@ -107,7 +108,8 @@ def rolling_span(positive: NDArray[np.bool_]) -> NDArray[np.bool_]:
 
 
 def below_ankle(a: FloatArray, b: FloatArray, pen: FloatArray, weight: float,
-                ends: FloatArray, *, m: int, rho_max_m: float = np.inf) -> FloatArray:
+                ends: FloatArray, *, m: int, rho_max_m: float = np.inf,
+                rho_guess_m: FloatArray | None = None) -> FloatArray:
     """Solve the penalised problem with ρ ≥ 0 and the sole's heel and toe at or below the ankle.
 
     CS-2 puts the sole below the ankle (``FootProfile.from_csv`` rejects points above it), and
@@ -120,8 +122,12 @@ def below_ankle(a: FloatArray, b: FloatArray, pen: FloatArray, weight: float,
     θ = (ρ at the m knots, C₀x, C₀y, then any free columns: ground offsets);
     ``ends`` has a's width (:func:`basis.end_heights`, zero-padded for extra columns). ``a``
     may have rows beyond ``b``'s (taken with zero data: ridge rows of a joint fit).
+    ``rho_guess_m``: ρ at the knots of a similar problem's solution (m, (m,): the alternation's
+    last foot), whose bounds active are tried first (:func:`footdesign.fit.bvls.bounded_lstsq`).
     """
-    theta = _bounded(a, b, pen, weight, m, t=np.eye(a.shape[1]), rho_max_m=rho_max_m)
+    guess = partition(rho_guess_m, rho_max_m) if rho_guess_m is not None else None
+    theta = _bounded(a, b, pen, weight, m, t=np.eye(a.shape[1]), rho_max_m=rho_max_m,
+                     guess=guess)
     high = ends @ theta > 0.0
     if not high.any():
         return theta
@@ -129,7 +135,7 @@ def below_ankle(a: FloatArray, b: FloatArray, pen: FloatArray, weight: float,
         t = _end_transform(ends, active[0], active[1], m)
         rows = np.vstack([a, HELD_WEIGHT * np.sqrt(np.trace(a.T @ a)) * ends[1:]]
                          ) if all(active) else a
-        theta = t @ _bounded(rows, b, pen, weight, m, t=t, rho_max_m=rho_max_m)
+        theta = t @ _bounded(rows, b, pen, weight, m, t=t, rho_max_m=rho_max_m, guess=guess)
         if np.all(ends @ theta <= 1e-9):
             break
     return theta
@@ -145,14 +151,15 @@ def _end_transform(ends: FloatArray, heel: bool, toe: bool, m: int) -> FloatArra
 
 
 def _bounded(a: FloatArray, b: FloatArray, pen: FloatArray, weight: float, m: int, *,
-             t: FloatArray, rho_max_m: float = np.inf) -> FloatArray:
+             t: FloatArray, rho_max_m: float = np.inf,
+             guess: NDArray[np.int8] | None = None) -> FloatArray:
     """Solve the penalised problem in φ (θ = T φ, T keeping ρ's columns) with ρ ≥ 0, rest free.
 
     The free columns are eliminated by a QR factorisation with them first,
     [A_c A_ρ] = Q [[R_cc, R_cρ], [0, R_ρρ]]: for any ρ the best (C₀, d) zeroes the first block,
     so ρ solves the non-negative least squares min ‖R_ρρ ρ − q₂‖ (Lawson–Hanson) and
     R_cc c = q₁ − R_cρ ρ gives the rest. ``a`` may have rows beyond ``b``'s data rows, which
-    are then taken with zero data.
+    are then taken with zero data. ``guess``: the bounds expected active on ρ (a bounded ρ).
     """
     a, pen = a @ t, pen @ t
     b = np.concatenate([b, np.zeros(a.shape[0] - b.size)])
@@ -163,10 +170,12 @@ def _bounded(a: FloatArray, b: FloatArray, pen: FloatArray, weight: float, m: in
     if np.all(start[:m] >= 0.0) and np.all(start[:m] <= rho_max_m):
         return start
     order = np.concatenate([np.arange(m, m + e), np.arange(m)])
-    q, r = qr(_square_root(rows[:, order]), mode="economic")
-    qb = q.T @ _square_root_rhs(rows[:, order], rhs)
+    rows = rows[:, order]
+    root = _square_root(rows)
+    q, r = qr(root, mode="economic")
+    qb = q.T @ solve_triangular(root, rows.T @ rhs, trans="T")
     if np.isfinite(rho_max_m):
-        rho = lsq_linear(r[e:, e:], qb[e:], bounds=(0.0, rho_max_m), method="bvls").x
+        rho = bounded_lstsq(r[e:, e:], qb[e:], rho_max_m, guess)
     else:
         rho, _ = nnls(r[e:, e:], qb[e:], maxiter=50 * m)
     c = solve_triangular(r[:e, :e], qb[:e] - r[:e, e:] @ rho)
@@ -178,8 +187,3 @@ def _square_root(rows: FloatArray) -> FloatArray:
     gram = rows.T @ rows
     gram[np.diag_indices_from(gram)] += smoothing.RIDGE * np.trace(gram) / gram.shape[0]
     return np.asarray(cholesky(gram, lower=False))
-
-
-def _square_root_rhs(rows: FloatArray, rhs: FloatArray) -> FloatArray:
-    """R⁻ᵀ rowsᵀ rhs, the data side of :func:`_square_root`'s problem."""
-    return np.asarray(solve_triangular(_square_root(rows), rows.T @ rhs, trans="T"))

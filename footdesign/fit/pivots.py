@@ -56,8 +56,16 @@ def choose_edges(span_rad: FloatArray, score_of: Callable[[basis.Knots], float],
     def knots(heel: float, toe: float) -> basis.Knots:
         return basis.Knots.covering(np.array([heel, toe]), spacing_rad, DEFAULT_CELLS)
 
-    toe = min(toes, key=lambda t: score_of(knots(lo, float(t))))
-    heel = min(heels, key=lambda h: score_of(knots(float(h), float(toe))))
+    scores: dict[bytes, float] = {}  # the heel scan's first model is the toe scan's best
+
+    def scored(k: basis.Knots) -> float:
+        key = k.ext_rad.tobytes() + k.index.tobytes()
+        if key not in scores:
+            scores[key] = score_of(k)
+        return scores[key]
+
+    toe = min(toes, key=lambda t: scored(knots(lo, float(t))))
+    heel = min(heels, key=lambda h: scored(knots(float(h), float(toe))))
     return knots(float(heel), float(toe))
 
 

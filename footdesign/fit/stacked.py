@@ -151,11 +151,18 @@ def build(knots: basis.Knots, gamma_rad: FloatArray, xy_m: tuple[FloatArray, Flo
         v = root[mine]
         vv = float(v @ v)
         alpha_y = 1.0 - ridge / np.sqrt(vv + ridge**2) if layout.heights else 0.0
-        for rows, alpha in ((mine, 1.0), (n + mine, alpha_y)):
+        for rows, alpha in ((_rows(mine, 0), 1.0), (_rows(mine, n), alpha_y)):
             a[rows] -= alpha * np.outer(v, v @ a_raw[rows]) / vv
             b[rows] -= alpha * v * float(v @ b_raw[rows]) / vv
         rows_of.append(np.concatenate([mine, n + mine]).astype(np.intp))
     return Problem(a, b, rows_of, layout, a_raw, b_raw, ridge, root)
+
+
+def _rows(mine: IntArray, shift: int) -> slice | IntArray:
+    """Return the rows ``mine + shift``: a slice when consecutive (a view, the same values)."""
+    if mine.size and int(mine[-1]) - int(mine[0]) == mine.size - 1:
+        return slice(int(mine[0]) + shift, int(mine[-1]) + shift + 1)
+    return mine + shift
 
 
 def roughness_rows(knots: basis.Knots, layout: Layout, rolling: NDArray[np.bool_] | None,
