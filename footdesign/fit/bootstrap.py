@@ -48,7 +48,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from footdesign.fit.joint import JointState, StanceData, support_range
+from footdesign.fit.joint import JointState, StanceData, support_range, tangents
 from footdesign.fit.params import FitParams
 from footdesign.fit.replicate import Designs, refit
 from footdesign.fit.uncertainty import FitUncertainty
@@ -121,7 +121,9 @@ def stance_bootstrap(data: StanceData, full: JointState, params: FitParams) -> F
     grid = np.linspace(float(full.gamma_rad.min()), float(full.gamma_rad.max()), BAND_POINTS)
     heights, ends, measures = [], [], []
     designs = Designs(full.gamma_rad, support_range(full.gamma_rad, data.stance, data.count,
-                                                    params.support_stances, full.weights))
+                                                    params.support_stances, full.weights),
+                      full=(data, full.weights, full.scale_m / params.height_offset_sd_m,
+                            tangents(full, data)))
     for _ in range(params.bootstrap_replicates):
         pick = [int(k) for k in rng.integers(0, data.count, data.count)]
         given = refit(data, full, pick, params)  # the profile's band: given the edges

@@ -151,6 +151,54 @@ def _fixed_score(problem: Problem, pen: FloatArray, folds: list[list[int]], weig
     return total
 
 
+#: A stance's transformed rows a_s, b_s and their normal equations a_sᵀa_s, a_sᵀb_s.
+Block = tuple[FloatArray, FloatArray, FloatArray, FloatArray]
+
+
+def stance_blocks(problem: Problem) -> list[Block]:
+    """Return each stance's rows of ``problem`` and their normal equations (:data:`Block`)."""
+    out = []
+    for rows in problem.rows_of:
+        a_s, b_s = problem.a[rows], problem.b[rows]
+        out.append((a_s, b_s, a_s.T @ a_s, a_s.T @ b_s))
+    return out
+
+
+def resample_score(problem: Problem, blocks: list[Block], counts: dict[int, int], *,
+                   pen: FloatArray, weight: float, tangent: FloatArray) -> float:
+    """:func:`score` at λ = ``weight`` of a resample of the stances of ``problem`` (m²).
+
+    The resample holds stance s ``counts[s]`` times, and each fold leaves out every copy of one
+    stance (:func:`footdesign.fit.replicate.rechoose_edges`). A copy's rows are its stance's
+    rows of ``problem`` (each stance's offsets are its own, :class:`stacked.Problem`), so a
+    fold's normal equations are Σ_t c_t a_tᵀa_t over the other stances, summed directly (no
+    downdate to lose definiteness) and solved for all folds at once, and its error is c_s times
+    the stance's: the resample's problem is never built. ``tangent`` is (n, 2), at the samples
+    of ``problem``. As :func:`_fixed_score` on the resample's own problem, to rounding; a fold
+    whose solve is not finite is solved from its kept rows (:func:`smoothing.solve_fixed`).
+    """
+    held = sorted(counts)
+    c = np.array([counts[s] for s in held], dtype=float)
+    others = c[None, :] * (1.0 - np.eye(c.size))  # fold f keeps every stance but f
+    gram = np.einsum("ft,tij->fij", others, np.array([blocks[t][2] for t in held]))
+    rhs = others @ np.array([blocks[t][3] for t in held])
+    p = gram.shape[1]
+    ridge = smoothing.RIDGE * np.trace(gram, axis1=1, axis2=2) / p
+    gram += ridge[:, None, None] * np.eye(p) + weight * (pen.T @ pen)
+    theta = np.linalg.solve(gram, rhs[:, :, None])[:, :, 0]
+    total = 0.0
+    for f, s in enumerate(held):
+        if not np.all(np.isfinite(theta[f])):
+            kept = [t for t in held if t != s for _ in range(counts[t])]
+            theta[f] = smoothing.solve_fixed(np.vstack([blocks[t][0] for t in kept]),
+                                             np.concatenate([blocks[t][1] for t in kept]),
+                                             pen, weight)
+        resid = blocks[s][1] - blocks[s][0] @ theta[f]
+        normal = _normal(resid[:, None], problem.rows_of[s], tangent)
+        total += counts[s] * float(np.sum(normal**2))
+    return total
+
+
 def _normal(resid: FloatArray, rows: IntArray, tangent: FloatArray) -> FloatArray:
     """Residual components (k, G) normal to the path, from rows x (< n) then y (m)."""
     n = tangent.shape[0]

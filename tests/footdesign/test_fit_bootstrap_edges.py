@@ -88,3 +88,25 @@ def test_one_distinct_stance_keeps_the_full_fits_knots(full):
     designs = rep.Designs(state.gamma_rad, np.array([-0.3, 0.5]))
     replicate = rep.refit(data, state, [2, 2, 2, 2, 2], params, designs=designs)
     assert replicate.knots is state.knots and not designs.cache
+
+
+@pytest.mark.parametrize("pick", [[0, 0, 1, 2, 3], [4, 1, 1, 1, 3], [2, 0, 4, 1, 3],
+                                  [3, 3, 0, 0, 0]])
+def test_a_resamples_score_from_the_full_fits_blocks_is_its_own_problems(full, pick):
+    # The bootstrap scores each candidate from the full fit's per-stance normal equations
+    # (`Designs.score`); it must equal the fixed-λ score of the resample's own problem
+    # (`crossval.score`) to rounding: the folds' normal equations summed in another order and
+    # solved by LU, not a Cholesky downdate (measured 4e-9 relative; allowed 1e-7).
+    data, state, params = full
+    ridge = state.scale_m / params.height_offset_sd_m
+    designs = rep.Designs(state.gamma_rad, np.array([-0.3, 0.5]),
+                          full=(data, state.weights, ridge, joint.tangents(state, data)))
+    sub, rows = data.subset(pick)
+    twin = replace(state, gamma_rad=state.gamma_rad[rows], weights=state.weights[rows])
+    groups = [[k for k, s in enumerate(pick) if s == o] for o in sorted(set(pick))]
+    for edges in ([-0.3, 0.5], [-0.2, 0.42]):
+        knots = basis.Knots.covering(np.array(edges), params.knot_spacing_rad, 3600)
+        prob, pen = problem_of(sub, twin, params, knots)
+        own = crossval.score(prob, pen, joint.tangents(twin, sub), folds=groups,
+                             weight=state.choice.weight)
+        assert designs.score(knots, pick, state.choice.weight) == pytest.approx(own, rel=1e-7)

@@ -32,12 +32,14 @@ def test_right_guess_is_bvls_to_rounding(seed):
 
 
 @pytest.mark.parametrize("seed", range(4))
-def test_wrong_or_missing_guess_falls_back_on_bvls(seed):
+def test_a_missing_guess_is_bvls_and_a_wrong_one_is_repaired(seed):
     a, b = _problem(seed)
     ref = lsq_linear(a, b, bounds=(0.0, UPPER), method="bvls").x
     wrong = -partition(ref, UPPER)  # every bound swapped: fails the optimality test
-    for guess in (None, wrong, np.zeros(ref.size, dtype=np.int8), wrong[:-1]):
+    for guess in (None, np.zeros(ref.size, dtype=np.int8), wrong[:-1]):  # BVLS itself
         np.testing.assert_array_equal(bounded_lstsq(a, b, UPPER, guess), ref)
+    # repaired to the optimal partition (or BVLS on a cycle): BVLS's solution to rounding
+    np.testing.assert_allclose(bounded_lstsq(a, b, UPPER, wrong), ref, rtol=0.0, atol=1e-12)
 
 
 def test_partition_counts_a_rounding_error_from_a_bound_as_on_it():
