@@ -104,7 +104,7 @@ def rechoose_edges(state: JointState, data: StanceData, params: FitParams,
     supported range). Nothing changes with fewer than two distinct stances. With ``shared``
     holding the full fit (:class:`Designs` ``full``: ``data`` and ``state`` are then a resample
     of it, ``pick``), each score is summed from the full fit's stances (:meth:`Designs.score`):
-    the same score to rounding, without the resample's problem (2.9 → 0.5 ms a candidate).
+    the same score to rounding (4e-9 relative), without building the resample's problem.
     """
     groups = [[k for k, s in enumerate(pick) if s == orig] for orig in sorted(set(pick))]
     if len(groups) < 2 or state.choice is None:
