@@ -12,7 +12,7 @@ samples start footfalls; a footfall goes on while a foot stays below ``bridge_he
 rocker sole at mid-stance: heel and toes both a few cm up) within a few cm of its recent ankle
 position — not required slow there, as real keypoints glide back after a swap — holes up to
 0.06 s are closed, and it starts and ends planted. A footfall's leg is the majority label of its
-samples; each of its frames records which labelled keypoints hold that foot.
+samples (ghosts left out); each of its frames records which labelled keypoints hold that foot.
 """
 
 from __future__ import annotations
@@ -169,8 +169,7 @@ def _footfall(members: list[tuple[int, int]], state: FootState, swing: int,
     side = np.zeros(stop - start, dtype=int)
     for t, s in members:
         side[t - start:] = s
-    right = float(np.mean([s for _, s in members]))
-    leg = SIDES[members[0][1]] if right == 0.5 else SIDES[int(right > 0.5)]
+    leg = _majority_leg(members, state.one_foot)
     x = state.ankle_x_m[np.arange(start, stop), side]
     n = len(state.height_m)
     seen = np.isfinite(state.height_m).all(axis=1) & np.isfinite(state.ankle_x_m).all(axis=1)
@@ -186,6 +185,20 @@ def _footfall(members: list[tuple[int, int]], state: FootState, swing: int,
         x_median = float(np.nanmedian(x))
     return Footfall(start=start, stop=stop, side=side, leg=leg, x_m=x_median,
                     complete=0 < first and left and inside, border=not inside)
+
+
+def _majority_leg(members: list[tuple[int, int]], one_foot: np.ndarray | None) -> str:
+    """Return the label most of a footfall's samples give its foot, ghosts left out.
+
+    A sample with both labels on one foot (`FootState.one_foot`, the "ghost") has this foot
+    under either label, picked at random: no vote (``ghost_leg``, a quarter of its files lost,
+    seed 2: 10 ghosts of 18 put a stance on the wrong leg). None else: all vote; a tie, the
+    first sample's label.
+    """
+    votes = [s for t, s in members if one_foot is None or not one_foot[t]] \
+        or [s for _, s in members]
+    right = float(np.mean(votes))
+    return SIDES[votes[0]] if right == 0.5 else SIDES[int(right > 0.5)]
 
 
 def _swing_seen(seen: np.ndarray, swing: int, gap: int) -> bool:
