@@ -5,10 +5,7 @@ in the first pass, least-squares means after), the foot angle from per-frame wei
 angles smoothed with weights equal to their rotational inertia (the angle's inverse variance in
 units of the keypoint noise), and the ankle from every keypoint's estimate pₖ − R(γ) dₖ
 smoothed with weights equal to the keypoints seen. The keypoint noise σ is re-estimated from the
-rigid residuals each pass and sets the keypoints' Huber weights; each pose series is smoothed
-(C_p and its Huber weights) with the larger of σ and the series' own noise SD in time
-(`keypoints.trajectory.rigid_noise`: noise common to the foot's keypoints, and its
-correlation over frames, hide from the residuals across keypoints).
+rigid residuals each pass and sets both the C_p smoothing and the Huber weights.
 """
 
 from __future__ import annotations
@@ -18,7 +15,6 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from keypoints.trajectory import rigid_pose as rp
-from keypoints.trajectory.rigid_noise import series_noise_sd
 from keypoints.trajectory.rigid_spline import (
     SplineBasis,
     SplineFit,
@@ -49,10 +45,6 @@ class FreeFit:
     gamma_fit : SplineFit
     edf : float
         Effective parameters of the fit (angle, both ankle coordinates, shape).
-    ar1 : float
-        Lag-1 correlation over frames of the noise, as given to `fit_free`.
-    angle_sigma_m : float
-        The unit-weight noise SD the foot angle was smoothed with (`pose_sigma`).
     """
 
     ankle_m: np.ndarray
@@ -63,30 +55,14 @@ class FreeFit:
     basis: SplineBasis
     gamma_fit: SplineFit
     edf: float
-    ar1: float = 0.0
-    angle_sigma_m: float = float("nan")
 
 
 def smooth_xy(basis: SplineBasis, tau: np.ndarray, xy: np.ndarray, w: np.ndarray,
-              sigma: float, *, ar1: float = 0.0) -> tuple[np.ndarray, float]:
+              sigma: float) -> tuple[np.ndarray, float]:
     """P-spline both coordinates of (n, 2) samples; return the fit at ``tau`` and its edf."""
     b = basis.design(tau)
-    fits = [robust_smooth(basis, tau, xy[:, j], w, sigma, ar1=ar1) for j in range(2)]
+    fits = [robust_smooth(basis, tau, xy[:, j], w, sigma) for j in range(2)]
     return np.column_stack([b @ f.coef for f in fits]), fits[0].edf + fits[1].edf
-
-
-def pose_sigma(series: list[np.ndarray], w: np.ndarray, keypoint_sd: float, ar1: float
-               ) -> float:
-    """Unit-weight noise SD for smoothing pose series: max(keypoint SD, their own in time).
-
-    Their own: the RMS over ``series`` (each (n,), weights ``w``) of
-    `rigid_noise.series_noise_sd` with the correlation ``ar1``; it exceeds the keypoint SD
-    when the keypoints err together (the whole foot jitters).
-    """
-    own = [series_noise_sd(y, w, ar1=ar1) for y in series]
-    finite = [v for v in own if np.isfinite(v)]
-    sd = float(np.sqrt(np.mean(np.square(finite)))) if finite else 0.0
-    return max(keypoint_sd, sd)
 
 
 def xy_noise(xy: np.ndarray) -> float:
@@ -97,16 +73,12 @@ def xy_noise(xy: np.ndarray) -> float:
 
 
 def _smooth_angle(tau: np.ndarray, points: np.ndarray, w: np.ndarray, shape: np.ndarray, *,
-                  sigma: float, basis: SplineBasis, ar1: float) -> tuple[SplineFit, float]:
-    """Smooth the per-frame Procrustes angles (weights: the rotational inertia).
-
-    Returns the fit and the unit-weight SD it was smoothed with (`pose_sigma` of the angles).
-    """
+                  sigma: float, basis: SplineBasis) -> SplineFit:
+    """Smooth the per-frame Procrustes angles (weights: the rotational inertia)."""
     gamma, inertia = rp.frame_angles(points, w, shape)
     good = np.isfinite(gamma)
     gamma = np.where(good, np.unwrap(np.where(good, gamma, 0.0)), np.nan)
-    sd = pose_sigma([gamma], inertia, sigma, ar1)
-    return robust_smooth(basis, tau, gamma, inertia, sd, ar1=ar1), sd
+    return robust_smooth(basis, tau, gamma, inertia, sigma)
 
 
 def fused_ankle(points: np.ndarray, w: np.ndarray, shape: np.ndarray, gamma: np.ndarray
@@ -139,15 +111,12 @@ def _pass(tau: np.ndarray, points: np.ndarray, w: np.ndarray, fit: FreeFit, *, f
     """One alternation: shape from the pose, then angle, then ankle."""
     shape_of = rp.median_shape if first else rp.mean_shape
     shape = shape_of(points, w, fit.ankle_m, fit.gamma_rad)
-    angle, angle_sd = _smooth_angle(tau, points, w, shape, sigma=fit.sigma_m, basis=fit.basis,
-                                    ar1=fit.ar1)
+    angle = _smooth_angle(tau, points, w, shape, sigma=fit.sigma_m, basis=fit.basis)
     gamma = fit.basis.design(tau) @ angle.coef
     obs, obs_w = fused_ankle(points, w, shape, gamma)
-    ankle_sd = pose_sigma([obs[:, 0], obs[:, 1]], obs_w, fit.sigma_m, fit.ar1)
-    ankle, edf = smooth_xy(fit.basis, tau, obs, obs_w, ankle_sd, ar1=fit.ar1)
+    ankle, edf = smooth_xy(fit.basis, tau, obs, obs_w, fit.sigma_m)
     edf += angle.edf + 2 * (points.shape[1] - 1)
-    return replace(fit, ankle_m=ankle, gamma_rad=gamma, shape_m=shape, gamma_fit=angle, edf=edf,
-                   angle_sigma_m=angle_sd)
+    return replace(fit, ankle_m=ankle, gamma_rad=gamma, shape_m=shape, gamma_fit=angle, edf=edf)
 
 
 def _initial(tau: np.ndarray, points: np.ndarray, w: np.ndarray, names: tuple[str, ...],
@@ -170,7 +139,7 @@ def _initial(tau: np.ndarray, points: np.ndarray, w: np.ndarray, names: tuple[st
 
 
 def fit_free(tau: np.ndarray, points: np.ndarray, w: np.ndarray, names: tuple[str, ...], *,
-             passes: int, huber_k: float, max_basis: int, ar1: float = 0.0) -> FreeFit:
+             passes: int, huber_k: float, max_basis: int) -> FreeFit:
     """Fit the free rigid foot to one stance.
 
     Parameters
@@ -187,15 +156,12 @@ def fit_free(tau: np.ndarray, points: np.ndarray, w: np.ndarray, names: tuple[st
         Huber threshold in noise SDs.
     max_basis : int
         Most B-spline basis functions.
-    ar1 : float
-        Lag-1 correlation over frames of the keypoint noise (`rigid_noise.lag1_correlation`).
 
     Returns
     -------
     FreeFit
     """
-    fit = replace(_initial(tau, points, w, names, spline_basis(len(tau), 2, max_basis)),
-                  ar1=ar1)
+    fit = _initial(tau, points, w, names, spline_basis(len(tau), 2, max_basis))
     for i in range(passes):
         fit = _pass(tau, points, fit.weights, fit, first=i == 0)
         resid = rigid_residuals(points, fit.ankle_m, fit.gamma_rad, fit.shape_m)

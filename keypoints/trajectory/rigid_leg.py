@@ -24,13 +24,11 @@ from keypoints.nanstats import nanmedian
 from keypoints.trajectory import rigid_pose as rp
 from keypoints.trajectory.rigid_free import FreeFit, fit_free, rigid_residuals
 from keypoints.trajectory.rigid_input import FOOT_NAMES, Prepared
-from keypoints.trajectory.rigid_noise import lag1_correlation
 from keypoints.trajectory.rigid_rolling import RollingFit, fit_rolling
 from keypoints.trajectory.rigid_rollmodel import RollingProblem
 from keypoints.trajectory.rigid_spline import (
     SplineFit,
     admissible,
-    ar1_correlation,
     cp_path,
     lambda_grid,
     pooled_difference_noise_sd,
@@ -137,10 +135,8 @@ def _pooled_angles(stances: list[_Stance]) -> list[_Stance]:
     """Refit every stance's foot angle with one λ: the minimiser of the summed C_p curves.
 
     One walker's stances of one leg roll alike, and C_p summed over them selects the
-    smoothing far more stably than one short stance's C_p alone. Each stance's C_p uses the
-    SD its free fit smoothed the angle with and the noise's correlation over frames
-    (`rigid_spline.cp_path`); the λ must be admissible for every stance
-    (`rigid_spline.admissible`).
+    smoothing far more stably than one short stance's C_p alone. The λ must be admissible
+    for every stance (`rigid_spline.admissible`: the fit averages and stays near its data).
     """
     data = [_angle_data(s) for s in stances]
     designs = [s.fit.basis.design(s.tau) for s in stances]
@@ -150,43 +146,24 @@ def _pooled_angles(stances: list[_Stance]) -> list[_Stance]:
     total, ok = np.zeros(len(lams)), np.ones(len(lams), dtype=bool)
     for b, (y, w), s in zip(designs, data, stances, strict=True):
         yy, ww = np.nan_to_num(y), np.where(np.isfinite(y), w, 0.0)
-        corr = ar1_correlation(s.tau, s.fit.ar1) if s.fit.ar1 > 0 else None
-        path = cp_path(b, yy, ww, s.fit.basis.penalty, sigma=_angle_sd(s), lams=lams,
-                       corr=corr)
+        path = cp_path(b, yy, ww, s.fit.basis.penalty, sigma=s.fit.sigma_m, lams=lams)
         total += path.cp
-        ok &= admissible(path, yy, ww, _angle_sd(s))
+        ok &= admissible(path, yy, ww, s.fit.sigma_m)
     ok[-1] = True
     lam = float(lams[int(np.argmin(np.where(ok, total, np.inf)))])
-    return [replace(s, angle=robust_smooth(s.fit.basis, s.tau, y, w, _angle_sd(s), lam=lam))
+    return [replace(s, angle=robust_smooth(s.fit.basis, s.tau, y, w, s.fit.sigma_m, lam=lam))
             for (y, w), s in zip(data, stances, strict=True)]
 
 
-def _angle_sd(s: _Stance) -> float:
-    """Return the SD a stance's free fit smoothed its foot angle with (else its keypoint SD)."""
-    sd = s.fit.angle_sigma_m
-    return float(sd) if np.isfinite(sd) and sd > 0 else float(s.fit.sigma_m)
-
-
-def _stance(st: Prepared, names: tuple[str, ...], settings: LegSettings, ar1: float = 0.0
-            ) -> _Stance:
+def _stance(st: Prepared, names: tuple[str, ...], settings: LegSettings) -> _Stance:
     """Free-fit a stance and re-index it over the leg's keypoint names."""
     fit = fit_free(st.tau, st.points, st.weights, st.names, passes=settings.passes,
-                   huber_k=settings.huber_k, max_basis=settings.max_basis, ar1=ar1)
+                   huber_k=settings.huber_k, max_basis=settings.max_basis)
     return _Stance(tau=st.tau, points=_columns(st.points, st.names, names, np.nan),
                    weights=_columns(st.weights, st.names, names, 0.0),
                    robust=_columns(fit.weights, st.names, names, 0.0),
                    shape_m=_columns(fit.shape_m[None], st.names, names, np.nan)[0], fit=fit,
                    angle=fit.gamma_fit)
-
-
-def leg_ar1(stances: list[Prepared], legs: list[_Stance]) -> float:
-    """Lag-1 correlation over frames of a leg's keypoint noise (`rigid_noise.lag1_correlation`).
-
-    From each stance's per-frame rigid residuals with its own free-fit shape: they hold no
-    motion, so their correlation over frames is the detector's (white noise: 0).
-    """
-    return lag1_correlation([rp.frame_residual_array(st.points, st.weights > 0, s.fit.shape_m)
-                             for st, s in zip(stances, legs, strict=True)])
 
 
 def _mad_sd(values: np.ndarray) -> float:
@@ -297,9 +274,6 @@ def fit_leg(stances: list[Prepared], settings: LegSettings) -> list[StancePose]:
     """
     names = tuple(n for n in FOOT_NAMES if any(n in st.names for st in stances))
     legs = [_stance(st, names, settings) for st in stances]
-    ar1 = leg_ar1(stances, legs)
-    if ar1 > 0:
-        legs = [_stance(st, names, settings, ar1) for st in stances]
     deltas, shape = _aligned([s.shape_m for s in legs])
     method = "rigid_foot"
     gammas = [s.fit.gamma_rad - d for s, d in zip(legs, deltas, strict=True)]

@@ -64,8 +64,8 @@ def frame_angles(points: np.ndarray, weights: np.ndarray, shape: np.ndarray
     return gamma, np.where(seen, inertia, 0.0)
 
 
-def frame_residual_array(points: np.ndarray, seen: np.ndarray, shape: np.ndarray
-                         ) -> np.ndarray:
+def frame_residuals(points: np.ndarray, seen: np.ndarray, shape: np.ndarray
+                    ) -> tuple[np.ndarray, int]:
     """Residuals of each frame's own rigid pose: the shape fitted to that frame alone.
 
     Every frame with at least two keypoints gets its own Procrustes angle and translation
@@ -82,15 +82,16 @@ def frame_residual_array(points: np.ndarray, seen: np.ndarray, shape: np.ndarray
 
     Returns
     -------
-    ndarray, shape (n, K, 2)
-        Residuals (m), NaN for an unseen keypoint or a frame with fewer than two.
+    residuals : ndarray, shape (m,)
+        The residual coordinates (m) of the frames with two or more keypoints.
+    dof : int
+        The parameters they cost: 3 per such frame.
     """
     w = seen.astype(float)
     gamma, _ = frame_angles(points, w, shape)
     ok = np.isfinite(gamma)
-    out = np.full(points.shape, np.nan)
     if not ok.any():
-        return out
+        return np.zeros(0), 0
     p, w, g = points[ok], w[ok], gamma[ok]
     total = w.sum(axis=1)[:, None]
     cp = (w[..., None] * np.where(w[..., None] > 0, p, 0.0)).sum(axis=1) / total
@@ -98,16 +99,7 @@ def frame_residual_array(points: np.ndarray, seen: np.ndarray, shape: np.ndarray
     sg, cg = np.sin(g), np.cos(g)
     turned_cd = np.stack([cg * cd[:, 0] + sg * cd[:, 1], -sg * cd[:, 0] + cg * cd[:, 1]], axis=-1)
     resid = p - cp[:, None] - rotate(shape, g) + turned_cd[:, None]
-    out[ok] = np.where(w[..., None] > 0, resid, np.nan)
-    return out
-
-
-def frame_residuals(points: np.ndarray, seen: np.ndarray, shape: np.ndarray
-                    ) -> tuple[np.ndarray, int]:
-    """`frame_residual_array`'s seen residual coordinates (m,) and their cost, 3 a frame."""
-    resid = frame_residual_array(points, seen, shape)
-    frames = int(np.count_nonzero(np.isfinite(resid).any(axis=(1, 2))))
-    return resid[np.isfinite(resid)], 3 * frames
+    return resid[w > 0].ravel(), 3 * int(ok.sum())
 
 
 def initial_angles(points: np.ndarray, weights: np.ndarray, names: tuple[str, ...]

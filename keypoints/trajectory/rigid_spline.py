@@ -3,12 +3,12 @@
 A cubic B-spline basis on normalised stance time τ ∈ [0, 1] with a difference penalty on its
 coefficients (Eilers & Marx 1996): the fit minimises Σ wᵢ (yᵢ − ŷᵢ)² + λ ‖D c‖². The smoothing
 weight λ minimises Mallows' C_p with the noise variance estimated independently of the fit
-(`keypoints.trajectory.rigid_noise`: the larger of the rigid foot's residual SD and the
-series' own third differences, corrected for the noise's correlation over frames), so a noisy
-signal can never select zero smoothing: each effective degree of freedom costs 2σ², more for
-noise correlated over frames (`cp_path`). Only λ whose fit averages (edf ≤ half the effective
-sample count) and stays within its data's range widened by 4 noise SDs are chosen
-(`admissible`): a fit that interpolates noise swings metres off across a hole. Robustness
+(σ² from the data's high-order differences, or from the rigid foot's residuals), so a noisy
+signal can never select zero smoothing: each effective degree of freedom costs 2σ². Only λ
+whose fit averages (edf ≤ half the effective sample count) and stays within its data's range
+widened by 4 noise SDs are chosen (`admissible`): where σ reads low (a detector's keypoints
+that err together, or errors that persist over frames, hide from both estimates) C_p picks
+near-interpolation, and an interpolating fit swings metres off across a hole. Robustness
 comes from iteratively reweighted least squares with Huber weights (scale σ).
 """
 
@@ -141,18 +141,6 @@ def lambda_grid(b: np.ndarray, w: np.ndarray, penalty: np.ndarray) -> np.ndarray
     return np.asarray(scale * 10.0**_LOG_LAMBDAS)
 
 
-def ar1_correlation(tau: np.ndarray, ar1: float) -> np.ndarray:
-    """Return the (n, n) AR(1) correlation a^|fᵢ − fⱼ| of samples at ``tau`` (f in frames).
-
-    Frame positions are τ over its median step, so a hole of missing samples keeps its length.
-    """
-    tau = np.asarray(tau, dtype=float)
-    steps = np.diff(tau)
-    step = float(np.median(steps[steps > 0])) if np.any(steps > 0) else 1.0
-    frames = tau / step
-    return np.asarray(ar1 ** np.abs(frames[:, None] - frames[None, :]))
-
-
 @dataclass(frozen=True)
 class CpPath:
     """The penalised fits at every λ of a grid (Demmler–Reinsch), for choosing one.
@@ -162,7 +150,7 @@ class CpPath:
     fitted : ndarray, shape (n, L)
         The fit at every sample (seen or not) for each λ.
     cp : ndarray, shape (L,)
-        C_p / σ² = Σ w r² / σ² + 2 tr(H R): with white noise R = I and tr(H) = edf.
+        C_p / σ² = Σ w r² / σ² + 2 edf.
     edf : ndarray, shape (L,)
         Effective degrees of freedom tr(H).
     """
@@ -173,16 +161,11 @@ class CpPath:
 
 
 def cp_path(b: np.ndarray, y: np.ndarray, w: np.ndarray, penalty: np.ndarray, *,
-            sigma: float, lams: np.ndarray, corr: np.ndarray | None = None) -> CpPath:
+            sigma: float, lams: np.ndarray) -> CpPath:
     """Return C_p, edf and the fits at each smoothing weight of ``lams``.
 
     Every λ at once through the Demmler–Reinsch basis: with G = BᵀWB = LLᵀ and
-    L⁻¹ P L⁻ᵀ = U S Uᵀ, the fit is F (I + λS)⁻¹ Uᵀ L⁻¹ BᵀWy with F = B L⁻ᵀ U, and edf =
-    Σ 1 / (1 + λ sᵢ). With noise of covariance σ² W^(−1/2) R W^(−1/2) (``corr`` = R, e.g. an
-    AR(1) of a detector's temporally smoothed errors) the unbiased risk estimate's penalty is
-    2 tr(H Σ W) / σ² = 2 Σᵢ (1 + λ sᵢ)⁻¹ (Fᵀ W^½ R W^½ F)ᵢᵢ, which reduces to 2 edf for R = I
-    (Mallows 1973; correlated errors: e.g. Opsomer, Wang & Yang 2001): a positively
-    correlated error's slow part costs more than a white one's, so it is not fitted as signal.
+    L⁻¹ P L⁻ᵀ = U S Uᵀ, the fit is B L⁻ᵀ U (I + λS)⁻¹ Uᵀ L⁻¹ BᵀWy and edf = Σ 1 / (1 + λ sᵢ).
     """
     gram = b.T * w @ b
     gram = gram + 1e-10 * max(float(np.trace(gram)), 1e-300) * np.eye(len(gram))
@@ -191,55 +174,59 @@ def cp_path(b: np.ndarray, y: np.ndarray, w: np.ndarray, penalty: np.ndarray, *,
     s, u = np.linalg.eigh(0.5 * (li_p + li_p.T))
     s = np.clip(s, 0.0, None)
     z = u.T @ np.linalg.solve(chol, b.T @ (w * y))
-    rows = b @ np.linalg.solve(chol.T, u)  # F, (n, m)
+    rows = b @ np.linalg.solve(chol.T, u)  # (n, m)
     shrink = 1.0 / (1.0 + np.outer(s, lams))  # (m, L)
     fitted = rows @ (shrink * z[:, None])  # (n, L)
     rss = np.sum(w[:, None] * (y[:, None] - fitted) ** 2, axis=0)
-    cost = np.ones(len(s))
-    if corr is not None:
-        half = rows * np.sqrt(w)[:, None]
-        cost = np.einsum("ik,ij,jk->k", half, corr, half)
-    return CpPath(fitted=fitted, cp=np.asarray(rss / sigma**2 + 2.0 * cost @ shrink),
-                  edf=shrink.sum(axis=0))
+    edf = shrink.sum(axis=0)
+    return CpPath(fitted=fitted, cp=np.asarray(rss / sigma**2 + 2.0 * edf), edf=edf)
 
 
 def cp_curve(b: np.ndarray, y: np.ndarray, w: np.ndarray, penalty: np.ndarray, *,
-             sigma: float, lams: np.ndarray, corr: np.ndarray | None = None) -> np.ndarray:
-    """Return C_p / σ² at each smoothing weight of ``lams`` (`cp_path`)."""
-    return cp_path(b, y, w, penalty, sigma=sigma, lams=lams, corr=corr).cp
+             sigma: float, lams: np.ndarray) -> np.ndarray:
+    """Return C_p / σ² = Σ w r² / σ² + 2 edf at each smoothing weight of ``lams`` (`cp_path`)."""
+    return cp_path(b, y, w, penalty, sigma=sigma, lams=lams).cp
 
 
-def admissible(path: CpPath, y: np.ndarray, w: np.ndarray, sigma: float) -> np.ndarray:
+def admissible(path: CpPath, y: np.ndarray, w: np.ndarray, sigma: float, *,
+               prior: np.ndarray | None = None) -> np.ndarray:
     """Which λ of a `cp_path` give a fit that averages and stays near its data, (L,) bool.
 
     Two conditions that no noisy stance's true curve violates:
 
-    - edf ≤ n_eff / 2, n_eff = (Σw)² / Σw² (Kish's effective sample count): every effective
+    - edf ≤ n_eff / 2, n_eff = (Σw)² / Σw² (Kish's effective sample count, of the ``prior``
+      weights when given: robust weights that shrink with a σ read low must not tighten the
+      cap in turn, an IRLS spiral to a straight line on noise-free data): every effective
       parameter rests on two samples' worth of data or more; near edf = n the residual degrees
       of freedom vanish and the fit interpolates the noise;
     - at every sample (seen or not) the fit lies within the range of the seen samples widened
-      by 4 SDs of a typical one (σ / √median w): across a hole or a down-weighted end a
-      fit that interpolates the noise swings far outside its data (metres, on real keypoints).
+      by 4 SDs of a typical one (σ / √median w) and by their largest step from one seen
+      sample to the next (a curve through its samples leaves their range by less than that,
+      and a smoothing fit's bias at an end is smaller): across a hole or a down-weighted end
+      a fit that interpolates the noise swings far outside (metres, on real keypoints).
 
     The largest λ (the penalty's polynomial null space) is always admitted.
     """
     seen = w > 0
-    n_eff = float(w.sum() ** 2 / max(float(np.sum(w**2)), 1e-300))
-    pad = 4.0 * sigma / np.sqrt(float(np.median(w[seen]))) if seen.any() else np.inf
-    lo, hi = (float(y[seen].min()) - pad, float(y[seen].max()) + pad) if seen.any() else \
-        (-np.inf, np.inf)
-    inside = np.all((path.fitted >= lo) & (path.fitted <= hi), axis=0)
-    ok = (path.edf <= 0.5 * n_eff) & inside
+    ok = np.zeros(len(path.edf), dtype=bool)
     ok[-1] = True
-    return np.asarray(ok)
+    if not seen.any():
+        return ok
+    p = w if prior is None else prior
+    n_eff = float(p.sum() ** 2 / max(float(np.sum(p**2)), 1e-300))
+    pad = 4.0 * sigma / np.sqrt(float(np.median(w[seen])))
+    pad += float(np.max(np.abs(np.diff(y[seen])), initial=0.0))
+    lo, hi = float(y[seen].min()) - pad, float(y[seen].max()) + pad
+    inside = np.all((path.fitted >= lo) & (path.fitted <= hi), axis=0)
+    return np.asarray(ok | ((path.edf <= 0.5 * n_eff) & inside))
 
 
 def _choose_lambda(b: np.ndarray, y: np.ndarray, w: np.ndarray, penalty: np.ndarray,
-                   sigma: float, *, corr: np.ndarray | None = None) -> float:
+                   sigma: float, *, prior: np.ndarray) -> float:
     """Return the admissible λ on the grid minimising C_p (`cp_path`, `admissible`)."""
     lams = lambda_grid(b, w, penalty)
-    path = cp_path(b, y, w, penalty, sigma=sigma, lams=lams, corr=corr)
-    cp = np.where(admissible(path, y, w, sigma), path.cp, np.inf)
+    path = cp_path(b, y, w, penalty, sigma=sigma, lams=lams)
+    cp = np.where(admissible(path, y, w, sigma, prior=prior), path.cp, np.inf)
     return float(lams[int(np.argmin(cp))])
 
 
@@ -251,8 +238,7 @@ def huber_weights(residual: np.ndarray, scale: float, k: float = 1.345) -> np.nd
 
 
 def robust_smooth(basis: SplineBasis, tau: np.ndarray, y: np.ndarray, w: np.ndarray,
-                  sigma: float, *, iterations: int = 4, lam: float | None = None,
-                  ar1: float = 0.0) -> SplineFit:
+                  sigma: float, *, iterations: int = 4, lam: float | None = None) -> SplineFit:
     """Fit a P-spline to ``y(τ)`` with Huber IRLS; λ by C_p at each pass unless given.
 
     Parameters
@@ -270,8 +256,6 @@ def robust_smooth(basis: SplineBasis, tau: np.ndarray, y: np.ndarray, w: np.ndar
         IRLS passes.
     lam : float, optional
         A fixed smoothing weight.
-    ar1 : float
-        Lag-1 correlation (per frame) of the noise, for C_p (`cp_path`); 0: white.
 
     Returns
     -------
@@ -283,11 +267,10 @@ def robust_smooth(basis: SplineBasis, tau: np.ndarray, y: np.ndarray, w: np.ndar
     b = basis.design(tau)
     weights = prior.copy()
     sig = sigma if np.isfinite(sigma) and sigma > 0 else 1e-6
-    corr = ar1_correlation(tau, ar1) if ar1 > 0 else None
     coef, edf, chosen = np.zeros(b.shape[1]), 0.0, 0.0
     for _ in range(max(iterations, 1)):
         chosen = lam if lam is not None else _choose_lambda(b, yy, weights, basis.penalty, sig,
-                                                            corr=corr)
+                                                            prior=prior)
         coef, edf = _solve(b, yy, weights, chosen, basis.penalty)
         resid = (yy - b @ coef) * np.sqrt(prior)
         weights = prior * huber_weights(resid, sig)
