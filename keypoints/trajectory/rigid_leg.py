@@ -136,7 +136,7 @@ def _pooled_angles(stances: list[_Stance]) -> list[_Stance]:
 
     One walker's stances of one leg roll alike, and C_p summed over them selects the
     smoothing far more stably than one short stance's C_p alone. The λ must be admissible
-    for every stance (`rigid_spline.admissible`: the fit averages and stays near its data).
+    for every stance (`rigid_spline.admissible`: each fit stays near its data).
     """
     data = [_angle_data(s) for s in stances]
     designs = [s.fit.basis.design(s.tau) for s in stances]

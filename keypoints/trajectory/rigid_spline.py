@@ -5,11 +5,10 @@ coefficients (Eilers & Marx 1996): the fit minimises Σ wᵢ (yᵢ − ŷᵢ)² 
 weight λ minimises Mallows' C_p with the noise variance estimated independently of the fit
 (σ² from the data's high-order differences, or from the rigid foot's residuals), so a noisy
 signal can never select zero smoothing: each effective degree of freedom costs 2σ². Only λ
-whose fit averages (edf ≤ half the effective sample count) and stays within its data's range
-widened by 4 noise SDs are chosen (`admissible`): where σ reads low (a detector's keypoints
-that err together, or errors that persist over frames, hide from both estimates) C_p picks
-near-interpolation, and an interpolating fit swings metres off across a hole. Robustness
-comes from iteratively reweighted least squares with Huber weights (scale σ).
+whose fit stays within its data's range (widened by the noise and the largest step between
+samples) are chosen (`admissible`): where σ reads low C_p picks near-interpolation, which
+swings metres off across a hole. Robustness comes from iteratively reweighted least squares
+with Huber weights (scale σ).
 """
 
 from __future__ import annotations
@@ -188,45 +187,36 @@ def cp_curve(b: np.ndarray, y: np.ndarray, w: np.ndarray, penalty: np.ndarray, *
     return cp_path(b, y, w, penalty, sigma=sigma, lams=lams).cp
 
 
-def admissible(path: CpPath, y: np.ndarray, w: np.ndarray, sigma: float, *,
-               prior: np.ndarray | None = None) -> np.ndarray:
-    """Which λ of a `cp_path` give a fit that averages and stays near its data, (L,) bool.
+def admissible(path: CpPath, y: np.ndarray, w: np.ndarray, sigma: float) -> np.ndarray:
+    """Which λ of a `cp_path` give a fit that stays near its data, (L,) bool.
 
-    Two conditions that no noisy stance's true curve violates:
-
-    - edf ≤ n_eff / 2, n_eff = (Σw)² / Σw² (Kish's effective sample count, of the ``prior``
-      weights when given: robust weights that shrink with a σ read low must not tighten the
-      cap in turn, an IRLS spiral to a straight line on noise-free data): every effective
-      parameter rests on two samples' worth of data or more; near edf = n the residual degrees
-      of freedom vanish and the fit interpolates the noise;
-    - at every sample (seen or not) the fit lies within the range of the seen samples widened
-      by 4 SDs of a typical one (σ / √median w) and by their largest step from one seen
-      sample to the next (a curve through its samples leaves their range by less than that,
-      and a smoothing fit's bias at an end is smaller): across a hole or a down-weighted end
-      a fit that interpolates the noise swings far outside (metres, on real keypoints).
-
-    The largest λ (the penalty's polynomial null space) is always admitted.
+    At every sample (seen or not) the fit must lie within the range of the seen samples
+    widened by 4 SDs of a typical one (σ / √median w) and by their largest step from one seen
+    sample to the next: a curve through its samples leaves their range by less than that, and
+    a smoothing fit's bias at an end is smaller. Where σ reads low (keypoints that err
+    together, or errors that persist over frames, hide from both of its estimates) C_p picks
+    near-interpolation, and across a hole or a down-weighted end such a fit swings far outside
+    its data (0.5 m and 30 m on the real clip with a quarter of its frames dropped). The
+    largest λ (the penalty's polynomial null space) is always admitted.
     """
     seen = w > 0
     ok = np.zeros(len(path.edf), dtype=bool)
     ok[-1] = True
     if not seen.any():
         return ok
-    p = w if prior is None else prior
-    n_eff = float(p.sum() ** 2 / max(float(np.sum(p**2)), 1e-300))
     pad = 4.0 * sigma / np.sqrt(float(np.median(w[seen])))
     pad += float(np.max(np.abs(np.diff(y[seen])), initial=0.0))
     lo, hi = float(y[seen].min()) - pad, float(y[seen].max()) + pad
     inside = np.all((path.fitted >= lo) & (path.fitted <= hi), axis=0)
-    return np.asarray(ok | ((path.edf <= 0.5 * n_eff) & inside))
+    return np.asarray(ok | inside)
 
 
 def _choose_lambda(b: np.ndarray, y: np.ndarray, w: np.ndarray, penalty: np.ndarray,
-                   sigma: float, *, prior: np.ndarray) -> float:
+                   sigma: float) -> float:
     """Return the admissible λ on the grid minimising C_p (`cp_path`, `admissible`)."""
     lams = lambda_grid(b, w, penalty)
     path = cp_path(b, y, w, penalty, sigma=sigma, lams=lams)
-    cp = np.where(admissible(path, y, w, sigma, prior=prior), path.cp, np.inf)
+    cp = np.where(admissible(path, y, w, sigma), path.cp, np.inf)
     return float(lams[int(np.argmin(cp))])
 
 
@@ -269,8 +259,7 @@ def robust_smooth(basis: SplineBasis, tau: np.ndarray, y: np.ndarray, w: np.ndar
     sig = sigma if np.isfinite(sigma) and sigma > 0 else 1e-6
     coef, edf, chosen = np.zeros(b.shape[1]), 0.0, 0.0
     for _ in range(max(iterations, 1)):
-        chosen = lam if lam is not None else _choose_lambda(b, yy, weights, basis.penalty, sig,
-                                                            prior=prior)
+        chosen = lam if lam is not None else _choose_lambda(b, yy, weights, basis.penalty, sig)
         coef, edf = _solve(b, yy, weights, chosen, basis.penalty)
         resid = (yy - b @ coef) * np.sqrt(prior)
         weights = prior * huber_weights(resid, sig)

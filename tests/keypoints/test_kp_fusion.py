@@ -88,9 +88,7 @@ def test_noise_free_leg_is_reproduced_and_the_ground_found():
     assert {f.method for f in fused} == {"rigid_rolling"}
     for f, c in zip(fused, cases, strict=True):
         height, angle = errors(f, c)
-        # tabulated rolling model: 0.04 mm measured; the leg angle 0.24 mrad (0.014°) since
-        # the P-splines' edf is capped at half the samples (`rigid_spline.admissible`)
-        assert height < 2e-4 and angle < 3e-4
+        assert height < 2e-4 and angle < 2e-4  # tabulated rolling model: 0.04 mm measured
         assert f.ground_m == pytest.approx(GROUND_M, abs=2e-4)
         offset = f.foot_angle_rad - c["gamma"]  # the gauge: a constant
         assert np.ptp(offset) < 2e-3
