@@ -28,7 +28,8 @@ from keypoints.trajectory.rigid_rolling import RollingFit, fit_rolling
 from keypoints.trajectory.rigid_rollmodel import RollingProblem
 from keypoints.trajectory.rigid_spline import (
     SplineFit,
-    cp_curve,
+    admissible,
+    cp_path,
     lambda_grid,
     pooled_difference_noise_sd,
     robust_smooth,
@@ -134,17 +135,22 @@ def _pooled_angles(stances: list[_Stance]) -> list[_Stance]:
     """Refit every stance's foot angle with one λ: the minimiser of the summed C_p curves.
 
     One walker's stances of one leg roll alike, and C_p summed over them selects the
-    smoothing far more stably than one short stance's C_p alone.
+    smoothing far more stably than one short stance's C_p alone. The λ must be admissible
+    for every stance (`rigid_spline.admissible`: each fit stays near its data).
     """
     data = [_angle_data(s) for s in stances]
     designs = [s.fit.basis.design(s.tau) for s in stances]
     grids = [lambda_grid(b, w, s.fit.basis.penalty) for b, (_, w), s in
              zip(designs, data, stances, strict=True)]
     lams = np.median(np.stack(grids), axis=0)
-    total = sum(cp_curve(b, np.nan_to_num(y), np.where(np.isfinite(y), w, 0.0),
-                         s.fit.basis.penalty, sigma=s.fit.sigma_m, lams=lams)
-                for b, (y, w), s in zip(designs, data, stances, strict=True))
-    lam = float(lams[int(np.argmin(total))])
+    total, ok = np.zeros(len(lams)), np.ones(len(lams), dtype=bool)
+    for b, (y, w), s in zip(designs, data, stances, strict=True):
+        yy, ww = np.nan_to_num(y), np.where(np.isfinite(y), w, 0.0)
+        path = cp_path(b, yy, ww, s.fit.basis.penalty, sigma=s.fit.sigma_m, lams=lams)
+        total += path.cp
+        ok &= admissible(path, yy, ww, s.fit.sigma_m)
+    ok[-1] = True
+    lam = float(lams[int(np.argmin(np.where(ok, total, np.inf)))])
     return [replace(s, angle=robust_smooth(s.fit.basis, s.tau, y, w, s.fit.sigma_m, lam=lam))
             for (y, w), s in zip(data, stances, strict=True)]
 

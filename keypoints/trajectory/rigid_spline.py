@@ -4,8 +4,11 @@ A cubic B-spline basis on normalised stance time τ ∈ [0, 1] with a difference
 coefficients (Eilers & Marx 1996): the fit minimises Σ wᵢ (yᵢ − ŷᵢ)² + λ ‖D c‖². The smoothing
 weight λ minimises Mallows' C_p with the noise variance estimated independently of the fit
 (σ² from the data's high-order differences, or from the rigid foot's residuals), so a noisy
-signal can never select zero smoothing: each effective degree of freedom costs 2σ². Robustness
-comes from iteratively reweighted least squares with Huber weights (scale σ).
+signal can never select zero smoothing: each effective degree of freedom costs 2σ². Only λ
+whose fit stays within its data's range (widened by the noise and the largest step between
+samples) are chosen (`admissible`): where σ reads low C_p picks near-interpolation, which
+swings metres off across a hole. Robustness comes from iteratively reweighted least squares
+with Huber weights (scale σ).
 """
 
 from __future__ import annotations
@@ -137,9 +140,28 @@ def lambda_grid(b: np.ndarray, w: np.ndarray, penalty: np.ndarray) -> np.ndarray
     return np.asarray(scale * 10.0**_LOG_LAMBDAS)
 
 
-def cp_curve(b: np.ndarray, y: np.ndarray, w: np.ndarray, penalty: np.ndarray, *,
-             sigma: float, lams: np.ndarray) -> np.ndarray:
-    """Return C_p / σ² = Σ w r² / σ² + 2 edf at each smoothing weight of ``lams``.
+@dataclass(frozen=True)
+class CpPath:
+    """The penalised fits at every λ of a grid (Demmler–Reinsch), for choosing one.
+
+    Attributes
+    ----------
+    fitted : ndarray, shape (n, L)
+        The fit at every sample (seen or not) for each λ.
+    cp : ndarray, shape (L,)
+        C_p / σ² = Σ w r² / σ² + 2 edf.
+    edf : ndarray, shape (L,)
+        Effective degrees of freedom tr(H).
+    """
+
+    fitted: np.ndarray
+    cp: np.ndarray
+    edf: np.ndarray
+
+
+def cp_path(b: np.ndarray, y: np.ndarray, w: np.ndarray, penalty: np.ndarray, *,
+            sigma: float, lams: np.ndarray) -> CpPath:
+    """Return C_p, edf and the fits at each smoothing weight of ``lams``.
 
     Every λ at once through the Demmler–Reinsch basis: with G = BᵀWB = LLᵀ and
     L⁻¹ P L⁻ᵀ = U S Uᵀ, the fit is B L⁻ᵀ U (I + λS)⁻¹ Uᵀ L⁻¹ BᵀWy and edf = Σ 1 / (1 + λ sᵢ).
@@ -155,14 +177,47 @@ def cp_curve(b: np.ndarray, y: np.ndarray, w: np.ndarray, penalty: np.ndarray, *
     shrink = 1.0 / (1.0 + np.outer(s, lams))  # (m, L)
     fitted = rows @ (shrink * z[:, None])  # (n, L)
     rss = np.sum(w[:, None] * (y[:, None] - fitted) ** 2, axis=0)
-    return np.asarray(rss / sigma**2 + 2.0 * shrink.sum(axis=0))
+    edf = shrink.sum(axis=0)
+    return CpPath(fitted=fitted, cp=np.asarray(rss / sigma**2 + 2.0 * edf), edf=edf)
+
+
+def cp_curve(b: np.ndarray, y: np.ndarray, w: np.ndarray, penalty: np.ndarray, *,
+             sigma: float, lams: np.ndarray) -> np.ndarray:
+    """Return C_p / σ² = Σ w r² / σ² + 2 edf at each smoothing weight of ``lams`` (`cp_path`)."""
+    return cp_path(b, y, w, penalty, sigma=sigma, lams=lams).cp
+
+
+def admissible(path: CpPath, y: np.ndarray, w: np.ndarray, sigma: float) -> np.ndarray:
+    """Which λ of a `cp_path` give a fit that stays near its data, (L,) bool.
+
+    At every sample (seen or not) the fit must lie within the range of the seen samples
+    widened by 4 SDs of a typical one (σ / √median w) and by their largest step from one seen
+    sample to the next: a curve through its samples leaves their range by less than that, and
+    a smoothing fit's bias at an end is smaller. Where σ reads low (keypoints that err
+    together, or errors that persist over frames, hide from both of its estimates) C_p picks
+    near-interpolation, and across a hole or a down-weighted end such a fit swings far outside
+    its data (0.5 m and 30 m on the real clip with a quarter of its frames dropped). The
+    largest λ (the penalty's polynomial null space) is always admitted.
+    """
+    seen = w > 0
+    ok = np.zeros(len(path.edf), dtype=bool)
+    ok[-1] = True
+    if not seen.any():
+        return ok
+    pad = 4.0 * sigma / np.sqrt(float(np.median(w[seen])))
+    pad += float(np.max(np.abs(np.diff(y[seen])), initial=0.0))
+    lo, hi = float(y[seen].min()) - pad, float(y[seen].max()) + pad
+    inside = np.all((path.fitted >= lo) & (path.fitted <= hi), axis=0)
+    return np.asarray(ok | inside)
 
 
 def _choose_lambda(b: np.ndarray, y: np.ndarray, w: np.ndarray, penalty: np.ndarray,
                    sigma: float) -> float:
-    """Return the λ on the grid minimising C_p = Σ w r² + 2 σ² edf."""
+    """Return the admissible λ on the grid minimising C_p (`cp_path`, `admissible`)."""
     lams = lambda_grid(b, w, penalty)
-    return float(lams[int(np.argmin(cp_curve(b, y, w, penalty, sigma=sigma, lams=lams)))])
+    path = cp_path(b, y, w, penalty, sigma=sigma, lams=lams)
+    cp = np.where(admissible(path, y, w, sigma), path.cp, np.inf)
+    return float(lams[int(np.argmin(cp))])
 
 
 def huber_weights(residual: np.ndarray, scale: float, k: float = 1.345) -> np.ndarray:
