@@ -50,7 +50,7 @@ GAIT_PHASES = 4
 period-2 search, when it runs, with the bar already full); the slope map is the fourth."""
 # Each stage's version is part of its cache key: bump it when its output changes
 # (the history: docs/ARCHITECTURE.md, "Stage versions").
-VERSIONS = {"keypoints": "12", "trajectory": "19", "foot": "12", "foot-given": "2",
+VERSIONS = {"keypoints": "12", "trajectory": "20", "foot": "13", "foot-given": "2",
             "gait": "20", "design": "4"}
 
 

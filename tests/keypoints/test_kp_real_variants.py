@@ -114,8 +114,9 @@ def _same_events(found: list, expected: list, *, swap_legs: bool = False) -> Non
 #: are tracked in `test_the_scale_does_not_change_the_swap_correction`.
 GEOMETRIC = {"mirror": 1.0, "scale025": 0.25, "scale4": 0.25, "shift": 0.25, "roll2deg": 1.0}
 #: The original's stance bootstrap SDs of the foot's heel and toe ends (m), measured by the
-#: foot stage (30 replicates): the band a transformation that keeps the walk may move them in.
-HEEL_SD_M, TOE_SD_M = 0.020, 0.058
+#: foot stage (30 replicates, foot stage 13: ±24.4 / ±68.0 mm): the band a transformation that
+#: keeps the walk may move them in.
+HEEL_SD_M, TOE_SD_M = 0.024, 0.068
 
 
 @pytest.mark.parametrize("name", sorted(GEOMETRIC))
