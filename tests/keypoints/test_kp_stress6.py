@@ -265,11 +265,21 @@ def test_fuzz_3_anamorphic_pixels_are_corrected_and_said(tmp_path: Path) -> None
 
 
 def test_fuzz_7_runaway_toe_is_poor(tmp_path: Path) -> None:
-    """Fuzz draw 7 (sticky feet, a rolling shutter, correlated jitter): plausible, yet a toe
-    201 mm beyond what the stances' inner samples fix; ``confidence`` says "poor" with the
-    length's SD (its 2-SD interval wider than the human range of foot lengths, 150 mm)."""
+    """Fuzz draw 7 (sticky feet, a rolling shutter, correlated jitter): a toe far beyond what
+    the stances' inner samples fix must never pass as a good foot.
+
+    Until trajectory 20 its first stance was put on the wrong leg and the next one lost (5
+    stances): a 245 mm foot, plausible, "poor" with the length's SD. With both legs right (6
+    of the truth's 7 stances, all but the last) the toe runs out to 323 mm, of
+    which the stances fix 55 mm: over the human range and not excused by the data, so it is
+    implausible, and "poor" says so first."""
     info = _foot_json(fuzz_spec(7).spec, tmp_path)
-    assert info["plausible"] is True
+    assert info["stance_count"] == 6
     assert info["confidence"] == "poor"
+    assert info["plausible"] is False
+    warnings = info["warnings"]
+    assert isinstance(warnings, list)
+    assert warnings[0].startswith("foot length fixed by the stances")
     reasons = info["confidence_reasons"]
-    assert isinstance(reasons, list) and reasons[0].startswith("foot length ±")
+    assert isinstance(reasons, list)
+    assert reasons[0].startswith("implausible: foot length fixed by the stances")
