@@ -20,6 +20,7 @@ three functions continuous for an integrator that overshoots an event slightly.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import Any, overload
@@ -89,8 +90,7 @@ class SupportTable:
     dh_m: FloatArray
     arc_length_m: FloatArray
     ankle_x_m: FloatArray
-    _scalar: tuple[Any, ...] = field(init=False, repr=False, compare=False)
-    _cells: tuple[FloatArray, FloatArray] = field(init=False, repr=False, compare=False)
+    _cells: tuple[Any, ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         """Validate shapes and freeze the arrays; prepare the scalar fast path."""
@@ -103,11 +103,9 @@ class SupportTable:
             raise ValueError("SupportTable needs ≥ 2 nodes and ρ ≥ 0")
         for name in ("gamma_rad", "rho_m", "h_m", "dh_m", "arc_length_m", "ankle_x_m"):
             getattr(self, name).setflags(write=False)
-        object.__setattr__(self, "_scalar", self._scalar_coefficients())
-        # The per-cell slope and B coefficient as arrays, built once: _locate indexes them on
-        # every vectorised evaluation (each fit iteration calls it thousands of times).
-        _, _, _, _, slope_l, _, b_l, _ = self._scalar
-        object.__setattr__(self, "_cells", (np.asarray(slope_l), np.asarray(b_l)))
+        # The per-cell coefficients as arrays, built once: _locate indexes them on every
+        # vectorised evaluation (each fit iteration calls it thousands of times).
+        object.__setattr__(self, "_cells", self._cell_coefficients())
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -145,16 +143,24 @@ class SupportTable:
         ankle_x = ankle_x - np.interp(0.0, g, ankle_x)
         return cls(g, rho, h, dh, arc, ankle_x)
 
-    def _scalar_coefficients(self) -> tuple[Any, ...]:
-        """Per-cell coefficients as Python lists for the float fast path."""
+    def _cell_coefficients(self) -> tuple[Any, ...]:
+        """Per-cell coefficients: g₀ (rad), Δ (rad), N, then the slope m (m/rad) and B (m)."""
         g, rho = self.gamma_rad, self.rho_m
         d = float(g[1] - g[0])
         slope = np.append(np.diff(rho) / d, 0.0)  # the last entry continues past the end
-        a = self.h_m - rho
-        b = self.dh_m - slope
         b0 = self.dh_m[0]  # before the start: ρ held constant, slope 0
-        return (float(g[0]), d, len(g) - 1, rho.tolist(), slope.tolist(),
-                a.tolist(), b.tolist(), float(b0))
+        return float(g[0]), d, len(g) - 1, slope, self.dh_m - slope, float(b0)
+
+    @functools.cached_property
+    def _scalar(self) -> tuple[Any, ...]:
+        """Per-cell coefficients as Python lists for the float fast path, on first use.
+
+        Only :meth:`support_scalar` (the dynamics' hot loop) needs them; the fit builds a
+        table per solve and never calls it, so the conversion of the N + 1 entries is lazy.
+        """
+        g0, d, n, slope, b, b0 = self._cells
+        return (g0, d, n, self.rho_m.tolist(), slope.tolist(),
+                (self.h_m - self.rho_m).tolist(), b.tolist(), b0)
 
     # ------------------------------------------------------------------ evaluation
     def support_scalar(self, gamma_rad: float) -> tuple[float, float, float]:
@@ -193,24 +199,41 @@ class SupportTable:
         """Evaluate h, h′, h″ (m, m/rad, m/rad²) for a float or an array of angles (rad)."""
         if isinstance(gamma_rad, float | int):
             return self.support_scalar(float(gamma_rad))
-        g = np.asarray(gamma_rad, dtype=float)
-        k, s, m, b = self._locate(g)
+        return self._support_at(*self._locate(np.asarray(gamma_rad, dtype=float)))
+
+    def support_and_arc(self, gamma_rad: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Return h (m), h′ (m/rad) and the arc length (m) at angles (rad), located once.
+
+        The same numbers as :meth:`support` and :meth:`arc_length` (the projection's hot path).
+        """
+        k, s, m, b = self._locate(np.asarray(gamma_rad, dtype=float))
+        h, dh, _ = self._support_at(k, s, m, b)
+        return h, dh, self._arc_at(k, s, m)
+
+    def _support_at(self, k: NDArray[np.intp], s: FloatArray, m: FloatArray,
+                    b: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """h, h′, h″ from the cells located by :meth:`_locate`."""
         a = self.h_m[k] - self.rho_m[k]
         c, sn = np.cos(s), np.sin(s)
         h2 = -a * c - b * sn
         return self.rho_m[k] + m * s - h2, m - a * sn + b * c, h2
 
+    def _arc_at(self, k: NDArray[np.intp], s: FloatArray, m: FloatArray) -> FloatArray:
+        """Arc length from the cells located by :meth:`_locate` (m)."""
+        return np.asarray(self.arc_length_m[k] + self.rho_m[k] * s + 0.5 * m * s * s)
+
     def _locate(self, g: FloatArray) -> tuple[NDArray[np.intp], FloatArray, FloatArray, FloatArray]:
         """Cell index, offset in the cell, curvature slope and B coefficient for each angle."""
-        g0, d, n, _, _, _, _, b0 = self._scalar
-        slope_cells, b_cells = self._cells
-        k = np.clip(np.floor((g - g0) / d), 0, n).astype(np.intp)
+        g0, d, n, slope_cells, b_cells, b0 = self._cells
+        # truncation of the clipped cell coordinate: floor, then clip to [0, N], for t ≥ 0
+        k = np.minimum(np.maximum((g - g0) / d, 0.0), n).astype(np.intp)
         s = g - (g0 + k * d)
         slope = slope_cells[k]
         b = b_cells[k]
         before = g < g0
-        slope = np.where(before, 0.0, slope)
-        b = np.where(before, b0, b)
+        if before.any():
+            slope = np.where(before, 0.0, slope)
+            b = np.where(before, b0, b)
         return k, s, slope, b
 
     def contact_point(self, gamma_rad: ArrayLike) -> tuple[Any, Any]:
@@ -221,6 +244,5 @@ class SupportTable:
 
     def arc_length(self, gamma_rad: ArrayLike) -> FloatArray:
         """Arc length from the contact at −π/2 to the contact at γ (m); exact for linear ρ."""
-        g = np.asarray(gamma_rad, dtype=float)
-        k, s, m, _ = self._locate(g)
-        return np.asarray(self.arc_length_m[k] + self.rho_m[k] * s + 0.5 * m * s * s)
+        k, s, m, _ = self._locate(np.asarray(gamma_rad, dtype=float))
+        return self._arc_at(k, s, m)

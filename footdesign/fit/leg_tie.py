@@ -149,8 +149,8 @@ def tied_angles(table: SupportTable, xy_m: tuple[FloatArray, FloatArray],
         pull = b * grad / (a + b) - k * u  # k (g/a − u), finite where a = 0
         c = np.bincount(stance, pull) / np.maximum(np.bincount(stance, k), 1e-300)
         step = (grad + b * (u + c[stance])) / (a + b)
-        step = np.clip(step, -project.MAX_STEP_RAD, project.MAX_STEP_RAD)
-        g = np.clip(g + step, -0.5 * math.pi, 0.5 * math.pi)
+        step = project.clamp(step, -project.MAX_STEP_RAD, project.MAX_STEP_RAD)
+        g = project.clamp(g + step, -0.5 * math.pi, 0.5 * math.pi)
         if np.max(np.abs(step)) < project.SETTLED_RAD:
             break
     return g

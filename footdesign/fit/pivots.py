@@ -31,7 +31,8 @@ END_FRACTION = 1.0 / 3.0
 
 
 def choose_edges(span_rad: FloatArray, score_of: Callable[[basis.Knots], float],
-                 spacing_rad: float) -> basis.Knots:
+                 spacing_rad: float, *,
+                 cache: dict[tuple[float, float], basis.Knots] | None = None) -> basis.Knots:
     """Knots between the heel and toe edges with the best cross-validated score.
 
     Parameters
@@ -42,6 +43,9 @@ def choose_edges(span_rad: FloatArray, score_of: Callable[[basis.Knots], float],
         Knots → the leave-one-stance-out score of the model with those knots (m²).
     spacing_rad : float
         Knot spacing (rad).
+    cache : dict, optional
+        Knots by (heel, toe) (rad), kept by the caller for every call with the same
+        ``span_rad`` and ``spacing_rad`` (the bootstrap's replicates: the same candidates).
 
     Returns
     -------
@@ -53,8 +57,13 @@ def choose_edges(span_rad: FloatArray, score_of: Callable[[basis.Knots], float],
     heels = np.arange(lo, lo + reach, step)
     toes = hi - np.arange(0.0, reach, step)
 
+    built = cache if cache is not None else {}
+
     def knots(heel: float, toe: float) -> basis.Knots:
-        return basis.Knots.covering(np.array([heel, toe]), spacing_rad, DEFAULT_CELLS)
+        if (heel, toe) not in built:
+            built[heel, toe] = basis.Knots.covering(np.array([heel, toe]), spacing_rad,
+                                                    DEFAULT_CELLS)
+        return built[heel, toe]
 
     scores: dict[bytes, float] = {}  # the heel scan's first model is the toe scan's best
 

@@ -27,6 +27,11 @@ STEPS = 8
 SETTLED_RAD = 1e-9
 
 
+def clamp(x: FloatArray, lo: float, hi: float) -> FloatArray:
+    """Return ``np.clip(x, lo, hi)`` for lo ≤ hi, without its per-call overhead (same values)."""
+    return np.asarray(np.minimum(np.maximum(x, lo), hi))
+
+
 def model_path(table: SupportTable, offset_m: float,
                gamma_rad: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """Model ankle position and velocity per unit γ at the given angles.
@@ -36,8 +41,8 @@ def model_path(table: SupportTable, offset_m: float,
     x_m, y_m, dx_m, dy_m : (n,) arrays
         A(γ) (m) and A′(γ) = (h, h′) (m/rad).
     """
-    h, dh, _ = table.support(gamma_rad)
-    x = offset_m + table.arc_length(gamma_rad) - dh
+    h, dh, arc = table.support_and_arc(gamma_rad)
+    x = offset_m + arc - dh
     return x, h, h, dh
 
 
@@ -64,7 +69,7 @@ def project(table: SupportTable, offset_m: float, xy_m: tuple[FloatArray, FloatA
     for _ in range(STEPS):
         x, y, dx, dy = model_path(table, offset_m, g)
         step = ((xy_m[0] - x) * dx + (xy_m[1] - y) * dy) / np.maximum(dx * dx + dy * dy, 1e-12)
-        g = np.clip(g + np.clip(step, -MAX_STEP_RAD, MAX_STEP_RAD), -0.5 * math.pi, 0.5 * math.pi)
+        g = clamp(g + clamp(step, -MAX_STEP_RAD, MAX_STEP_RAD), -0.5 * math.pi, 0.5 * math.pi)
         if np.max(np.abs(step)) < SETTLED_RAD:
             break
     return g

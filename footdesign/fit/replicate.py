@@ -25,7 +25,7 @@ class Designs:
 
     A replicate's samples are rows of the full fit's, at its foot angles, when its edges are
     chosen among the candidates of the full fit's supported range ``span_rad``: the same knot
-    sets in every replicate.
+    sets in every replicate, each built once (``knot_sets``, by heel and toe angle, rad).
     """
 
     gamma_rad: FloatArray
@@ -34,6 +34,7 @@ class Designs:
     full: tuple[StanceData, FloatArray, float, FloatArray] | None = None
     blocks: dict[bytes, tuple[stacked.Problem, list[crossval.Block], FloatArray]] = field(
         default_factory=dict)
+    knot_sets: dict[tuple[float, float], basis.Knots] = field(default_factory=dict)
 
     def at(self, knots: basis.Knots, rows: IntArray) -> tuple[FloatArray, FloatArray]:
         """Return the design rows ``rows`` for ``knots`` (computed once per knot set)."""
@@ -118,7 +119,8 @@ def rechoose_edges(state: JointState, data: StanceData, params: FitParams,
                              weight=weight, design_of=design_of)
     if shared is not None and shared.full is not None:
         score_of = functools.partial(shared.score, pick=pick, weight=weight)
-    state.knots = pivots.choose_edges(span, score_of, params.knot_spacing_rad)
+    cache = shared.knot_sets if shared is not None and span_rad is shared.span_rad else None
+    state.knots = pivots.choose_edges(span, score_of, params.knot_spacing_rad, cache=cache)
     state.theta = None
     problem = stacked.build(state.knots, state.gamma_rad, (data.x_m, data.y_m), data.stance,
                             weights=state.weights, ridge=ridge,

@@ -64,6 +64,18 @@ def test_scalar_and_array_support_agree_and_are_consistent():
     np.testing.assert_allclose((dhp - dhm) / (2 * e), d2h, atol=1e-6)
 
 
+def test_support_and_arc_is_support_and_arc_length_bit_for_bit():
+    # one cell look-up for both: the same operations on the same numbers, so equal exactly,
+    # past the table's ends too (held curvature before −π/2, the last cell's after π/2)
+    table = FootProfile.ellipse(0.1, 0.05, (0.02, -0.01)).table
+    g = np.linspace(-1.7, 1.7, 97)
+    h, dh, arc = table.support_and_arc(g)
+    h_ref, dh_ref, _ = table.support(g)
+    np.testing.assert_array_equal(h, h_ref)
+    np.testing.assert_array_equal(dh, dh_ref)
+    np.testing.assert_array_equal(arc, table.arc_length(g))
+
+
 def test_point_foot_has_zero_support():
     h, dh, d2h = FootProfile.point().support(GAMMA)
     assert np.all(h == 0) and np.all(dh == 0) and np.all(d2h == 0)
