@@ -24,6 +24,7 @@ import numpy as np
 
 from keypoints.nanstats import small_median
 from keypoints.trajectory.foot_state import FootState
+from keypoints.trajectory.footfall_merge import distinct, merge_border
 
 _CLOSE_S = 0.06
 _REAPPEAR_S = 0.25
@@ -296,40 +297,4 @@ def find_footfalls(state: FootState, *, contact_height_m: float, bridge_height_m
                 out.append(replace(fall, complete=False))
             elif report_short and fall.stop - fall.start >= _BORDER_SAMPLES:
                 out.append(replace(fall, complete=False, short=True))
-    return _merge_border(_distinct(out))
-
-
-def _merge_border(falls: list[Footfall]) -> list[Footfall]:
-    """Merge the border footfalls of one leg that overlap in time into one, in start order.
-
-    A foot coming into the picture shows one keypoint after another: its ankle x unseen, every
-    planted sample starts a footfall of its own (``entering_leaving``: 6 for one foot).
-    """
-    out: list[Footfall] = []
-    for f in sorted(falls, key=lambda g: g.start):
-        k = next((i for i in range(len(out) - 1, -1, -1)
-                  if out[i].border and out[i].leg == f.leg), None)
-        if f.border and k is not None and f.start <= out[k].stop:
-            prev = out[k]
-            stop = max(prev.stop, f.stop)
-            out[k] = replace(prev, stop=stop, side=np.concatenate(
-                [prev.side, f.side[prev.stop - f.start:]])[:stop - prev.start])
-        else:
-            out.append(f)
-    return out
-
-
-def _distinct(falls: list[Footfall]) -> list[Footfall]:
-    """Drop a footfall that overlaps a longer one in time at the same place.
-
-    Both labels on one foot: the same footfall seen twice.
-    """
-
-    def same(a: Footfall, b: Footfall) -> bool:
-        return a.start < b.stop and b.start < a.stop and abs(a.x_m - b.x_m) < _SAME_M
-
-    def rank(k: int) -> tuple[int, int, int]:
-        return falls[k].stop - falls[k].start, -falls[k].start, -k  # longer, then earlier
-
-    return [f for i, f in enumerate(falls)
-            if not any(same(f, g) and rank(j) > rank(i) for j, g in enumerate(falls) if j != i)]
+    return merge_border(distinct(out, same_m=_SAME_M))
