@@ -181,12 +181,6 @@ def cp_path(b: np.ndarray, y: np.ndarray, w: np.ndarray, penalty: np.ndarray, *,
     return CpPath(fitted=fitted, cp=np.asarray(rss / sigma**2 + 2.0 * edf), edf=edf)
 
 
-def cp_curve(b: np.ndarray, y: np.ndarray, w: np.ndarray, penalty: np.ndarray, *,
-             sigma: float, lams: np.ndarray) -> np.ndarray:
-    """Return C_p / σ² = Σ w r² / σ² + 2 edf at each smoothing weight of ``lams`` (`cp_path`)."""
-    return cp_path(b, y, w, penalty, sigma=sigma, lams=lams).cp
-
-
 def admissible(path: CpPath, y: np.ndarray, w: np.ndarray, sigma: float) -> np.ndarray:
     """Which λ of a `cp_path` give a fit that stays near its data, (L,) bool.
 
