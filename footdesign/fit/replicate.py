@@ -114,11 +114,13 @@ def rechoose_edges(state: JointState, data: StanceData, params: FitParams,
         state.gamma_rad, data.stance, data.count, params.support_stances, state.weights)
     ridge, tangent = state.scale_m / params.height_offset_sd_m, joint.tangents(state, data)
     weight = state.choice.weight
-    score_of = pivots.scorer(state.gamma_rad, (data.x_m, data.y_m), data.stance,
-                             weights=state.weights, ridge=ridge, tangent=tangent, folds=groups,
-                             weight=weight, design_of=design_of)
+    score_of: Callable[[basis.Knots], float]
     if shared is not None and shared.full is not None:
         score_of = functools.partial(shared.score, pick=pick, weight=weight)
+    else:
+        score_of = pivots.scorer(state.gamma_rad, (data.x_m, data.y_m), data.stance,
+                                 weights=state.weights, ridge=ridge, tangent=tangent,
+                                 folds=groups, weight=weight, design_of=design_of)
     cache = shared.knot_sets if shared is not None and span_rad is shared.span_rad else None
     state.knots = pivots.choose_edges(span, score_of, params.knot_spacing_rad, cache=cache)
     state.theta = None
